@@ -1,0 +1,129 @@
+//! Command-line interface: raw arguments become validated settings here, then the library runs.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use froth::config::render_toml;
+use froth::experiment::{self, Progress};
+use froth::{Config, FrothError, Result};
+
+/// Crate version and, when built from git, the revision.
+const VERSION: &str = env!("FROTH_VERSION_STRING");
+
+#[derive(Parser, Debug)]
+#[command(name = "froth", version = VERSION, about = "2D liquid-foam simulator (extended large-Q Potts model)")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run the sheared-cavity experiment (the study's default without a config).
+    Run {
+        /// TOML config; `froth config` prints every key with its default.
+        config: Option<PathBuf>,
+        /// Run directory (default: runs/<UTC time>-seed<seed>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override the config's seed.
+        #[arg(long)]
+        seed: Option<u64>,
+    },
+    /// Print the full default config, commented.
+    Config,
+}
+
+/// Runs the parsed command line.
+pub fn execute(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Config => {
+            print!("{}", render_toml(&Config::default()));
+            Ok(())
+        }
+        Command::Run { config, out, seed } => {
+            let mut cfg = match &config {
+                Some(path) => Config::from_file(path)?,
+                None => Config::default(),
+            };
+            if let Some(s) = seed {
+                cfg.seed = s;
+            }
+            let out = out.unwrap_or_else(|| default_run_dir(cfg.seed));
+            run(&cfg, &out)
+        }
+    }
+}
+
+fn default_run_dir(seed: u64) -> PathBuf {
+    PathBuf::from("runs").join(format!("{}-seed{seed}", utc_stamp()))
+}
+
+/// `YYYYmmdd-HHMMSS` in UTC, from the system clock.
+fn utc_stamp() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs() as i64);
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    // Civil-from-days (Howard Hinnant's algorithm).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}{m:02}{d:02}-{:02}{:02}{:02}",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
+}
+
+fn run(cfg: &Config, out: &Path) -> Result<()> {
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(
+            Some(cfg.protocol.cycles * 4),
+            ProgressDrawTarget::stderr(),
+        )
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} cycle {msg} [{elapsed_precise} < {eta}]")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut on_progress = |p: &Progress| {
+        bar.set_position(p.substep);
+        bar.set_message(format!(
+            "{}/{}  e = {:.4}  {:.2e} attempts/s",
+            p.cycle, p.cycles, p.eccentricity, p.attempts_per_second
+        ));
+    };
+    let result = experiment::run(cfg, out, &mut on_progress);
+    bar.finish_and_clear();
+    let summary = result?;
+    eprintln!(
+        "done: {} cycles, e {:.4} → {:.4}; results in {}",
+        summary.cycles,
+        summary.eccentricity_initial,
+        summary.eccentricity_final,
+        out.display()
+    );
+    Ok(())
+}
+
+/// The exit code for an error: 2 for bad input, 1 for everything else.
+pub fn exit_code(e: &FrothError) -> i32 {
+    if e.is_bad_input() {
+        2
+    } else {
+        1
+    }
+}

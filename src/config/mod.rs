@@ -1,0 +1,268 @@
+//! The run configuration: every physical and protocol constant, with defaults, parsing,
+//! validation and a commented TOML rendering that parses back to the same values.
+
+mod render;
+mod validate;
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{FrothError, Result};
+pub use crate::lattice::BoundaryY;
+
+pub use render::render_toml;
+
+/// The study's default: 20×20 bubbles of 63 sites, a 35-bubble elliptical cavity, 9° shear.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    /// Base seed of the random stream; a run is a pure function of its config and seed.
+    pub seed: u64,
+    pub model: ModelConfig,
+    pub foam: FoamConfig,
+    pub cavity: CavityConfig,
+    pub protocol: ProtocolConfig,
+    pub output: OutputConfig,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ModelConfig {
+    pub boundary_y: BoundaryY,
+    /// Neighbour shells of the boundary energy (5: dx²+dy² ≤ 8, 24 neighbours).
+    pub neighbor_order: usize,
+    /// Neighbour shells a copy source is drawn from (1: the 4 first neighbours).
+    pub copy_order: usize,
+    pub j_bubble_bubble: f64,
+    pub j_bubble_cavity: f64,
+    /// Cost of every site–wall neighbour pair.
+    pub j_wall: f64,
+    pub lambda_bubble: f64,
+    /// 0 by default: the cavity area is fixed implicitly by the bubbles' constraints.
+    pub lambda_cavity: f64,
+}
+
+/// Where the initial foam comes from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum InitSource {
+    Generated(Arrangement),
+    FromNpy { from_npy: PathBuf },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Arrangement {
+    /// Bubble seeds on a triangular lattice: hexagonal bubbles.
+    Hexagonal,
+    /// Random seeds with a minimum distance: a disordered Voronoi foam.
+    Voronoi,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FoamConfig {
+    pub init: InitSource,
+    pub bubbles_x: usize,
+    pub bubbles_y: usize,
+    pub bubble_area: u32,
+    /// MCS at `relax_temperature` (cavity frozen) to heal the seeded foam, then as many at T = 0.
+    pub relax_mcs: u64,
+    pub relax_temperature: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CavityShape {
+    Ellipse,
+    Rectangle,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CavityConfig {
+    pub shape: CavityShape,
+    /// Cavity area / bubble area; 0 = no cavity.
+    pub area_ratio: f64,
+    /// Major / minor axis.
+    pub aspect: f64,
+    /// Angle of the major axis from +x, degrees.
+    pub angle_deg: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ProtocolConfig {
+    /// Maximal shear angle θ (0 = thermal control, no shear).
+    pub max_angle_deg: f64,
+    pub cycles: u64,
+    /// MCS at `temperature` after each slide.
+    pub hot_mcs: u64,
+    /// MCS at T = 0 after the hot ones.
+    pub cold_mcs: u64,
+    /// Fluctuation temperature of the hot phase (0 = shear-only control).
+    pub temperature: f64,
+    /// Each slide is applied in this many equal steps, the MCS split between them.
+    pub incremental: u64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputConfig {
+    /// Extra timeseries rows every this many MCS inside sub-steps (0 = one row per sub-step).
+    pub measure_every: u64,
+    /// Snapshots every this many cycles (0 = only at start and end).
+    pub snapshot_every: u64,
+    /// Pixels per lattice site in foam PNGs.
+    pub png_scale: u32,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self {
+            seed: 1,
+            model: ModelConfig::default(),
+            foam: FoamConfig::default(),
+            cavity: CavityConfig::default(),
+            protocol: ProtocolConfig::default(),
+            output: OutputConfig::default(),
+        }
+    }
+}
+
+impl Default for ModelConfig {
+    fn default() -> Self {
+        Self {
+            boundary_y: BoundaryY::Walls,
+            neighbor_order: 5,
+            copy_order: 1,
+            j_bubble_bubble: 1.0,
+            j_bubble_cavity: 1.0,
+            j_wall: 1.0,
+            lambda_bubble: 1.0,
+            lambda_cavity: 0.0,
+        }
+    }
+}
+
+impl Default for FoamConfig {
+    fn default() -> Self {
+        Self {
+            init: InitSource::Generated(Arrangement::Hexagonal),
+            bubbles_x: 20,
+            bubbles_y: 20,
+            bubble_area: 63,
+            relax_mcs: 20,
+            relax_temperature: 2.0,
+        }
+    }
+}
+
+impl Default for CavityConfig {
+    fn default() -> Self {
+        Self {
+            shape: CavityShape::Ellipse,
+            area_ratio: 35.0,
+            aspect: 2.0,
+            angle_deg: 0.0,
+        }
+    }
+}
+
+impl Default for ProtocolConfig {
+    fn default() -> Self {
+        Self {
+            max_angle_deg: 9.0,
+            cycles: 20,
+            hot_mcs: 100,
+            cold_mcs: 100,
+            temperature: 4.0,
+            incremental: 1,
+        }
+    }
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        Self {
+            measure_every: 0,
+            snapshot_every: 1,
+            png_scale: 4,
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for InitSource {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = InitSource;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(r#""hexagonal", "voronoi" or { from_npy = "labels.npy" }"#)
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> std::result::Result<Self::Value, E> {
+                match s {
+                    "hexagonal" => Ok(InitSource::Generated(Arrangement::Hexagonal)),
+                    "voronoi" => Ok(InitSource::Generated(Arrangement::Voronoi)),
+                    other => Err(E::custom(format!(
+                        "unknown arrangement `{other}`; allowed: \"hexagonal\", \"voronoi\" or {{ from_npy = \"labels.npy\" }}"
+                    ))),
+                }
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> std::result::Result<Self::Value, A::Error> {
+                let mut path: Option<PathBuf> = None;
+                while let Some(key) = map.next_key::<String>()? {
+                    if key == "from_npy" {
+                        path = Some(map.next_value()?);
+                    } else {
+                        return Err(serde::de::Error::custom(format!(
+                            "unknown field `{key}`, expected `from_npy`"
+                        )));
+                    }
+                }
+                path.map(|from_npy| InitSource::FromNpy { from_npy })
+                    .ok_or_else(|| serde::de::Error::custom("missing field `from_npy`"))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl Config {
+    /// Parses TOML text; `file` names the source in error messages. Relative `from_npy`
+    /// paths are resolved against `base_dir`.
+    pub fn from_toml_str(text: &str, file: &str, base_dir: Option<&Path>) -> Result<Self> {
+        let mut config: Config =
+            toml::from_str(text).map_err(|e| validate::describe_toml_error(&e, text, file))?;
+        if let (InitSource::FromNpy { from_npy }, Some(base)) = (&mut config.foam.init, base_dir) {
+            if from_npy.is_relative() {
+                *from_npy = base.join(&*from_npy);
+            }
+        }
+        config.validate(file)?;
+        Ok(config)
+    }
+
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| FrothError::Input {
+            path: path.to_path_buf(),
+            message: format!("cannot read config: {e}"),
+        })?;
+        Self::from_toml_str(&text, &file, path.parent())
+    }
+
+    /// Checks every value against its allowed range.
+    pub fn validate(&self, file: &str) -> Result<()> {
+        validate::validate(self, file)
+    }
+
+    /// MCS in one shear cycle.
+    pub fn mcs_per_cycle(&self) -> u64 {
+        4 * (self.protocol.hot_mcs + self.protocol.cold_mcs)
+    }
+}

@@ -1,0 +1,143 @@
+//! The configuration as commented TOML: `froth config` prints the defaults this way and every
+//! run directory keeps its resolved config this way, re-runnable as is.
+
+use std::fmt::Write;
+
+use super::{Arrangement, BoundaryY, CavityShape, Config, InitSource};
+
+/// A TOML float literal that parses back to exactly `v`.
+fn float(v: f64) -> String {
+    let s = format!("{v:?}");
+    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+fn string(s: &str) -> String {
+    toml::Value::String(s.to_string()).to_string()
+}
+
+pub fn render_toml(c: &Config) -> String {
+    let mut s = String::new();
+    let boundary = match c.model.boundary_y {
+        BoundaryY::Walls => "walls",
+        BoundaryY::Periodic => "periodic",
+    };
+    let init = match &c.foam.init {
+        InitSource::Generated(Arrangement::Hexagonal) => string("hexagonal"),
+        InitSource::Generated(Arrangement::Voronoi) => string("voronoi"),
+        InitSource::FromNpy { from_npy } => {
+            format!("{{ from_npy = {} }}", string(&from_npy.display().to_string()))
+        }
+    };
+    let shape = match c.cavity.shape {
+        CavityShape::Ellipse => "ellipse",
+        CavityShape::Rectangle => "rectangle",
+    };
+    let m = &c.model;
+    let f = &c.foam;
+    let cav = &c.cavity;
+    let p = &c.protocol;
+    let o = &c.output;
+    // `write!` into a String cannot fail.
+    let _ = write!(
+        s,
+        r#"# froth run configuration. Every value is explicit; `froth run THIS_FILE` repeats the run.
+
+# Base seed of the random stream (Xoshiro256++). Same config + seed = same run, bit for bit.
+seed = {seed}
+
+[model]
+# Beyond the bottom and top rows: "walls" (frozen sites, never copied) or "periodic".
+# x is always periodic (rows slide under shear).
+boundary_y = {boundary}
+# Neighbour shells of the boundary energy: 1 = 4 sites, 2 = 8, 3 = 12, 4 = 20, 5 = 24 (dx²+dy² ≤ 8).
+neighbor_order = {neighbor_order}
+# Neighbour shells a copy source is drawn from (1 = the 4 first neighbours).
+copy_order = {copy_order}
+# Boundary energy per unlike neighbour pair, by cell types.
+j_bubble_bubble = {jbb}
+j_bubble_cavity = {jbc}
+# Every site–wall neighbour pair costs this.
+j_wall = {jw}
+# Area stiffness λ in λ·(A − A_target)². The cavity's is 0: its area is fixed implicitly.
+lambda_bubble = {lb}
+lambda_cavity = {lc}
+
+[foam]
+# "hexagonal", "voronoi" (disordered), or {{ from_npy = "labels.npy" }}: a uint32 [y, x] array,
+# 0 = cavity/medium, 1.. = bubbles (relative paths are read from this file's folder).
+init = {init}
+bubbles_x = {bx}
+bubbles_y = {by}
+# Target area of every bubble, in lattice sites (the study: 63 or 99).
+bubble_area = {ba}
+# The seeded foam is healed by relax_mcs MCS at relax_temperature then relax_mcs MCS at T = 0,
+# the cavity held fixed, before MCS 0.
+relax_mcs = {rm}
+relax_temperature = {rt}
+
+[cavity]
+# "ellipse" or "rectangle", centred in the lattice.
+shape = {shape}
+# Cavity area / bubble area (the study: 1, 6, 24, 35); 0 = no cavity.
+area_ratio = {ar}
+# Major / minor axis, ≥ 1.
+aspect = {aspect}
+# Angle of the major axis from +x, degrees.
+angle_deg = {angle}
+
+[protocol]
+# A cycle is 4 sub-steps, 0 → +θ → 0 → −θ → 0; rows slide linearly from the bottom
+# (moving, displacement height·tanθ) to the top (fixed). θ must be in [0, 45). 0 = thermal control.
+max_angle_deg = {theta}
+cycles = {cycles}
+# After each slide: hot_mcs MCS at `temperature`, then cold_mcs MCS at T = 0.
+hot_mcs = {hot}
+cold_mcs = {cold}
+# Fluctuation temperature of the hot phase; 0 = shear-only control.
+temperature = {temp}
+# Apply each slide in this many equal steps, the MCS split between them (1 = the study).
+incremental = {inc}
+
+[output]
+# Extra timeseries rows every this many MCS inside a sub-step (0 = one row per sub-step).
+measure_every = {me}
+# Snapshots (lattice .npy, cells .csv, foam .png) every this many cycles; 0 = start and end only.
+snapshot_every = {se}
+# Pixels per lattice site in foam PNGs.
+png_scale = {ps}
+"#,
+        seed = c.seed,
+        boundary = string(boundary),
+        neighbor_order = m.neighbor_order,
+        copy_order = m.copy_order,
+        jbb = float(m.j_bubble_bubble),
+        jbc = float(m.j_bubble_cavity),
+        jw = float(m.j_wall),
+        lb = float(m.lambda_bubble),
+        lc = float(m.lambda_cavity),
+        init = init,
+        bx = f.bubbles_x,
+        by = f.bubbles_y,
+        ba = f.bubble_area,
+        rm = f.relax_mcs,
+        rt = float(f.relax_temperature),
+        shape = string(shape),
+        ar = float(cav.area_ratio),
+        aspect = float(cav.aspect),
+        angle = float(cav.angle_deg),
+        theta = float(p.max_angle_deg),
+        cycles = p.cycles,
+        hot = p.hot_mcs,
+        cold = p.cold_mcs,
+        temp = float(p.temperature),
+        inc = p.incremental,
+        me = o.measure_every,
+        se = o.snapshot_every,
+        ps = o.png_scale,
+    );
+    s
+}

@@ -1,0 +1,129 @@
+//! Range checks of every key, and readable messages for TOML syntax and type errors.
+
+use super::Config;
+use crate::error::{FrothError, Result};
+use crate::lattice::MAX_ORDER;
+
+fn check(ok: bool, file: &str, key: &str, message: impl FnOnce() -> String) -> Result<()> {
+    if ok {
+        Ok(())
+    } else {
+        Err(FrothError::config(file, key, message()))
+    }
+}
+
+fn finite_at_least(file: &str, key: &str, v: f64, min: f64) -> Result<()> {
+    check(v.is_finite() && v >= min, file, key, || {
+        format!("must be a finite number ≥ {min}, got {v}")
+    })
+}
+
+fn int_in(file: &str, key: &str, v: u64, lo: u64, hi: u64) -> Result<()> {
+    check((lo..=hi).contains(&v), file, key, || {
+        format!("must be an integer in {lo}..={hi}, got {v}")
+    })
+}
+
+pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
+    let m = &c.model;
+    int_in(file, "model.neighbor_order", m.neighbor_order as u64, 1, MAX_ORDER as u64)?;
+    int_in(file, "model.copy_order", m.copy_order as u64, 1, MAX_ORDER as u64)?;
+    finite_at_least(file, "model.j_bubble_bubble", m.j_bubble_bubble, 0.0)?;
+    finite_at_least(file, "model.j_bubble_cavity", m.j_bubble_cavity, 0.0)?;
+    finite_at_least(file, "model.j_wall", m.j_wall, 0.0)?;
+    finite_at_least(file, "model.lambda_bubble", m.lambda_bubble, 0.0)?;
+    finite_at_least(file, "model.lambda_cavity", m.lambda_cavity, 0.0)?;
+
+    let f = &c.foam;
+    int_in(file, "foam.bubbles_x", f.bubbles_x as u64, 1, 100_000)?;
+    int_in(file, "foam.bubbles_y", f.bubbles_y as u64, 1, 100_000)?;
+    int_in(file, "foam.bubble_area", f.bubble_area as u64, 4, 1_000_000)?;
+    check(
+        (f.bubbles_x as u64) * (f.bubbles_y as u64) * (f.bubble_area as u64) <= 1 << 30,
+        file,
+        "foam.bubbles_x",
+        || "bubbles_x × bubbles_y × bubble_area must be at most 2^30 lattice sites".into(),
+    )?;
+    int_in(file, "foam.relax_mcs", f.relax_mcs, 0, 1_000_000)?;
+    finite_at_least(file, "foam.relax_temperature", f.relax_temperature, 0.0)?;
+
+    let cav = &c.cavity;
+    finite_at_least(file, "cavity.area_ratio", cav.area_ratio, 0.0)?;
+    check(
+        cav.area_ratio <= 0.5 * (f.bubbles_x * f.bubbles_y) as f64,
+        file,
+        "cavity.area_ratio",
+        || {
+            format!(
+                "the cavity must leave at least half the foam to bubbles: at most {} for {}×{} bubbles, got {}",
+                0.5 * (f.bubbles_x * f.bubbles_y) as f64,
+                f.bubbles_x,
+                f.bubbles_y,
+                cav.area_ratio
+            )
+        },
+    )?;
+    finite_at_least(file, "cavity.aspect", cav.aspect, 1.0)?;
+    check(cav.angle_deg.is_finite(), file, "cavity.angle_deg", || {
+        format!("must be a finite angle in degrees, got {}", cav.angle_deg)
+    })?;
+
+    let p = &c.protocol;
+    check(
+        p.max_angle_deg.is_finite() && (0.0..45.0).contains(&p.max_angle_deg),
+        file,
+        "protocol.max_angle_deg",
+        || format!("must be in [0, 45) degrees, got {}", p.max_angle_deg),
+    )?;
+    int_in(file, "protocol.cycles", p.cycles, 1, 10_000_000)?;
+    int_in(file, "protocol.hot_mcs", p.hot_mcs, 0, 100_000_000)?;
+    int_in(file, "protocol.cold_mcs", p.cold_mcs, 0, 100_000_000)?;
+    check(p.hot_mcs + p.cold_mcs > 0, file, "protocol.hot_mcs", || {
+        "hot_mcs + cold_mcs must be at least 1".into()
+    })?;
+    finite_at_least(file, "protocol.temperature", p.temperature, 0.0)?;
+    int_in(file, "protocol.incremental", p.incremental, 1, 10_000)?;
+
+    let o = &c.output;
+    int_in(file, "output.png_scale", o.png_scale as u64, 1, 32)?;
+    Ok(())
+}
+
+/// Turns a TOML deserialisation error into one line naming the file, the key and the problem.
+pub(super) fn describe_toml_error(e: &toml::de::Error, text: &str, file: &str) -> FrothError {
+    let mut key = String::from("(document)");
+    let mut line_no = None;
+    if let Some(span) = e.span() {
+        let start = span.start.min(text.len());
+        let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+        let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+        let line = &text[line_start..line_end];
+        line_no = Some(text[..start].matches('\n').count() + 1);
+        let section = text[..line_start]
+            .lines()
+            .rev()
+            .map(str::trim)
+            .find(|l| l.starts_with('[') && l.ends_with(']'))
+            .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+        let trimmed = line.trim();
+        let name = if trimmed.starts_with('[') {
+            Some(trimmed.trim_matches(|c| c == '[' || c == ']').trim().to_string())
+        } else {
+            trimmed
+                .split_once('=')
+                .map(|(k, _)| k.trim().trim_matches('"').to_string())
+        };
+        key = match (section, name) {
+            (_, Some(n)) if trimmed.starts_with('[') => n,
+            (Some(s), Some(n)) => format!("{s}.{n}"),
+            (None, Some(n)) => n,
+            (Some(s), None) => s,
+            (None, None) => key,
+        };
+    }
+    let mut message = e.message().trim().to_string();
+    if let Some(n) = line_no {
+        message = format!("{message} (line {n})");
+    }
+    FrothError::config(file, &key, message)
+}

@@ -1,0 +1,169 @@
+//! The run directory and what is written into it. Every file is written atomically; `meta.json`
+//! is written last and marks the run complete.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use super::{Experiment, Row};
+use crate::config::{render_toml, Config};
+use crate::error::{FrothError, Result};
+use crate::io::{csv_bytes, image::foam_png, json_bytes, npy::encode_labels, write_atomic};
+use crate::measure::cell_stats;
+
+/// The git revision the binary was built from, if known.
+pub const GIT_REVISION: Option<&str> = option_env!("FROTH_GIT_REVISION");
+
+pub struct RunDir {
+    root: PathBuf,
+}
+
+impl RunDir {
+    /// Creates the directory (and `snapshots/`); refuses one that holds files already.
+    pub fn create(root: &Path) -> Result<Self> {
+        if root.exists() {
+            let non_empty = std::fs::read_dir(root)
+                .map_err(|e| FrothError::io(format!("cannot read {}", root.display()), e))?
+                .next()
+                .is_some();
+            if non_empty {
+                return Err(FrothError::Input {
+                    path: root.to_path_buf(),
+                    message: "output directory exists and is not empty; choose another --out or remove it".into(),
+                });
+            }
+        }
+        let snapshots = root.join("snapshots");
+        std::fs::create_dir_all(&snapshots)
+            .map_err(|e| FrothError::io(format!("cannot create {}", snapshots.display()), e))?;
+        Ok(Self {
+            root: root.to_path_buf(),
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.root
+    }
+
+    pub fn write_config(&self, config: &Config) -> Result<()> {
+        write_atomic(&self.root.join("config.toml"), render_toml(config).as_bytes())
+    }
+
+    pub fn write_timeseries(&self, rows: &[Row]) -> Result<()> {
+        write_atomic(&self.root.join("timeseries.csv"), &csv_bytes(rows)?)
+    }
+
+    pub fn write_summary(&self, summary: &Summary) -> Result<()> {
+        write_atomic(&self.root.join("summary.json"), &json_bytes(summary)?)
+    }
+
+    pub fn write_meta(&self, meta: &Meta) -> Result<()> {
+        write_atomic(&self.root.join("meta.json"), &json_bytes(meta)?)
+    }
+
+    /// Lattice `.npy`, cell table `.csv` and foam `.png` at the current MCS.
+    pub fn write_snapshot(&self, exp: &Experiment) -> Result<()> {
+        let sim = &exp.sim;
+        let mcs = sim.mcs;
+        let dir = self.root.join("snapshots");
+        let (w, h) = (sim.grid.width(), sim.grid.height());
+        write_atomic(
+            &dir.join(format!("lattice_{mcs}.npy")),
+            &encode_labels(&sim.grid.interior(), w, h)?,
+        )?;
+        write_atomic(
+            &dir.join(format!("cells_{mcs}.csv")),
+            &csv_bytes(&cell_stats(&sim.grid, &sim.cells))?,
+        )?;
+        write_atomic(
+            &dir.join(format!("foam_{mcs}.png")),
+            &foam_png(&sim.grid, &sim.cells, exp.config.output.png_scale as usize)?,
+        )
+    }
+}
+
+/// `summary.json`: the run's headline numbers.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    pub seed: u64,
+    pub cycles: u64,
+    pub mcs: u64,
+    pub eccentricity_initial: f64,
+    pub eccentricity_final: f64,
+    pub cavity_area_initial: u64,
+    pub cavity_area_final: u64,
+    pub bubbles_alive_final: usize,
+    pub bubbles_fragmented_final: usize,
+    pub energy_final: f64,
+}
+
+impl Summary {
+    pub fn from_rows(config: &Config, exp: &Experiment) -> Self {
+        let first = exp.rows.first().expect("a run has an MCS 0 row");
+        let last = exp.rows.last().expect("a run has an MCS 0 row");
+        Self {
+            seed: config.seed,
+            cycles: config.protocol.cycles,
+            mcs: last.mcs,
+            eccentricity_initial: first.eccentricity,
+            eccentricity_final: last.eccentricity,
+            cavity_area_initial: first.cavity_area,
+            cavity_area_final: last.cavity_area,
+            bubbles_alive_final: last.bubbles_alive,
+            bubbles_fragmented_final: last.bubbles_fragmented,
+            energy_final: last.energy,
+        }
+    }
+}
+
+/// `meta.json`: provenance and speed. The only file with wall-clock values.
+#[derive(Debug, Clone, Serialize)]
+pub struct Meta {
+    pub froth_version: &'static str,
+    pub git_revision: Option<&'static str>,
+    pub seed: u64,
+    pub width: usize,
+    pub height: usize,
+    pub sites: usize,
+    pub cells: usize,
+    pub neighbor_order: usize,
+    pub threads: usize,
+    pub mcs: u64,
+    pub wall_seconds: f64,
+    pub dynamics_seconds: f64,
+    pub attempts: u64,
+    pub attempts_per_second: f64,
+    pub mcs_per_second: f64,
+    pub complete: bool,
+}
+
+impl Meta {
+    pub fn new(
+        config: &Config,
+        exp: &Experiment,
+        wall_seconds: f64,
+        dynamics_seconds: f64,
+        attempts: u64,
+    ) -> Self {
+        let g = &exp.sim.grid;
+        let secs = dynamics_seconds.max(1e-9);
+        Self {
+            froth_version: env!("CARGO_PKG_VERSION"),
+            git_revision: GIT_REVISION,
+            seed: config.seed,
+            width: g.width(),
+            height: g.height(),
+            sites: g.sites(),
+            cells: exp.sim.cells.len(),
+            neighbor_order: config.model.neighbor_order,
+            threads: 1,
+            mcs: exp.sim.mcs,
+            wall_seconds,
+            dynamics_seconds,
+            attempts,
+            attempts_per_second: attempts as f64 / secs,
+            mcs_per_second: attempts as f64 / g.sites() as f64 / secs,
+            complete: true,
+        }
+    }
+}

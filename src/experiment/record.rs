@@ -1,0 +1,106 @@
+//! One measurement of the running experiment: a row of `timeseries.csv`.
+
+use serde::Serialize;
+
+use crate::engine::Simulation;
+use crate::measure::{cell_shape, foam_health};
+
+/// Where in the protocol a measurement was taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Phase {
+    Start,
+    Hot,
+    Cold,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Row {
+    pub mcs: u64,
+    /// Cycles elapsed, in quarters (sub-steps completed / 4).
+    pub cycle: f64,
+    /// Sub-steps completed since MCS 0.
+    pub substep: u64,
+    pub phase: Phase,
+    pub shear_angle_deg: f64,
+    /// Temperature of the protocol's hot phase.
+    pub temperature: f64,
+    pub cavity_area: u64,
+    pub eccentricity: f64,
+    pub cavity_orientation_deg: f64,
+    pub cavity_x: f64,
+    pub cavity_y: f64,
+    /// H recomputed from scratch.
+    pub energy: f64,
+    pub bubbles_alive: usize,
+    pub bubbles_fragmented: usize,
+    pub mean_bubble_area: f64,
+    /// Accepted / attempted copies since the previous row.
+    pub acceptance: f64,
+}
+
+/// Tracks what must stay continuous between measurements (the cavity's unwrapped centre) and
+/// the counters rows are differences of.
+#[derive(Debug, Clone, Default)]
+pub struct Recorder {
+    pub cavity_reference: Option<(f64, f64)>,
+    last_attempts: u64,
+    last_accepted: u64,
+}
+
+impl Recorder {
+    /// Moves the unwrapping reference with a slide of the rows (`shifts[y]` sites along x).
+    pub fn follow_slide(&mut self, shifts: &[i64]) {
+        if let Some((x, y)) = self.cavity_reference.as_mut() {
+            let row = (y.round().max(0.0) as usize).min(shifts.len().saturating_sub(1));
+            *x += shifts[row] as f64;
+        }
+    }
+
+    /// Measures the simulation; checks the tracked energy against a full recomputation.
+    pub fn measure(
+        &mut self,
+        sim: &mut Simulation,
+        substep: u64,
+        phase: Phase,
+        shear_angle_deg: f64,
+        temperature: f64,
+    ) -> Row {
+        let tracked = sim.energy();
+        let energy = sim.recompute_energy();
+        debug_assert!(
+            (tracked - energy).abs() <= 1e-6 * (1.0 + energy.abs()),
+            "tracked energy {tracked} drifted from recomputed {energy}"
+        );
+        sim.resync_energy();
+        let shape = cell_shape(&sim.grid, 0, self.cavity_reference);
+        if let Some(s) = &shape {
+            self.cavity_reference = Some((s.x, s.y));
+        }
+        let health = foam_health(&sim.grid, &sim.cells);
+        let (da, dc) = (
+            sim.stats.attempts - self.last_attempts,
+            sim.stats.accepted - self.last_accepted,
+        );
+        self.last_attempts = sim.stats.attempts;
+        self.last_accepted = sim.stats.accepted;
+        Row {
+            mcs: sim.mcs,
+            cycle: substep as f64 / 4.0,
+            substep,
+            phase,
+            shear_angle_deg,
+            temperature,
+            cavity_area: shape.map_or(0, |s| s.area),
+            eccentricity: shape.map_or(f64::NAN, |s| s.eccentricity),
+            cavity_orientation_deg: shape.map_or(f64::NAN, |s| s.orientation_deg),
+            cavity_x: shape.map_or(f64::NAN, |s| s.x),
+            cavity_y: shape.map_or(f64::NAN, |s| s.y),
+            energy,
+            bubbles_alive: health.bubbles_alive,
+            bubbles_fragmented: health.bubbles_fragmented,
+            mean_bubble_area: health.mean_bubble_area,
+            acceptance: if da > 0 { dc as f64 / da as f64 } else { 0.0 },
+        }
+    }
+}

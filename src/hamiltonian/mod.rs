@@ -1,0 +1,29 @@
+//! The extended large-Q Potts Hamiltonian, one term per file.
+
+mod adhesion;
+mod area;
+
+pub use adhesion::Adhesion;
+pub use area::AreaConstraint;
+
+use crate::cells::Cells;
+use crate::lattice::Grid;
+
+#[derive(Debug, Clone)]
+pub struct Hamiltonian {
+    pub adhesion: Adhesion,
+    pub area: AreaConstraint,
+}
+
+impl Hamiltonian {
+    /// ΔH of copying `new` into the site at storage index `site`, currently `old`.
+    #[inline(always)]
+    pub fn delta_h(&self, grid: &Grid, cells: &Cells, site: usize, old: u32, new: u32) -> f64 {
+        self.adhesion.delta_h(grid, cells, site, old, new) + self.area.delta_h(cells, old, new)
+    }
+
+    /// H recomputed from scratch.
+    pub fn total(&self, grid: &Grid, cells: &Cells) -> f64 {
+        self.adhesion.total(grid, cells) + self.area.total(cells)
+    }
+}

@@ -1,0 +1,249 @@
+//! The initial foam: seeded bubbles (hexagonal or disordered Voronoi) around a centred cavity
+//! of prescribed shape, healed by a short relaxation; or a user's labelled lattice.
+
+pub mod cavity;
+pub mod seeds;
+
+use crate::cells::{kind, Cells};
+use crate::config::{Arrangement, Config, InitSource};
+use crate::engine::Simulation;
+use crate::error::{FrothError, Result};
+use crate::hamiltonian::{Adhesion, AreaConstraint, Hamiltonian};
+use crate::io::npy::{read_labels, Labels};
+use crate::lattice::{BoundaryY, Grid, Neighborhood};
+use crate::measure::connectivity::component_labels;
+use crate::measure::foam_health;
+use crate::rng::{derive_seed, stream, stream_rng};
+
+pub use cavity::{rasterise, CavityOutline};
+
+/// Largest relative deviation of a bubble's area from its target accepted after relaxation.
+pub const AREA_TOLERANCE: f64 = 0.05;
+
+/// The energy model of a config, for a given grid.
+pub fn hamiltonian(config: &Config, grid: &Grid) -> Hamiltonian {
+    let m = &config.model;
+    let (c, b, w) = (kind::CAVITY as usize, kind::BUBBLE as usize, kind::WALL as usize);
+    let mut j = [[0.0; kind::COUNT]; kind::COUNT];
+    j[b][b] = m.j_bubble_bubble;
+    j[c][b] = m.j_bubble_cavity;
+    j[b][c] = m.j_bubble_cavity;
+    j[c][w] = m.j_wall;
+    j[w][c] = m.j_wall;
+    j[b][w] = m.j_wall;
+    j[w][b] = m.j_wall;
+    let mut lambda = [0.0; kind::COUNT];
+    lambda[c] = m.lambda_cavity;
+    lambda[b] = m.lambda_bubble;
+    let neighborhood = Neighborhood::new(m.neighbor_order).expect("validated neighbor_order");
+    Hamiltonian {
+        adhesion: Adhesion::new(j, neighborhood, grid),
+        area: AreaConstraint::new(lambda),
+    }
+}
+
+/// Ghost/wall depth a config needs.
+pub fn stencil_pad(config: &Config) -> usize {
+    let e = Neighborhood::new(config.model.neighbor_order).expect("validated neighbor_order");
+    let c = Neighborhood::new(config.model.copy_order).expect("validated copy_order");
+    e.reach().max(c.reach())
+}
+
+/// A simulation over `labels` (ids `0..n`; id 0 the cavity/medium, the others bubbles).
+pub fn assemble(config: &Config, labels: &Labels, seed: u64) -> Result<Simulation> {
+    let pad = stencil_pad(config);
+    if labels.width <= 2 * pad || labels.height <= 2 * pad {
+        return Err(FrothError::Init(format!(
+            "a {}×{} lattice is too small for neighbour order {} / copy order {}: each side must exceed {}",
+            labels.width,
+            labels.height,
+            config.model.neighbor_order,
+            config.model.copy_order,
+            2 * pad
+        )));
+    }
+    let n = labels.ids.iter().copied().max().unwrap_or(0) as usize + 1;
+    let mut kinds = vec![kind::BUBBLE; n];
+    kinds[0] = kind::CAVITY;
+    let mut targets = vec![config.foam.bubble_area as f64; n];
+    targets[0] = labels.ids.iter().filter(|&&id| id == 0).count() as f64;
+    let cells = Cells::new(kinds, targets);
+    let mut grid = Grid::new(
+        labels.width,
+        labels.height,
+        pad,
+        config.model.boundary_y,
+        cells.wall_id(),
+        0,
+    );
+    for y in 0..labels.height {
+        grid.row_mut(y)
+            .copy_from_slice(&labels.ids[y * labels.width..(y + 1) * labels.width]);
+    }
+    grid.refresh_ghosts();
+    let ham = hamiltonian(config, &grid);
+    let copy = Neighborhood::new(config.model.copy_order).expect("validated copy_order");
+    Ok(Simulation::new(grid, cells, ham, copy, seed))
+}
+
+/// The seeded label field of a generated foam, before relaxation.
+pub fn seeded_labels(config: &Config, arrangement: Arrangement) -> Result<Labels> {
+    let f = &config.foam;
+    let area = f.bubble_area as f64;
+    let (w, h) = seeds::hexagonal_dimensions(f.bubbles_x, f.bubbles_y, area);
+    let periodic_y = config.model.boundary_y == BoundaryY::Periodic;
+    let cav = &config.cavity;
+    let outline = CavityOutline::new(
+        cav.shape,
+        cav.area_ratio * area,
+        cav.aspect,
+        cav.angle_deg,
+        w,
+        h,
+    );
+    let mask = if cav.area_ratio > 0.0 {
+        let (hx, hy) = outline.half_extents();
+        if 2.0 * hx > w as f64 - 4.0 || 2.0 * hy > h as f64 - 4.0 {
+            return Err(FrothError::Init(format!(
+                "the cavity ({} × {:.1} sites, extent {:.1} × {:.1}) does not fit the {w}×{h} lattice of {}×{} bubbles; lower cavity.area_ratio or cavity.aspect, or add bubbles",
+                cav.area_ratio, area, 2.0 * hx, 2.0 * hy, f.bubbles_x, f.bubbles_y
+            )));
+        }
+        rasterise(&outline, w, h)
+    } else {
+        vec![false; w * h]
+    };
+    let cavity_sites = mask.iter().filter(|&&m| m).count();
+    let total = f.bubbles_x * f.bubbles_y;
+    let n_bubbles = (((w * h - cavity_sites) as f64 / area).round() as usize).min(total);
+    if n_bubbles == 0 {
+        return Err(FrothError::Init("no room is left for bubbles".into()));
+    }
+    let mut all = match arrangement {
+        Arrangement::Hexagonal => seeds::hexagonal_seeds(f.bubbles_x, f.bubbles_y, w, h),
+        Arrangement::Voronoi => {
+            let mut rng = stream_rng(config.seed, stream::INIT);
+            seeds::voronoi_seeds(total, w, h, periodic_y, &mut rng)
+        }
+    };
+    // The cavity replaces the bubbles nearest its centre.
+    all.sort_by(|p, q| {
+        outline
+            .radius(q.0, q.1)
+            .total_cmp(&outline.radius(p.0, p.1))
+    });
+    all.truncate(n_bubbles);
+    let ids = seeds::nearest_seed_labels(&all, w, h, periodic_y, &mask, 0, 1);
+    Ok(Labels {
+        width: w,
+        height: h,
+        ids,
+    })
+}
+
+/// Reassigns every piece of a bubble but its largest to the neighbouring bubble it touches
+/// most, until each bubble is one piece. Returns the number of sites moved.
+fn merge_fragments(sim: &mut Simulation) -> usize {
+    let (w, h) = (sim.grid.width(), sim.grid.height());
+    let mut moved = 0;
+    for _pass in 0..20 {
+        let comps = component_labels(&sim.grid);
+        let mut size = vec![0usize; comps.count];
+        for &c in &comps.labels {
+            size[c as usize] += 1;
+        }
+        let mut largest: Vec<Option<u32>> = vec![None; sim.cells.len()];
+        for (i, &c) in comps.labels.iter().enumerate() {
+            let id = comps.ids[i] as usize;
+            let better = match largest[id] {
+                None => true,
+                Some(l) => size[c as usize] > size[l as usize],
+            };
+            if better {
+                largest[id] = Some(c);
+            }
+        }
+        let mut changed = 0;
+        for i in 0..w * h {
+            let id = comps.ids[i];
+            if sim.cells.kind(id) != kind::BUBBLE || largest[id as usize] == Some(comps.labels[i])
+            {
+                continue;
+            }
+            let (x, y) = (i % w, i / w);
+            let mut best: Option<u32> = None;
+            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+                let nb = sim.grid.neighbor(x, y, dx, dy);
+                if nb != id && nb != sim.cells.wall_id() && sim.cells.kind(nb) == kind::BUBBLE {
+                    best = Some(nb);
+                    break;
+                }
+            }
+            if let Some(nb) = best {
+                sim.force_set(x, y, nb);
+                changed += 1;
+            }
+        }
+        moved += changed;
+        if changed == 0 {
+            break;
+        }
+    }
+    moved
+}
+
+/// Builds the initial foam of a config, relaxed and checked, ready for MCS 0.
+pub fn prepare(config: &Config) -> Result<Simulation> {
+    let dynamics_seed = derive_seed(config.seed, stream::DYNAMICS);
+    let mut sim = match &config.foam.init {
+        InitSource::FromNpy { from_npy } => {
+            let labels = read_labels(from_npy)?;
+            assemble(config, &labels, dynamics_seed)?
+        }
+        InitSource::Generated(arrangement) => {
+            let labels = seeded_labels(config, *arrangement)?;
+            let mut sim = assemble(config, &labels, derive_seed(config.seed, stream::RELAX))?;
+            relax(&mut sim, config);
+            check_relaxed(&sim)?;
+            sim.rng = stream_rng(config.seed, stream::DYNAMICS);
+            sim.mcs = 0;
+            sim.stats = Default::default();
+            sim
+        }
+    };
+    let cavity_area = sim.cells.area(0) as f64;
+    sim.cells.set_target(0, cavity_area);
+    sim.resync_energy();
+    Ok(sim)
+}
+
+/// Heals a seeded foam with the cavity held fixed: hot MCS, then T = 0 MCS, merging stray
+/// fragments after each.
+fn relax(sim: &mut Simulation, config: &Config) {
+    let f = &config.foam;
+    sim.freeze_cavity = true;
+    sim.run_mcs(f.relax_mcs, f.relax_temperature);
+    merge_fragments(sim);
+    sim.run_mcs(f.relax_mcs, 0.0);
+    merge_fragments(sim);
+    sim.freeze_cavity = false;
+    sim.resync_energy();
+}
+
+fn check_relaxed(sim: &Simulation) -> Result<()> {
+    let health = foam_health(&sim.grid, &sim.cells);
+    if health.bubbles_fragmented > 0 {
+        return Err(FrothError::Init(format!(
+            "{} bubbles are still fragmented after relaxation; raise foam.relax_mcs or lower foam.relax_temperature",
+            health.bubbles_fragmented
+        )));
+    }
+    if health.max_area_deviation > AREA_TOLERANCE {
+        return Err(FrothError::Init(format!(
+            "a bubble's area deviates {:.1} % from its target after relaxation (allowed {:.0} %); raise foam.relax_mcs or model.lambda_bubble",
+            100.0 * health.max_area_deviation,
+            100.0 * AREA_TOLERANCE
+        )));
+    }
+    Ok(())
+}

@@ -1,0 +1,133 @@
+//! Labelled lattices as numpy arrays: uint32 `[y, x]`, y = 0 the bottom row.
+
+use std::path::Path;
+
+use npyz::WriterBuilder;
+
+use crate::error::{FrothError, Result};
+
+/// Encodes a row-major `[height][width]` label field as `.npy` bytes.
+pub fn encode_labels(labels: &[u32], width: usize, height: usize) -> Result<Vec<u8>> {
+    let mut buf = Vec::new();
+    let map = |e| FrothError::io("cannot encode npy", e);
+    let mut w = npyz::WriteOptions::<u32>::new()
+        .default_dtype()
+        .shape(&[height as u64, width as u64])
+        .writer(&mut buf)
+        .begin_nd()
+        .map_err(map)?;
+    w.extend(labels.iter().copied()).map_err(map)?;
+    w.finish().map_err(map)?;
+    Ok(buf)
+}
+
+/// A label field read from a file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Labels {
+    pub width: usize,
+    pub height: usize,
+    pub ids: Vec<u32>,
+}
+
+fn bad(path: &Path, message: impl Into<String>) -> FrothError {
+    FrothError::Input {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// Reads a 2-D integer array (any unsigned or signed integer dtype with non-negative values
+/// below 2^32), C or Fortran order.
+pub fn read_labels(path: &Path) -> Result<Labels> {
+    let bytes = std::fs::read(path).map_err(|e| bad(path, format!("cannot read: {e}")))?;
+    decode_labels(&bytes).map_err(|m| bad(path, m))
+}
+
+/// Decodes `.npy` bytes into labels; the error says what is wrong with the file.
+pub fn decode_labels(bytes: &[u8]) -> std::result::Result<Labels, String> {
+    let npy = npyz::NpyFile::new(bytes).map_err(|e| format!("not a valid .npy file: {e}"))?;
+    let shape = npy.shape().to_vec();
+    if shape.len() != 2 {
+        return Err(format!(
+            "expected a 2-D array [y, x], got {} dimension(s) {:?}",
+            shape.len(),
+            shape
+        ));
+    }
+    let (h, w) = (shape[0] as usize, shape[1] as usize);
+    if h == 0 || w == 0 {
+        return Err(format!("the array is empty (shape {shape:?})"));
+    }
+    let order = npy.order();
+    let dtype = npy.dtype();
+    let n = h.checked_mul(w).ok_or("array too large")?;
+    let values = read_any_integer(npy).ok_or_else(|| {
+        format!("dtype {dtype:?} is not an integer type; allowed: uint8/16/32/64, int32/64")
+    })?;
+    let values = values.map_err(|e| format!("truncated or unreadable data: {e}"))?;
+    if values.len() != n {
+        return Err(format!(
+            "holds {} values, the shape {shape:?} needs {n}",
+            values.len()
+        ));
+    }
+    if let Some((i, v)) = values
+        .iter()
+        .enumerate()
+        .find(|(_, &v)| !(0..u32::MAX as i128).contains(&v))
+    {
+        return Err(format!(
+            "label {v} at flat index {i} is outside 0..{} (0 = cavity/medium, 1.. = bubbles)",
+            u32::MAX
+        ));
+    }
+    let mut ids = vec![0u32; n];
+    match order {
+        npyz::Order::C => ids.iter_mut().zip(&values).for_each(|(d, &v)| *d = v as u32),
+        npyz::Order::Fortran => {
+            for x in 0..w {
+                for y in 0..h {
+                    ids[y * w + x] = values[x * h + y] as u32;
+                }
+            }
+        }
+    }
+    Ok(Labels {
+        width: w,
+        height: h,
+        ids,
+    })
+}
+
+type Widened = std::io::Result<Vec<i128>>;
+
+/// Reads the data as the first integer type that matches its dtype, widened to i128.
+fn read_any_integer(npy: npyz::NpyFile<&[u8]>) -> Option<Widened> {
+    fn attempt<T: npyz::Deserialize + Into<i128>>(
+        npy: npyz::NpyFile<&[u8]>,
+    ) -> std::result::Result<Widened, npyz::NpyFile<&[u8]>> {
+        npy.try_data::<T>()
+            .map(|r| r.map(|v| v.map(Into::into)).collect())
+    }
+    let npy = match attempt::<u32>(npy) {
+        Ok(v) => return Some(v),
+        Err(n) => n,
+    };
+    let npy = match attempt::<i64>(npy) {
+        Ok(v) => return Some(v),
+        Err(n) => n,
+    };
+    let npy = match attempt::<i32>(npy) {
+        Ok(v) => return Some(v),
+        Err(n) => n,
+    };
+    let npy = match attempt::<u64>(npy) {
+        Ok(v) => return Some(v),
+        Err(n) => n,
+    };
+    let npy = match attempt::<u16>(npy) {
+        Ok(v) => return Some(v),
+        Err(n) => n,
+    };
+    attempt::<u8>(npy).ok()
+}

@@ -1,0 +1,185 @@
+//! The id lattice, stored with ghost layers so that every stencil lookup is one indexed load.
+//!
+//! Interior sites are `(x, y)` with `0 ≤ x < width`, `0 ≤ y < height`, y = 0 the bottom row.
+//! Around them lie `pad` layers: in x always periodic ghost copies; in y either frozen wall
+//! sites or periodic ghost copies. Writes go through [`Grid::set`], which keeps ghosts in step.
+
+use serde::{Deserialize, Serialize};
+
+/// What lies beyond the bottom and top rows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BoundaryY {
+    /// Frozen wall sites, never copied from or into.
+    Walls,
+    /// The top row neighbours the bottom row.
+    Periodic,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Grid {
+    width: usize,
+    height: usize,
+    pad: usize,
+    stride: usize,
+    boundary_y: BoundaryY,
+    wall_id: u32,
+    ids: Vec<u32>,
+}
+
+impl Grid {
+    /// A grid filled with `fill`; `pad` is the deepest stencil reach it must serve.
+    pub fn new(
+        width: usize,
+        height: usize,
+        pad: usize,
+        boundary_y: BoundaryY,
+        wall_id: u32,
+        fill: u32,
+    ) -> Self {
+        assert!(width > 2 * pad && height > 2 * pad, "lattice too small for its stencil");
+        let stride = width + 2 * pad;
+        let mut grid = Self {
+            width,
+            height,
+            pad,
+            stride,
+            boundary_y,
+            wall_id,
+            ids: vec![fill; stride * (height + 2 * pad)],
+        };
+        grid.refresh_ghosts();
+        grid
+    }
+
+    pub fn width(&self) -> usize {
+        self.width
+    }
+    pub fn height(&self) -> usize {
+        self.height
+    }
+    pub fn sites(&self) -> usize {
+        self.width * self.height
+    }
+    pub fn pad(&self) -> usize {
+        self.pad
+    }
+    /// Distance in the storage between vertically adjacent sites.
+    pub fn stride(&self) -> usize {
+        self.stride
+    }
+    pub fn boundary_y(&self) -> BoundaryY {
+        self.boundary_y
+    }
+    pub fn wall_id(&self) -> u32 {
+        self.wall_id
+    }
+
+    /// Storage index of interior site `(x, y)`.
+    #[inline(always)]
+    pub fn index(&self, x: usize, y: usize) -> usize {
+        (y + self.pad) * self.stride + x + self.pad
+    }
+
+    /// Storage offset of the stencil vector `(dx, dy)`.
+    pub fn offset(&self, dx: i32, dy: i32) -> isize {
+        dy as isize * self.stride as isize + dx as isize
+    }
+
+    #[inline(always)]
+    pub fn get(&self, x: usize, y: usize) -> u32 {
+        self.ids[self.index(x, y)]
+    }
+
+    /// The id at a storage index (interior, ghost or wall).
+    #[inline(always)]
+    pub fn at(&self, index: usize) -> u32 {
+        // SAFETY-free fast path is left to the optimiser; indices come from `index` + stencil
+        // offsets bounded by `pad`.
+        self.ids[index]
+    }
+
+    /// Raw storage, ghosts included.
+    pub fn raw(&self) -> &[u32] {
+        &self.ids
+    }
+
+    /// Sets interior site `(x, y)` and every ghost copy of it.
+    #[inline]
+    pub fn set(&mut self, x: usize, y: usize, id: u32) {
+        let (w, h, p) = (self.width, self.height, self.pad);
+        let mut cols = [x + p; 2];
+        let mut ncols = 1;
+        if x < p {
+            cols[1] = x + p + w;
+            ncols = 2;
+        } else if x >= w - p {
+            cols[1] = x + p - w;
+            ncols = 2;
+        }
+        let mut rows = [y + p; 2];
+        let mut nrows = 1;
+        if self.boundary_y == BoundaryY::Periodic {
+            if y < p {
+                rows[1] = y + p + h;
+                nrows = 2;
+            } else if y >= h - p {
+                rows[1] = y + p - h;
+                nrows = 2;
+            }
+        }
+        for &r in &rows[..nrows] {
+            for &c in &cols[..ncols] {
+                self.ids[r * self.stride + c] = id;
+            }
+        }
+    }
+
+    /// Recomputes every ghost and wall site from the interior.
+    pub fn refresh_ghosts(&mut self) {
+        let (w, h, p, s) = (self.width, self.height, self.pad, self.stride);
+        for y in 0..h {
+            let row = (y + p) * s;
+            for k in 0..p {
+                self.ids[row + k] = self.ids[row + w + k];
+                self.ids[row + p + w + k] = self.ids[row + p + k];
+            }
+        }
+        for k in 0..p {
+            let (below, above) = (k, p + h + k);
+            match self.boundary_y {
+                BoundaryY::Walls => {
+                    self.ids[below * s..(below + 1) * s].fill(self.wall_id);
+                    self.ids[above * s..(above + 1) * s].fill(self.wall_id);
+                }
+                BoundaryY::Periodic => {
+                    self.ids.copy_within((h + k) * s..(h + k + 1) * s, below * s);
+                    self.ids.copy_within((p + k) * s..(p + k + 1) * s, above * s);
+                }
+            }
+        }
+    }
+
+    /// The interior as a row-major `[y][x]` vector, y = 0 first.
+    pub fn interior(&self) -> Vec<u32> {
+        let mut out = Vec::with_capacity(self.sites());
+        for y in 0..self.height {
+            let start = self.index(0, y);
+            out.extend_from_slice(&self.ids[start..start + self.width]);
+        }
+        out
+    }
+
+    /// Mutable access to one interior row; call [`Grid::refresh_ghosts`] afterwards.
+    pub fn row_mut(&mut self, y: usize) -> &mut [u32] {
+        let start = self.index(0, y);
+        let w = self.width;
+        &mut self.ids[start..start + w]
+    }
+
+    /// The id at `(x + dx, y + dy)` following the boundary rules (walls give `wall_id`).
+    pub fn neighbor(&self, x: usize, y: usize, dx: i32, dy: i32) -> u32 {
+        let idx = self.index(x, y) as isize + self.offset(dx, dy);
+        self.ids[idx as usize]
+    }
+}

@@ -1,0 +1,24 @@
+//! froth: a fast, reproducible simulator of two-dimensional liquid foams with the extended
+//! large-Q Potts model (Cellular Potts Model).
+//!
+//! The library is organised by concept: [`lattice`] (storage and stencils), [`hamiltonian`]
+//! (one energy term per file), [`engine`] (Metropolis dynamics), [`init`] (initial foams),
+//! [`shear`] (the shear protocol), [`measure`] (pure functions of the lattice), [`experiment`]
+//! (the study's protocol and its run directory), [`io`] and [`config`].
+
+pub mod cells;
+pub mod config;
+pub mod engine;
+pub mod error;
+pub mod experiment;
+pub mod hamiltonian;
+pub mod init;
+pub mod io;
+pub mod lattice;
+pub mod measure;
+pub mod rng;
+pub mod shear;
+
+pub use config::Config;
+pub use engine::Simulation;
+pub use error::{FrothError, Result};

@@ -1,0 +1,124 @@
+//! Per-cell statistics at a snapshot, and the foam's health.
+
+use super::connectivity::pieces;
+use super::shape::MomentAccumulator;
+use crate::cells::{kind, Cells};
+use crate::lattice::{BoundaryY, Grid};
+
+/// One row of `cells_<mcs>.csv`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CellStats {
+    pub id: u32,
+    #[serde(rename = "type")]
+    pub kind: u8,
+    pub area: u64,
+    /// Unlike first-neighbour pairs with a site of this cell, inside the lattice.
+    pub perimeter: u64,
+    /// Distinct cells among the first neighbours of this cell's sites, walls not counted.
+    pub sides: u32,
+    pub x: f64,
+    pub y: f64,
+}
+
+fn wrap(d: f64, l: f64) -> f64 {
+    d - l * ((d / l) + 0.5).floor()
+}
+
+/// Statistics of every cell that has at least one site, by id.
+pub fn cell_stats(grid: &Grid, cells: &Cells) -> Vec<CellStats> {
+    let (w, h) = (grid.width(), grid.height());
+    let n = cells.len();
+    let wall = cells.wall_id();
+    let periodic_y = grid.boundary_y() == BoundaryY::Periodic;
+    let mut acc = vec![MomentAccumulator::default(); n];
+    let mut reference: Vec<Option<(f64, f64)>> = vec![None; n];
+    let mut perimeter = vec![0u64; n];
+    let mut contacts: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for y in 0..h {
+        for x in 0..w {
+            let id = grid.get(x, y);
+            let c = id as usize;
+            let r = *reference[c].get_or_insert((x as f64, y as f64));
+            let dy = if periodic_y {
+                wrap(y as f64 - r.1, h as f64)
+            } else {
+                y as f64 - r.1
+            };
+            acc[c].add(wrap(x as f64 - r.0, w as f64), dy);
+            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+                let nb = grid.neighbor(x, y, dx, dy);
+                if nb != id && nb != wall {
+                    perimeter[c] += 1;
+                    contacts[c].push(nb);
+                }
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for c in 0..n {
+        let Some(shape) = acc[c].shape() else { continue };
+        let r = reference[c].unwrap_or((0.0, 0.0));
+        contacts[c].sort_unstable();
+        contacts[c].dedup();
+        let sx = (shape.x + r.0).rem_euclid(w as f64);
+        let sy = if periodic_y {
+            (shape.y + r.1).rem_euclid(h as f64)
+        } else {
+            shape.y + r.1
+        };
+        out.push(CellStats {
+            id: c as u32,
+            kind: cells.kind(c as u32),
+            area: shape.area,
+            perimeter: perimeter[c],
+            sides: contacts[c].len() as u32,
+            x: sx,
+            y: sy,
+        });
+    }
+    out
+}
+
+/// Counts that say whether the foam is still a foam.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FoamHealth {
+    pub bubbles_alive: usize,
+    /// Bubbles made of more than one first-neighbour-connected piece.
+    pub bubbles_fragmented: usize,
+    pub mean_bubble_area: f64,
+    /// Largest |A − A_target| / A_target over live bubbles.
+    pub max_area_deviation: f64,
+}
+
+pub fn foam_health(grid: &Grid, cells: &Cells) -> FoamHealth {
+    let parts = pieces(grid, cells.len());
+    let mut alive = 0;
+    let mut fragmented = 0;
+    let mut total = 0i64;
+    let mut max_dev: f64 = 0.0;
+    for id in cells.ids_of_kind(kind::BUBBLE) {
+        let a = cells.area(id);
+        if a == 0 {
+            continue;
+        }
+        alive += 1;
+        total += a;
+        if parts[id as usize].len() > 1 {
+            fragmented += 1;
+        }
+        let t = cells.target(id);
+        if t > 0.0 {
+            max_dev = max_dev.max((a as f64 - t).abs() / t);
+        }
+    }
+    FoamHealth {
+        bubbles_alive: alive,
+        bubbles_fragmented: fragmented,
+        mean_bubble_area: if alive > 0 {
+            total as f64 / alive as f64
+        } else {
+            0.0
+        },
+        max_area_deviation: max_dev,
+    }
+}

@@ -1,0 +1,10 @@
+//! Measurements: pure functions of the lattice and cell table.
+
+pub mod cavity;
+pub mod cells;
+pub mod connectivity;
+pub mod shape;
+
+pub use cavity::cell_shape;
+pub use cells::{cell_stats, foam_health, CellStats, FoamHealth};
+pub use shape::{shape_of_sites, MomentAccumulator, Shape};
