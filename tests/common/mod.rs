@@ -1,0 +1,50 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use froth::cells::{kind, Cells};
+use froth::hamiltonian::{Adhesion, AreaConstraint, Hamiltonian};
+use froth::lattice::{BoundaryY, Grid, Neighborhood};
+use froth::Config;
+
+/// A small but complete config: a 6×6 foam of 40-site bubbles with a 3-bubble cavity.
+pub fn small_config() -> Config {
+    let mut c = Config::default();
+    c.foam.bubbles_x = 8;
+    c.foam.bubbles_y = 8;
+    c.foam.bubble_area = 40;
+    c.cavity.area_ratio = 4.0;
+    c.protocol.cycles = 2;
+    c.protocol.hot_mcs = 20;
+    c.protocol.cold_mcs = 20;
+    c
+}
+
+/// A grid from row-major labels with the given stencil reach.
+pub fn grid_from(labels: &[u32], w: usize, h: usize, pad: usize, by: BoundaryY, wall: u32) -> Grid {
+    let mut g = Grid::new(w, h, pad, by, wall, 0);
+    for y in 0..h {
+        g.row_mut(y).copy_from_slice(&labels[y * w..(y + 1) * w]);
+    }
+    g.refresh_ghosts();
+    g
+}
+
+/// A Hamiltonian with J and λ given per type pair (cavity 0, bubble 1, wall 2).
+pub fn hamiltonian(
+    order: usize,
+    j: [[f64; kind::COUNT]; kind::COUNT],
+    lambda: [f64; kind::COUNT],
+    grid: &Grid,
+) -> Hamiltonian {
+    Hamiltonian {
+        adhesion: Adhesion::new(j, Neighborhood::new(order).unwrap(), grid),
+        area: AreaConstraint::new(lambda),
+    }
+}
+
+/// Cells table for ids `0..n`: id 0 the cavity, the rest bubbles, all with the given target.
+pub fn cells(n: usize, target: f64) -> Cells {
+    let mut kinds = vec![kind::BUBBLE; n];
+    kinds[0] = kind::CAVITY;
+    Cells::new(kinds, vec![target; n])
+}

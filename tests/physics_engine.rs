@@ -1,0 +1,79 @@
+//! Metropolis dynamics: bookkeeping, the T = 0 limit, and reproducibility.
+
+mod common;
+
+use common::small_config;
+use froth::init;
+use froth::measure::foam_health;
+
+#[test]
+fn areas_and_tracked_energy_stay_exact_over_many_moves() {
+    let mut sim = init::prepare(&small_config()).unwrap();
+    for t in [3.0, 0.0, 6.0] {
+        sim.run_mcs(25, t);
+        let ids = sim.grid.interior();
+        let mut counted = vec![0i64; sim.cells.len()];
+        for &id in &ids {
+            counted[id as usize] += 1;
+        }
+        assert_eq!(sim.cells.areas(), &counted[..], "areas after MCS at T = {t}");
+        assert_eq!(counted.iter().sum::<i64>() as usize, sim.grid.sites());
+        let full = sim.recompute_energy();
+        assert!(
+            (sim.energy() - full).abs() < 1e-6 * full.abs(),
+            "tracked {} vs recomputed {full}",
+            sim.energy()
+        );
+    }
+    assert!(sim.stats.accepted > 0 && sim.stats.evaluated > sim.stats.accepted);
+}
+
+#[test]
+fn zero_temperature_never_raises_the_energy() {
+    // The raw seeded foam, unrelaxed and then heated, so that T = 0 has plenty to do.
+    let cfg = small_config();
+    let labels = init::seeded_labels(&cfg, froth::config::Arrangement::Voronoi).unwrap();
+    let mut sim = init::assemble(&cfg, &labels, 7).unwrap();
+    sim.run_mcs(5, 20.0);
+    let mut previous = sim.recompute_energy();
+    let accepted_before = sim.stats.accepted;
+    for _ in 0..30 {
+        sim.run_mcs(1, 0.0);
+        let h = sim.recompute_energy();
+        assert!(h <= previous + 1e-9, "H rose from {previous} to {h} at T = 0");
+        previous = h;
+    }
+    assert!(sim.stats.accepted > accepted_before, "T = 0 accepted nothing at all");
+}
+
+#[test]
+fn initial_foams_are_whole_and_near_target() {
+    for arrangement in ["hexagonal", "voronoi"] {
+        for boundary in ["walls", "periodic"] {
+            let text = format!(
+                "[model]\nboundary_y = \"{boundary}\"\n[foam]\ninit = \"{arrangement}\"\nbubbles_x = 10\nbubbles_y = 10\nbubble_area = 63\n[cavity]\narea_ratio = 6.0"
+            );
+            let cfg = froth::Config::from_toml_str(&text, "test.toml", None).unwrap();
+            let sim = init::prepare(&cfg).unwrap();
+            let health = foam_health(&sim.grid, &sim.cells);
+            assert_eq!(health.bubbles_fragmented, 0, "{arrangement}/{boundary}");
+            assert!(health.max_area_deviation <= init::AREA_TOLERANCE, "{arrangement}/{boundary}: {health:?}");
+            assert!(health.bubbles_alive >= 90, "{arrangement}/{boundary}: {health:?}");
+            let cavity = sim.cells.area(0) as f64;
+            assert!((cavity / (6.0 * 63.0) - 1.0).abs() < 0.05, "cavity area {cavity}");
+        }
+    }
+}
+
+#[test]
+fn same_seed_same_trajectory_other_seed_other_trajectory() {
+    let run = |seed: u64| {
+        let mut cfg = small_config();
+        cfg.seed = seed;
+        let mut sim = init::prepare(&cfg).unwrap();
+        sim.run_mcs(20, 4.0);
+        sim.grid.interior()
+    };
+    assert_eq!(run(11), run(11));
+    assert_ne!(run(11), run(12));
+}

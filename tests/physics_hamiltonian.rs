@@ -1,0 +1,92 @@
+//! ΔH of every copy equals H(after) − H(before), for random lattices, energies and orders.
+
+mod common;
+
+use common::{cells, grid_from, hamiltonian};
+use froth::cells::kind;
+use froth::lattice::BoundaryY;
+use proptest::prelude::*;
+
+fn boundary() -> impl Strategy<Value = BoundaryY> {
+    prop_oneof![Just(BoundaryY::Walls), Just(BoundaryY::Periodic)]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn delta_h_equals_full_recomputation(
+        order in 1usize..=froth::lattice::MAX_ORDER,
+        by in boundary(),
+        w in 9usize..14,
+        h in 9usize..14,
+        n in 2usize..7,
+        seed_labels in proptest::collection::vec(0u32..1000, 13 * 13),
+        j in proptest::collection::vec(0.0f64..5.0, 4),
+        lambda in proptest::collection::vec(0.0f64..3.0, 2),
+        target in 1.0f64..40.0,
+        moves in proptest::collection::vec((0usize..169, 0u32..1000), 1..20),
+    ) {
+        let labels: Vec<u32> = (0..w * h).map(|i| seed_labels[i % seed_labels.len()] % n as u32).collect();
+        let pad = froth::lattice::Neighborhood::new(order).unwrap().reach();
+        let mut c = cells(n, target);
+        let mut grid = grid_from(&labels, w, h, pad, by, c.wall_id());
+        let (cv, bb, wl) = (kind::CAVITY as usize, kind::BUBBLE as usize, kind::WALL as usize);
+        let mut jm = [[0.0; kind::COUNT]; kind::COUNT];
+        jm[bb][bb] = j[0];
+        jm[cv][bb] = j[1]; jm[bb][cv] = j[1];
+        jm[cv][wl] = j[2]; jm[wl][cv] = j[2];
+        jm[bb][wl] = j[3]; jm[wl][bb] = j[3];
+        let ham = hamiltonian(order, jm, [lambda[0], lambda[1], 0.0], &grid);
+        c.recount(grid.interior().iter());
+        for (site, new) in moves {
+            let site = site % (w * h);
+            let (x, y) = (site % w, site / w);
+            let new = new % n as u32;
+            let idx = grid.index(x, y);
+            let old = grid.at(idx);
+            let before = ham.total(&grid, &c);
+            let dh = ham.delta_h(&grid, &c, idx, old, new);
+            if old != new {
+                grid.set(x, y, new);
+                c.transfer(old, new);
+            }
+            let after = ham.total(&grid, &c);
+            prop_assert!((after - before - if old == new { 0.0 } else { dh }).abs() < 1e-9 * (1.0 + before.abs()),
+                "order {order} {by:?}: ΔH {dh} vs H after−before {}", after - before);
+        }
+    }
+}
+
+#[test]
+fn straight_interface_energy_is_counted_exactly() {
+    // Two halves of a 10×10 periodic lattice: two straight vertical interfaces of length 10.
+    // With order 5, each unit length of a vertical interface crosses Σ|dx| over the half
+    // stencil's offsets with dx > 0 … counted directly: 15 unlike pairs per unit length.
+    let (w, h) = (10, 10);
+    let labels: Vec<u32> = (0..w * h).map(|i| u32::from(i % w >= 5)).collect();
+    let c = {
+        let mut c = cells(2, 50.0);
+        c.set_kind(0, kind::BUBBLE);
+        c
+    };
+    let grid = grid_from(&labels, w, h, 2, BoundaryY::Periodic, c.wall_id());
+    let mut jm = [[0.0; kind::COUNT]; kind::COUNT];
+    jm[1][1] = 1.0;
+    let ham = hamiltonian(5, jm, [0.0; 3], &grid);
+    assert_eq!(ham.adhesion.total(&grid, &c), 2.0 * 10.0 * 15.0);
+}
+
+#[test]
+fn wall_pairs_cost_j_wall_on_both_edges() {
+    // A single cell filling a 9×9 walled lattice: only site–wall pairs cost anything.
+    // Per unit of wall length, order 5 has 15 pairs crossing a horizontal line; two walls.
+    let (w, h) = (9, 9);
+    let c = cells(1, 81.0);
+    let grid = grid_from(&vec![0; w * h], w, h, 2, BoundaryY::Walls, c.wall_id());
+    let mut jm = [[0.0; kind::COUNT]; kind::COUNT];
+    jm[0][2] = 2.5;
+    jm[2][0] = 2.5;
+    let ham = hamiltonian(5, jm, [0.0; 3], &grid);
+    assert_eq!(ham.adhesion.total(&grid, &c), 2.5 * 2.0 * 9.0 * 15.0);
+}
