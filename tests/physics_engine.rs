@@ -16,7 +16,11 @@ fn areas_and_tracked_energy_stay_exact_over_many_moves() {
         for &id in &ids {
             counted[id as usize] += 1;
         }
-        assert_eq!(sim.cells.areas(), &counted[..], "areas after MCS at T = {t}");
+        assert_eq!(
+            sim.cells.areas(),
+            &counted[..],
+            "areas after MCS at T = {t}"
+        );
         assert_eq!(counted.iter().sum::<i64>() as usize, sim.grid.sites());
         let full = sim.recompute_energy();
         assert!(
@@ -40,10 +44,16 @@ fn zero_temperature_never_raises_the_energy() {
     for _ in 0..30 {
         sim.run_mcs(1, 0.0);
         let h = sim.recompute_energy();
-        assert!(h <= previous + 1e-9, "H rose from {previous} to {h} at T = 0");
+        assert!(
+            h <= previous + 1e-9,
+            "H rose from {previous} to {h} at T = 0"
+        );
         previous = h;
     }
-    assert!(sim.stats.accepted > accepted_before, "T = 0 accepted nothing at all");
+    assert!(
+        sim.stats.accepted > accepted_before,
+        "T = 0 accepted nothing at all"
+    );
 }
 
 #[test]
@@ -57,10 +67,19 @@ fn initial_foams_are_whole_and_near_target() {
             let sim = init::prepare(&cfg).unwrap();
             let health = foam_health(&sim.grid, &sim.cells);
             assert_eq!(health.bubbles_fragmented, 0, "{arrangement}/{boundary}");
-            assert!(health.max_area_deviation <= init::AREA_TOLERANCE, "{arrangement}/{boundary}: {health:?}");
-            assert!(health.bubbles_alive >= 90, "{arrangement}/{boundary}: {health:?}");
+            assert!(
+                health.max_area_deviation <= init::AREA_TOLERANCE,
+                "{arrangement}/{boundary}: {health:?}"
+            );
+            assert!(
+                health.bubbles_alive >= 90,
+                "{arrangement}/{boundary}: {health:?}"
+            );
             let cavity = sim.cells.area(0) as f64;
-            assert!((cavity / (6.0 * 63.0) - 1.0).abs() < 0.05, "cavity area {cavity}");
+            assert!(
+                (cavity / (6.0 * 63.0) - 1.0).abs() < 0.05,
+                "cavity area {cavity}"
+            );
         }
     }
 }

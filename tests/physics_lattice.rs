@@ -9,7 +9,9 @@ fn shell_sizes_match_the_square_lattice() {
     let n = Neighborhood::new(MAX_ORDER).unwrap();
     // d² = 1, 2, 4, 5, 8, 9, 10, 13, 16, 17
     assert_eq!(n.shell_sizes(), &[4, 4, 4, 8, 4, 4, 8, 8, 4, 8]);
-    let cumulative: Vec<usize> = (1..=6).map(|o| Neighborhood::new(o).unwrap().len()).collect();
+    let cumulative: Vec<usize> = (1..=6)
+        .map(|o| Neighborhood::new(o).unwrap().len())
+        .collect();
     assert_eq!(cumulative, vec![4, 8, 12, 20, 24, 28]);
 }
 
@@ -62,13 +64,20 @@ fn ghosts_follow_every_write_periodic_and_walls() {
                             BoundaryY::Walls if ny < 0 || ny >= h as i32 => 999,
                             BoundaryY::Walls => g.get(nx, ny as usize),
                         };
-                        assert_eq!(g.neighbor(x, y, dx, dy), expected, "{by:?} ({x},{y})+({dx},{dy})");
+                        assert_eq!(
+                            g.neighbor(x, y, dx, dy),
+                            expected,
+                            "{by:?} ({x},{y})+({dx},{dy})"
+                        );
                     }
                 }
             }
         }
         let mut refreshed = g.clone();
         refreshed.refresh_ghosts();
-        assert_eq!(refreshed, g, "incremental ghost updates equal a full refresh");
+        assert_eq!(
+            refreshed, g,
+            "incremental ghost updates equal a full refresh"
+        );
     }
 }

@@ -20,7 +20,12 @@ fn rectangles_give_one_minus_side_ratio_exactly() {
 #[test]
 fn rasterised_ellipses_match_the_continuum() {
     // The moments of a filled ellipse give sqrt(l2/l1) = b/a; rasterisation errors are O(1/a).
-    for (a, b, angle) in [(40.0, 20.0, 0.0), (30.0, 10.0, 30.0), (25.0, 25.0, 0.0), (50.0, 16.6, -60.0)] {
+    for (a, b, angle) in [
+        (40.0, 20.0, 0.0),
+        (30.0, 10.0, 30.0),
+        (25.0, 25.0, 0.0),
+        (50.0, 16.6, -60.0),
+    ] {
         let (w, h) = (140, 140);
         let area = std::f64::consts::PI * a * b;
         let outline = CavityOutline::new(CavityShape::Ellipse, area, a / b, angle, w, h);
@@ -32,12 +37,24 @@ fn rasterised_ellipses_match_the_continuum() {
             .map(|(i, _)| ((i % w) as i64, (i / w) as i64));
         let s = shape_of_sites(sites).unwrap();
         assert_abs_diff_eq!(s.eccentricity, 1.0 - b / a, epsilon = 0.02);
-        assert!((s.area as f64 / area - 1.0).abs() < 0.02, "area {} vs {area}", s.area);
+        assert!(
+            (s.area as f64 / area - 1.0).abs() < 0.02,
+            "area {} vs {area}",
+            s.area
+        );
         if a != b {
             let d = (s.orientation_deg - angle).rem_euclid(180.0);
-            assert!(d.min(180.0 - d) < 1.0, "orientation {} vs {angle}", s.orientation_deg);
+            assert!(
+                d.min(180.0 - d) < 1.0,
+                "orientation {} vs {angle}",
+                s.orientation_deg
+            );
         } else {
-            assert!(s.eccentricity < 0.01, "a disc is round: e = {}", s.eccentricity);
+            assert!(
+                s.eccentricity < 0.01,
+                "a disc is round: e = {}",
+                s.eccentricity
+            );
         }
     }
 }

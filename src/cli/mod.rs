@@ -88,10 +88,7 @@ fn utc_stamp() -> String {
 
 fn run(cfg: &Config, out: &Path) -> Result<()> {
     let bar = if std::io::stderr().is_terminal() {
-        ProgressBar::with_draw_target(
-            Some(cfg.protocol.cycles * 4),
-            ProgressDrawTarget::stderr(),
-        )
+        ProgressBar::with_draw_target(Some(cfg.protocol.cycles * 4), ProgressDrawTarget::stderr())
     } else {
         ProgressBar::hidden()
     };

@@ -140,7 +140,7 @@ impl Default for ModelConfig {
             j_bubble_bubble: 1.0,
             j_bubble_cavity: 1.0,
             j_wall: 1.0,
-            lambda_bubble: 1.0,
+            lambda_bubble: 2.0,
             lambda_cavity: 0.0,
         }
     }
@@ -177,7 +177,7 @@ impl Default for ProtocolConfig {
             cycles: 20,
             hot_mcs: 100,
             cold_mcs: 100,
-            temperature: 4.0,
+            temperature: 2.0,
             incremental: 1,
         }
     }
@@ -201,7 +201,10 @@ impl<'de> Deserialize<'de> for InitSource {
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 f.write_str(r#""hexagonal", "voronoi" or { from_npy = "labels.npy" }"#)
             }
-            fn visit_str<E: serde::de::Error>(self, s: &str) -> std::result::Result<Self::Value, E> {
+            fn visit_str<E: serde::de::Error>(
+                self,
+                s: &str,
+            ) -> std::result::Result<Self::Value, E> {
                 match s {
                     "hexagonal" => Ok(InitSource::Generated(Arrangement::Hexagonal)),
                     "voronoi" => Ok(InitSource::Generated(Arrangement::Voronoi)),

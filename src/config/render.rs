@@ -29,7 +29,10 @@ pub fn render_toml(c: &Config) -> String {
         InitSource::Generated(Arrangement::Hexagonal) => string("hexagonal"),
         InitSource::Generated(Arrangement::Voronoi) => string("voronoi"),
         InitSource::FromNpy { from_npy } => {
-            format!("{{ from_npy = {} }}", string(&from_npy.display().to_string()))
+            format!(
+                "{{ from_npy = {} }}",
+                string(&from_npy.display().to_string())
+            )
         }
     };
     let shape = match c.cavity.shape {

@@ -26,8 +26,20 @@ fn int_in(file: &str, key: &str, v: u64, lo: u64, hi: u64) -> Result<()> {
 
 pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     let m = &c.model;
-    int_in(file, "model.neighbor_order", m.neighbor_order as u64, 1, MAX_ORDER as u64)?;
-    int_in(file, "model.copy_order", m.copy_order as u64, 1, MAX_ORDER as u64)?;
+    int_in(
+        file,
+        "model.neighbor_order",
+        m.neighbor_order as u64,
+        1,
+        MAX_ORDER as u64,
+    )?;
+    int_in(
+        file,
+        "model.copy_order",
+        m.copy_order as u64,
+        1,
+        MAX_ORDER as u64,
+    )?;
     finite_at_least(file, "model.j_bubble_bubble", m.j_bubble_bubble, 0.0)?;
     finite_at_least(file, "model.j_bubble_cavity", m.j_bubble_cavity, 0.0)?;
     finite_at_least(file, "model.j_wall", m.j_wall, 0.0)?;
@@ -107,7 +119,12 @@ pub(super) fn describe_toml_error(e: &toml::de::Error, text: &str, file: &str) -
             .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
         let trimmed = line.trim();
         let name = if trimmed.starts_with('[') {
-            Some(trimmed.trim_matches(|c| c == '[' || c == ']').trim().to_string())
+            Some(
+                trimmed
+                    .trim_matches(|c| c == '[' || c == ']')
+                    .trim()
+                    .to_string(),
+            )
         } else {
             trimmed
                 .split_once('=')
@@ -122,6 +139,12 @@ pub(super) fn describe_toml_error(e: &toml::de::Error, text: &str, file: &str) -
         };
     }
     let mut message = e.message().trim().to_string();
+    for rust_type in ["u64", "usize", "u32"] {
+        message = message.replace(
+            &format!("expected {rust_type}"),
+            "expected a non-negative integer",
+        );
+    }
     if let Some(n) = line_no {
         message = format!("{message} (line {n})");
     }

@@ -72,7 +72,7 @@ impl Experiment {
         for i in 0..n {
             self.sim.run_mcs(1, temperature);
             let last = ends_substep && i + 1 == n;
-            if every > 0 && self.sim.mcs % every == 0 && !last {
+            if every > 0 && self.sim.mcs.is_multiple_of(every) && !last {
                 let row = self.recorder.measure(
                     &mut self.sim,
                     self.substeps_done,
@@ -106,7 +106,11 @@ impl Experiment {
             self.relax_phase(cold, 0.0, Phase::Cold, last);
         }
         self.substeps_done += 1;
-        let phase = if p.cold_mcs > 0 { Phase::Cold } else { Phase::Hot };
+        let phase = if p.cold_mcs > 0 {
+            Phase::Cold
+        } else {
+            Phase::Hot
+        };
         let row = self.recorder.measure(
             &mut self.sim,
             self.substeps_done,
@@ -130,9 +134,9 @@ pub fn run(config: &Config, out: &Path, on_progress: &mut dyn FnMut(&Progress)) 
     let dynamics_started = Instant::now();
     while !exp.finished() {
         exp.step();
-        let cycle_done = exp.substeps_done() % 4 == 0;
+        let cycle_done = exp.substeps_done().is_multiple_of(4);
         let cycle = exp.substeps_done() / 4;
-        if cycle_done && snapshot_every > 0 && cycle % snapshot_every == 0 && !exp.finished() {
+        if cycle_done && snapshot_every > 0 && cycle.is_multiple_of(snapshot_every) && !exp.finished() {
             dir.write_snapshot(&exp)?;
             dir.write_timeseries(&exp.rows)?;
         }

@@ -46,7 +46,10 @@ impl RunDir {
     }
 
     pub fn write_config(&self, config: &Config) -> Result<()> {
-        write_atomic(&self.root.join("config.toml"), render_toml(config).as_bytes())
+        write_atomic(
+            &self.root.join("config.toml"),
+            render_toml(config).as_bytes(),
+        )
     }
 
     pub fn write_timeseries(&self, rows: &[Row]) -> Result<()> {

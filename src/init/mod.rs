@@ -23,7 +23,11 @@ pub const AREA_TOLERANCE: f64 = 0.05;
 /// The energy model of a config, for a given grid.
 pub fn hamiltonian(config: &Config, grid: &Grid) -> Hamiltonian {
     let m = &config.model;
-    let (c, b, w) = (kind::CAVITY as usize, kind::BUBBLE as usize, kind::WALL as usize);
+    let (c, b, w) = (
+        kind::CAVITY as usize,
+        kind::BUBBLE as usize,
+        kind::WALL as usize,
+    );
     let mut j = [[0.0; kind::COUNT]; kind::COUNT];
     j[b][b] = m.j_bubble_bubble;
     j[c][b] = m.j_bubble_cavity;
@@ -166,8 +170,7 @@ fn merge_fragments(sim: &mut Simulation) -> usize {
         let mut changed = 0;
         for i in 0..w * h {
             let id = comps.ids[i];
-            if sim.cells.kind(id) != kind::BUBBLE || largest[id as usize] == Some(comps.labels[i])
-            {
+            if sim.cells.kind(id) != kind::BUBBLE || largest[id as usize] == Some(comps.labels[i]) {
                 continue;
             }
             let (x, y) = (i % w, i / w);

@@ -83,7 +83,10 @@ pub fn decode_labels(bytes: &[u8]) -> std::result::Result<Labels, String> {
     }
     let mut ids = vec![0u32; n];
     match order {
-        npyz::Order::C => ids.iter_mut().zip(&values).for_each(|(d, &v)| *d = v as u32),
+        npyz::Order::C => ids
+            .iter_mut()
+            .zip(&values)
+            .for_each(|(d, &v)| *d = v as u32),
         npyz::Order::Fortran => {
             for x in 0..w {
                 for y in 0..h {

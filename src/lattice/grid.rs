@@ -37,7 +37,10 @@ impl Grid {
         wall_id: u32,
         fill: u32,
     ) -> Self {
-        assert!(width > 2 * pad && height > 2 * pad, "lattice too small for its stencil");
+        assert!(
+            width > 2 * pad && height > 2 * pad,
+            "lattice too small for its stencil"
+        );
         let stride = width + 2 * pad;
         let mut grid = Self {
             width,
@@ -153,8 +156,10 @@ impl Grid {
                     self.ids[above * s..(above + 1) * s].fill(self.wall_id);
                 }
                 BoundaryY::Periodic => {
-                    self.ids.copy_within((h + k) * s..(h + k + 1) * s, below * s);
-                    self.ids.copy_within((p + k) * s..(p + k + 1) * s, above * s);
+                    self.ids
+                        .copy_within((h + k) * s..(h + k + 1) * s, below * s);
+                    self.ids
+                        .copy_within((p + k) * s..(p + k + 1) * s, above * s);
                 }
             }
         }

@@ -56,7 +56,9 @@ pub fn cell_stats(grid: &Grid, cells: &Cells) -> Vec<CellStats> {
     }
     let mut out = Vec::new();
     for c in 0..n {
-        let Some(shape) = acc[c].shape() else { continue };
+        let Some(shape) = acc[c].shape() else {
+            continue;
+        };
         let r = reference[c].unwrap_or((0.0, 0.0));
         contacts[c].sort_unstable();
         contacts[c].dedup();

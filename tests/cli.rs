@@ -1,0 +1,165 @@
+//! The `froth` binary as a user meets it: commands, run directories, exit codes.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn froth() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_froth"))
+}
+
+fn write_small_config(dir: &Path) -> PathBuf {
+    let path = dir.join("small.toml");
+    std::fs::write(
+        &path,
+        "seed = 5\n[foam]\nbubbles_x = 8\nbubbles_y = 8\nbubble_area = 40\n[cavity]\narea_ratio = 4.0\n\
+         [protocol]\ncycles = 2\nhot_mcs = 10\ncold_mcs = 10\nmax_angle_deg = 18.0\n",
+    )
+    .unwrap();
+    path
+}
+
+#[test]
+fn a_run_writes_the_documented_directory() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = write_small_config(tmp.path());
+    let out = tmp.path().join("run");
+    let status = froth()
+        .arg("run")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let ts = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let header: Vec<&str> = ts.lines().next().unwrap().split(',').collect();
+    for col in [
+        "mcs",
+        "cycle",
+        "shear_angle_deg",
+        "temperature",
+        "cavity_area",
+        "eccentricity",
+        "cavity_x",
+        "cavity_y",
+        "energy",
+    ] {
+        assert!(header.contains(&col), "timeseries has `{col}`");
+    }
+    assert_eq!(
+        ts.lines().count(),
+        1 + 1 + 8,
+        "header, MCS 0, one row per sub-step"
+    );
+    let mcs: Vec<u64> = ts
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(mcs, vec![0, 20, 40, 60, 80, 100, 120, 140, 160]);
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("meta.json")).unwrap()).unwrap();
+    assert_eq!(meta["seed"], 5);
+    assert_eq!(meta["complete"], true);
+    assert!(meta["attempts_per_second"].as_f64().unwrap() > 0.0);
+    assert!(meta["width"].as_u64().unwrap() > 0 && meta["height"].as_u64().unwrap() > 0);
+    // The resolved config re-runs as is.
+    let resolved = froth::Config::from_file(&out.join("config.toml")).unwrap();
+    assert_eq!(resolved.seed, 5);
+    assert_eq!(resolved.protocol.max_angle_deg, 18.0);
+    for mcs in [0, 80, 160] {
+        for f in [
+            format!("lattice_{mcs}.npy"),
+            format!("cells_{mcs}.csv"),
+            format!("foam_{mcs}.png"),
+        ] {
+            assert!(out.join("snapshots").join(&f).is_file(), "snapshot {f}");
+        }
+    }
+    let lattice = froth::io::npy::read_labels(&out.join("snapshots/lattice_160.npy")).unwrap();
+    assert_eq!(lattice.width as u64, meta["width"].as_u64().unwrap());
+    let cells = std::fs::read_to_string(out.join("snapshots/cells_160.csv")).unwrap();
+    assert!(cells.starts_with("id,type,area,perimeter,sides,x,y\n"));
+    let total: u64 = cells
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(2).unwrap().parse::<u64>().unwrap())
+        .sum();
+    assert_eq!(
+        total as usize,
+        lattice.width * lattice.height,
+        "cell areas tile the lattice"
+    );
+}
+
+#[test]
+fn the_same_seed_gives_byte_identical_timeseries() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = write_small_config(tmp.path());
+    let mut outputs = Vec::new();
+    for (name, seed) in [("a", "5"), ("b", "5"), ("c", "6")] {
+        let out = tmp.path().join(name);
+        let ok = froth()
+            .arg("run")
+            .arg(&cfg)
+            .args(["--seed", seed, "--out"])
+            .arg(&out)
+            .status()
+            .unwrap();
+        assert!(ok.success());
+        outputs.push(std::fs::read(out.join("timeseries.csv")).unwrap());
+    }
+    assert_eq!(outputs[0], outputs[1]);
+    assert_ne!(outputs[0], outputs[2]);
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line_and_leaves_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let bad = tmp.path().join("bad.toml");
+    std::fs::write(&bad, "[protocol]\nmax_angle_deg = 50.0\n").unwrap();
+    let out = tmp.path().join("never");
+    let o = froth()
+        .arg("run")
+        .arg(&bad)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("bad.toml")
+            && err.contains("protocol.max_angle_deg")
+            && err.contains("[0, 45)")
+    );
+    assert!(!out.exists(), "no run directory for a bad config");
+
+    let o = froth()
+        .args(["run", "/nonexistent/config.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!String::from_utf8(o.stderr).unwrap().contains("panicked"));
+}
+
+#[test]
+fn config_prints_the_commented_default() {
+    let o = froth().arg("config").output().unwrap();
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.contains("# "));
+    assert_eq!(
+        froth::Config::from_toml_str(&text, "stdout", None).unwrap(),
+        froth::Config::default()
+    );
+}
+
+#[test]
+fn version_names_the_crate_version() {
+    let o = froth().arg("--version").output().unwrap();
+    assert!(String::from_utf8(o.stdout)
+        .unwrap()
+        .contains(env!("CARGO_PKG_VERSION")));
+}

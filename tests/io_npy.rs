@@ -1,0 +1,84 @@
+//! Label fields in and out of numpy files, and starting a run from one.
+
+mod common;
+
+use common::small_config;
+use froth::config::InitSource;
+use froth::init;
+use froth::io::npy::{decode_labels, encode_labels, read_labels};
+
+#[test]
+fn labels_round_trip_through_npy() {
+    let (w, h) = (7, 3);
+    let ids: Vec<u32> = (0..w * h).map(|i| (i * 37 % 11) as u32).collect();
+    let bytes = encode_labels(&ids, w, h).unwrap();
+    let back = decode_labels(&bytes).unwrap();
+    assert_eq!((back.width, back.height), (w, h));
+    assert_eq!(back.ids, ids);
+}
+
+#[test]
+fn a_run_can_start_from_a_saved_lattice() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sim = init::prepare(&small_config()).unwrap();
+    let (w, h) = (sim.grid.width(), sim.grid.height());
+    let path = tmp.path().join("labels.npy");
+    std::fs::write(&path, encode_labels(&sim.grid.interior(), w, h).unwrap()).unwrap();
+    let mut cfg = small_config();
+    cfg.foam.init = InitSource::FromNpy {
+        from_npy: path.clone(),
+    };
+    let loaded = init::prepare(&cfg).unwrap();
+    assert_eq!(loaded.grid.interior(), sim.grid.interior());
+    assert_eq!(loaded.cells.areas(), sim.cells.areas());
+    assert_eq!(read_labels(&path).unwrap().ids, sim.grid.interior());
+}
+
+#[test]
+fn the_peer_start_state_loads() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/peers/init_labels.npy");
+    if !path.exists() {
+        return; // shared/ sits beside the checkout on the project's machines and in CI
+    }
+    let labels = read_labels(&path).unwrap();
+    assert_eq!((labels.width, labels.height), (168, 168));
+    assert_eq!(*labels.ids.iter().max().unwrap(), 400);
+}
+
+#[test]
+fn malformed_files_are_clear_errors() {
+    let good = encode_labels(&[1, 2, 3, 4, 5, 6], 3, 2).unwrap();
+    let cases: Vec<(Vec<u8>, &str)> = vec![
+        (b"not numpy at all".to_vec(), "not a valid .npy file"),
+        (good[..good.len() - 5].to_vec(), "truncated"),
+        (vec![], "not a valid .npy file"),
+    ];
+    for (bytes, expected) in cases {
+        let err = decode_labels(&bytes).unwrap_err();
+        assert!(err.contains(expected), "{err}");
+    }
+    // A float array and a 1-D array, hand-built headers.
+    let header = |descr: &str, shape: &str, payload: usize| {
+        let mut h = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
+        while (10 + h.len() + 1) % 64 != 0 {
+            h.push(' ');
+        }
+        h.push('\n');
+        let mut b = b"\x93NUMPY\x01\x00".to_vec();
+        b.extend_from_slice(&(h.len() as u16).to_le_bytes());
+        b.extend_from_slice(h.as_bytes());
+        b.extend(std::iter::repeat_n(0u8, payload));
+        b
+    };
+    assert!(decode_labels(&header("<f8", "(2, 2)", 32))
+        .unwrap_err()
+        .contains("not an integer type"));
+    assert!(decode_labels(&header("<u4", "(4,)", 16))
+        .unwrap_err()
+        .contains("2-D"));
+    let mut negative = header("<i8", "(1, 2)", 0);
+    negative.extend_from_slice(&(-3i64).to_le_bytes());
+    negative.extend_from_slice(&5i64.to_le_bytes());
+    assert!(decode_labels(&negative).unwrap_err().contains("label -3"));
+}
