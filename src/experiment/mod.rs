@@ -136,7 +136,11 @@ pub fn run(config: &Config, out: &Path, on_progress: &mut dyn FnMut(&Progress)) 
         exp.step();
         let cycle_done = exp.substeps_done().is_multiple_of(4);
         let cycle = exp.substeps_done() / 4;
-        if cycle_done && snapshot_every > 0 && cycle.is_multiple_of(snapshot_every) && !exp.finished() {
+        if cycle_done
+            && snapshot_every > 0
+            && cycle.is_multiple_of(snapshot_every)
+            && !exp.finished()
+        {
             dir.write_snapshot(&exp)?;
             dir.write_timeseries(&exp.rows)?;
         }
