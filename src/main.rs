@@ -6,8 +6,9 @@ use clap::Parser;
 
 fn main() {
     let parsed = cli::Cli::parse();
-    if let Err(e) = cli::execute(parsed) {
+    let code = cli::execute(parsed).unwrap_or_else(|e| {
         eprintln!("error: {e}");
-        std::process::exit(cli::exit_code(&e));
-    }
+        cli::exit_code(&e)
+    });
+    std::process::exit(code);
 }

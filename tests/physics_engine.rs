@@ -37,7 +37,7 @@ fn zero_temperature_never_raises_the_energy() {
     // The raw seeded foam, unrelaxed and then heated, so that T = 0 has plenty to do.
     let cfg = small_config();
     let labels = init::seeded_labels(&cfg, froth::config::Arrangement::Voronoi).unwrap();
-    let mut sim = init::assemble(&cfg, &labels, 7).unwrap();
+    let mut sim = init::assemble(&cfg, &labels, None, 7).unwrap();
     sim.run_mcs(5, 20.0);
     let mut previous = sim.recompute_energy();
     let accepted_before = sim.stats.accepted;

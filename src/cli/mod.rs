@@ -2,12 +2,13 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use froth::config::render_toml;
-use froth::experiment::{self, Progress};
+use froth::experiment::{self, Hooks, Outcome, Progress};
 use froth::{Config, FrothError, Result};
 
 /// Crate version and, when built from git, the revision.
@@ -32,19 +33,27 @@ pub enum Command {
         /// Override the config's seed.
         #[arg(long)]
         seed: Option<u64>,
+        /// Continue the killed or interrupted run in DIR from its last checkpoint.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "out", "seed"])]
+        resume: Option<PathBuf>,
     },
     /// Print the full default config, commented.
     Config,
 }
 
-/// Runs the parsed command line.
-pub fn execute(cli: Cli) -> Result<()> {
+/// Runs the parsed command line; returns the process exit code.
+pub fn execute(cli: Cli) -> Result<i32> {
     match cli.command {
         Command::Config => {
             print!("{}", render_toml(&Config::default()));
-            Ok(())
+            Ok(0)
         }
-        Command::Run { config, out, seed } => {
+        Command::Run {
+            resume: Some(dir), ..
+        } => run(None, &dir),
+        Command::Run {
+            config, out, seed, ..
+        } => {
             let mut cfg = match &config {
                 Some(path) => Config::from_file(path)?,
                 None => Config::default(),
@@ -53,7 +62,7 @@ pub fn execute(cli: Cli) -> Result<()> {
                 cfg.seed = s;
             }
             let out = out.unwrap_or_else(|| default_run_dir(cfg.seed));
-            run(&cfg, &out)
+            run(Some(&cfg), &out)
         }
     }
 }
@@ -86,34 +95,66 @@ fn utc_stamp() -> String {
     )
 }
 
-fn run(cfg: &Config, out: &Path) -> Result<()> {
+/// Set by Ctrl-C: the run finishes its sub-step, writes a checkpoint and stops.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Exit code of a run stopped by Ctrl-C (128 + SIGINT, as shells expect).
+pub const INTERRUPTED: i32 = 130;
+
+/// Starts `cfg` in `out`, or resumes the run in `out` when `cfg` is `None`.
+fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
+    // A second handler cannot be installed in one process; the first stays valid.
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
     let bar = if std::io::stderr().is_terminal() {
-        ProgressBar::with_draw_target(Some(cfg.protocol.cycles * 4), ProgressDrawTarget::stderr())
+        ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr())
     } else {
         ProgressBar::hidden()
     };
     bar.set_style(
-        ProgressStyle::with_template("{bar:30} cycle {msg} [{elapsed_precise} < {eta}]")
+        ProgressStyle::with_template("{bar:30} cycle {msg} [{elapsed_precise}]")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let mut on_progress = |p: &Progress| {
+        bar.set_length(p.cycles * 4);
         bar.set_position(p.substep);
         bar.set_message(format!(
             "{}/{}  e = {:.4}  {:.2e} attempts/s",
             p.cycle, p.cycles, p.eccentricity, p.attempts_per_second
         ));
     };
-    let result = experiment::run(cfg, out, &mut on_progress);
+    let hooks = Hooks {
+        on_progress: &mut on_progress,
+        stop: &STOP,
+    };
+    let result = match cfg {
+        Some(cfg) => experiment::run(cfg, out, hooks),
+        None => experiment::resume(out, hooks),
+    };
     bar.finish_and_clear();
-    let summary = result?;
-    eprintln!(
-        "done: {} cycles, e {:.4} → {:.4}; results in {}",
-        summary.cycles,
-        summary.eccentricity_initial,
-        summary.eccentricity_final,
-        out.display()
-    );
-    Ok(())
+    match result? {
+        Outcome::Complete(summary) => {
+            eprintln!(
+                "done: {} cycles, e {:.4} → {:.4}; results in {}",
+                summary.cycles,
+                summary.eccentricity_initial,
+                summary.eccentricity_final,
+                out.display()
+            );
+            Ok(0)
+        }
+        Outcome::AlreadyComplete => {
+            eprintln!("{} is already complete; nothing to do", out.display());
+            Ok(0)
+        }
+        Outcome::Interrupted { substeps_done } => {
+            eprintln!(
+                "interrupted after {} of the run's sub-steps; checkpoint written. Continue with:\n  froth run --resume {}",
+                substeps_done,
+                out.display()
+            );
+            Ok(INTERRUPTED)
+        }
+    }
 }
 
 /// The exit code for an error: 2 for bad input, 1 for everything else.

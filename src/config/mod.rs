@@ -116,6 +116,8 @@ pub struct OutputConfig {
     pub snapshot_every: u64,
     /// Pixels per lattice site in foam PNGs.
     pub png_scale: u32,
+    /// A checkpoint every this many sub-steps (0 = only at the start), for `--resume`.
+    pub checkpoint_every: u64,
 }
 
 impl Default for Config {
@@ -189,6 +191,7 @@ impl Default for OutputConfig {
             measure_every: 0,
             snapshot_every: 1,
             png_scale: 4,
+            checkpoint_every: 4,
         }
     }
 }
@@ -256,7 +259,17 @@ impl Config {
             path: path.to_path_buf(),
             message: format!("cannot read config: {e}"),
         })?;
-        Self::from_toml_str(&text, &file, path.parent())
+        let base = path
+            .parent()
+            .map(|p| {
+                if p.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    p
+                }
+            })
+            .and_then(|p| std::fs::canonicalize(p).ok());
+        Self::from_toml_str(&text, &file, base.as_deref())
     }
 
     /// Checks every value against its allowed range.

@@ -112,6 +112,9 @@ measure_every = {me}
 snapshot_every = {se}
 # Pixels per lattice site in foam PNGs.
 png_scale = {ps}
+# Write a checkpoint every this many sub-steps (0 = only at the start); `froth run --resume DIR`
+# continues a killed run from it, bit for bit.
+checkpoint_every = {ce}
 "#,
         seed = c.seed,
         boundary = string(boundary),
@@ -141,6 +144,7 @@ png_scale = {ps}
         me = o.measure_every,
         se = o.snapshot_every,
         ps = o.png_scale,
+        ce = o.checkpoint_every,
     );
     s
 }

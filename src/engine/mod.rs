@@ -8,7 +8,7 @@ use crate::hamiltonian::Hamiltonian;
 use crate::lattice::{Grid, Neighborhood};
 
 /// Counters of the dynamics since the simulation was built.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct MoveStats {
     /// Copy attempts made (one MCS = one attempt per lattice site).
     pub attempts: u64,

@@ -1,10 +1,12 @@
 //! The study's experiment: shear cycles with hot and cold relaxation, measured into a run
 //! directory (`config.toml`, `meta.json`, `timeseries.csv`, `summary.json`, `snapshots/`).
 
+pub mod checkpoint;
 pub mod output;
 pub mod record;
 
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use crate::config::Config;
@@ -122,50 +124,101 @@ impl Experiment {
     }
 }
 
-/// Runs the whole experiment of `config` into the run directory `out`.
-pub fn run(config: &Config, out: &Path, on_progress: &mut dyn FnMut(&Progress)) -> Result<Summary> {
+/// What a run is told from outside while it goes: where to report progress, when to stop.
+pub struct Hooks<'a> {
+    pub on_progress: &'a mut dyn FnMut(&Progress),
+    /// Set (e.g. by Ctrl-C) to finish the current sub-step, checkpoint and return.
+    pub stop: &'a AtomicBool,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone)]
+pub enum Outcome {
+    Complete(Summary),
+    /// Stopped on request after this many sub-steps; a checkpoint was written.
+    Interrupted {
+        substeps_done: u64,
+    },
+    /// `--resume` found the run already complete.
+    AlreadyComplete,
+}
+
+/// Starts the experiment of `config` in the run directory `out`. The foam is built before the
+/// directory is created, so a config that cannot be run leaves nothing behind.
+pub fn run(config: &Config, out: &Path, hooks: Hooks) -> Result<Outcome> {
+    let exp = Experiment::new(config)?;
     let dir = RunDir::create(out)?;
     dir.write_config(config)?;
-    let started = Instant::now();
-    let mut exp = Experiment::new(config)?;
-    let snapshot_every = config.output.snapshot_every;
     dir.write_snapshot(&exp)?;
+    checkpoint::save(dir.path(), &exp, 0.0)?;
+    drive(&dir, exp, 0.0, hooks)
+}
+
+/// Continues the run in `out` from its checkpoint (or from the start if it was killed before
+/// the first one); the finished run is identical to one never interrupted.
+pub fn resume(out: &Path, hooks: Hooks) -> Result<Outcome> {
+    let dir = RunDir::open(out)?;
+    if dir.is_complete() {
+        return Ok(Outcome::AlreadyComplete);
+    }
+    let config = Config::from_file(&out.join("config.toml"))?;
+    let ck = out.join(checkpoint::FILE_NAME);
+    let (exp, seconds) = if ck.exists() {
+        checkpoint::load(&ck, &config)?
+    } else {
+        let exp = Experiment::new(&config)?;
+        dir.write_snapshot(&exp)?;
+        (exp, 0.0)
+    };
+    drive(&dir, exp, seconds, hooks)
+}
+
+fn drive(dir: &RunDir, mut exp: Experiment, earlier_seconds: f64, hooks: Hooks) -> Result<Outcome> {
+    let config = exp.config.clone();
+    let started = Instant::now();
+    let snapshot_every = config.output.snapshot_every;
+    let checkpoint_every = config.output.checkpoint_every;
     let attempts_at_start = exp.sim.stats.attempts;
-    let dynamics_started = Instant::now();
+    let seconds = |started: &Instant| earlier_seconds + started.elapsed().as_secs_f64();
     while !exp.finished() {
         exp.step();
-        let cycle_done = exp.substeps_done().is_multiple_of(4);
-        let cycle = exp.substeps_done() / 4;
-        if cycle_done
+        let done = exp.substeps_done();
+        let cycle = done / 4;
+        if done.is_multiple_of(4)
             && snapshot_every > 0
             && cycle.is_multiple_of(snapshot_every)
             && !exp.finished()
         {
             dir.write_snapshot(&exp)?;
-            dir.write_timeseries(&exp.rows)?;
         }
-        let elapsed = dynamics_started.elapsed().as_secs_f64().max(1e-9);
-        on_progress(&Progress {
+        let stop = hooks.stop.load(Ordering::SeqCst);
+        if (checkpoint_every > 0 && done.is_multiple_of(checkpoint_every) && !exp.finished())
+            || stop
+        {
+            dir.write_timeseries(&exp.rows)?;
+            checkpoint::save(dir.path(), &exp, seconds(&started))?;
+        }
+        let elapsed = started.elapsed().as_secs_f64().max(1e-9);
+        (hooks.on_progress)(&Progress {
             cycle,
             cycles: config.protocol.cycles,
-            substep: exp.substeps_done(),
+            substep: done,
             mcs: exp.sim.mcs,
             eccentricity: exp.rows.last().map_or(f64::NAN, |r| r.eccentricity),
             attempts_per_second: (exp.sim.stats.attempts - attempts_at_start) as f64 / elapsed,
         });
+        if stop && !exp.finished() {
+            return Ok(Outcome::Interrupted {
+                substeps_done: done,
+            });
+        }
     }
     dir.write_snapshot(&exp)?;
     dir.write_timeseries(&exp.rows)?;
-    let dynamics_seconds = dynamics_started.elapsed().as_secs_f64();
-    let summary = Summary::from_rows(config, &exp);
+    let summary = Summary::from_rows(&config, &exp);
     dir.write_summary(&summary)?;
-    let meta = Meta::new(
-        config,
-        &exp,
-        started.elapsed().as_secs_f64(),
-        dynamics_seconds,
-        exp.sim.stats.attempts - attempts_at_start,
-    );
+    let meta = Meta::new(&config, &exp, seconds(&started), exp.sim.stats.attempts);
     dir.write_meta(&meta)?;
-    Ok(summary)
+    dir.remove_checkpoint();
+    Ok(Outcome::Complete(summary))
 }

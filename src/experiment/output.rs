@@ -41,6 +41,29 @@ impl RunDir {
         })
     }
 
+    /// An existing run directory, for `--resume`.
+    pub fn open(root: &Path) -> Result<Self> {
+        if !root.join("config.toml").is_file() {
+            return Err(FrothError::Input {
+                path: root.to_path_buf(),
+                message: "not a froth run directory (no config.toml)".into(),
+            });
+        }
+        Ok(Self {
+            root: root.to_path_buf(),
+        })
+    }
+
+    /// True once `meta.json` says the run finished.
+    pub fn is_complete(&self) -> bool {
+        is_complete(&self.root)
+    }
+
+    /// The checkpoint is only needed while a run is unfinished.
+    pub fn remove_checkpoint(&self) {
+        let _ = std::fs::remove_file(self.root.join(super::checkpoint::FILE_NAME));
+    }
+
     pub fn path(&self) -> &Path {
         &self.root
     }
@@ -83,6 +106,14 @@ impl RunDir {
             &foam_png(&sim.grid, &sim.cells, exp.config.output.png_scale as usize)?,
         )
     }
+}
+
+/// Whether the run directory `root` holds a finished run (its `meta.json` says complete).
+pub fn is_complete(root: &Path) -> bool {
+    std::fs::read(root.join("meta.json"))
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .is_some_and(|v| v["complete"] == serde_json::Value::Bool(true))
 }
 
 /// `summary.json`: the run's headline numbers.
@@ -132,8 +163,8 @@ pub struct Meta {
     pub neighbor_order: usize,
     pub threads: usize,
     pub mcs: u64,
+    /// Wall-clock seconds of the protocol loop, summed over every session of a resumed run.
     pub wall_seconds: f64,
-    pub dynamics_seconds: f64,
     pub attempts: u64,
     pub attempts_per_second: f64,
     pub mcs_per_second: f64,
@@ -141,15 +172,10 @@ pub struct Meta {
 }
 
 impl Meta {
-    pub fn new(
-        config: &Config,
-        exp: &Experiment,
-        wall_seconds: f64,
-        dynamics_seconds: f64,
-        attempts: u64,
-    ) -> Self {
+    /// `wall_seconds` over all sessions of the run; `attempts` likewise.
+    pub fn new(config: &Config, exp: &Experiment, wall_seconds: f64, attempts: u64) -> Self {
         let g = &exp.sim.grid;
-        let secs = dynamics_seconds.max(1e-9);
+        let secs = wall_seconds.max(1e-9);
         Self {
             froth_version: env!("CARGO_PKG_VERSION"),
             git_revision: GIT_REVISION,
@@ -162,7 +188,6 @@ impl Meta {
             threads: 1,
             mcs: exp.sim.mcs,
             wall_seconds,
-            dynamics_seconds,
             attempts,
             attempts_per_second: attempts as f64 / secs,
             mcs_per_second: attempts as f64 / g.sites() as f64 / secs,

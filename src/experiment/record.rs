@@ -1,12 +1,12 @@
 //! One measurement of the running experiment: a row of `timeseries.csv`.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::engine::Simulation;
 use crate::measure::{cell_shape, foam_health};
 
 /// Where in the protocol a measurement was taken.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Phase {
     Start,
@@ -14,7 +14,7 @@ pub enum Phase {
     Cold,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     pub mcs: u64,
     /// Cycles elapsed, in quarters (sub-steps completed / 4).
@@ -41,7 +41,7 @@ pub struct Row {
 
 /// Tracks what must stay continuous between measurements (the cavity's unwrapped centre) and
 /// the counters rows are differences of.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Recorder {
     pub cavity_reference: Option<(f64, f64)>,
     last_attempts: u64,

@@ -54,7 +54,13 @@ pub fn stencil_pad(config: &Config) -> usize {
 }
 
 /// A simulation over `labels` (ids `0..n`; id 0 the cavity/medium, the others bubbles).
-pub fn assemble(config: &Config, labels: &Labels, seed: u64) -> Result<Simulation> {
+/// `n` is one more than the largest label unless `n_cells` says more.
+pub fn assemble(
+    config: &Config,
+    labels: &Labels,
+    n_cells: Option<usize>,
+    seed: u64,
+) -> Result<Simulation> {
     let pad = stencil_pad(config);
     if labels.width <= 2 * pad || labels.height <= 2 * pad {
         return Err(FrothError::Init(format!(
@@ -66,7 +72,7 @@ pub fn assemble(config: &Config, labels: &Labels, seed: u64) -> Result<Simulatio
             2 * pad
         )));
     }
-    let n = labels.ids.iter().copied().max().unwrap_or(0) as usize + 1;
+    let n = (labels.ids.iter().copied().max().unwrap_or(0) as usize + 1).max(n_cells.unwrap_or(0));
     let mut kinds = vec![kind::BUBBLE; n];
     kinds[0] = kind::CAVITY;
     let mut targets = vec![config.foam.bubble_area as f64; n];
@@ -201,11 +207,16 @@ pub fn prepare(config: &Config) -> Result<Simulation> {
     let mut sim = match &config.foam.init {
         InitSource::FromNpy { from_npy } => {
             let labels = read_labels(from_npy)?;
-            assemble(config, &labels, dynamics_seed)?
+            assemble(config, &labels, None, dynamics_seed)?
         }
         InitSource::Generated(arrangement) => {
             let labels = seeded_labels(config, *arrangement)?;
-            let mut sim = assemble(config, &labels, derive_seed(config.seed, stream::RELAX))?;
+            let mut sim = assemble(
+                config,
+                &labels,
+                None,
+                derive_seed(config.seed, stream::RELAX),
+            )?;
             relax(&mut sim, config);
             check_relaxed(&sim)?;
             sim.rng = stream_rng(config.seed, stream::DYNAMICS);

@@ -20,7 +20,7 @@ pub fn row_shifts(height: usize, gamma: f64) -> Vec<i64> {
 }
 
 /// Current shear position of a lattice.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ShearState {
     gamma: f64,
     shifts: Vec<i64>,

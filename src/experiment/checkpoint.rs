@@ -1,0 +1,206 @@
+//! Checkpoints: everything needed to continue an experiment exactly where it stopped.
+//!
+//! Layout: the magic `FROTHCK1`, a little-endian u64 length and a JSON header (protocol
+//! position, RNG state, counters, rows so far), a u64 site count and the interior ids as
+//! little-endian u32, then an FNV-1a 64 checksum of all preceding bytes.
+
+use std::path::Path;
+
+use rand_xoshiro::Xoshiro256PlusPlus;
+use serde::{Deserialize, Serialize};
+
+use super::{Experiment, Recorder, Row};
+use crate::config::{render_toml, Config};
+use crate::engine::MoveStats;
+use crate::error::{FrothError, Result};
+use crate::init;
+use crate::io::npy::Labels;
+use crate::io::write_atomic;
+use crate::shear::ShearState;
+
+const MAGIC: &[u8; 8] = b"FROTHCK1";
+
+/// Name of the checkpoint file inside a run directory.
+pub const FILE_NAME: &str = "checkpoint.bin";
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Header {
+    froth_version: String,
+    /// The resolved config the run was started with; a resume must use the same.
+    config_toml: String,
+    width: usize,
+    height: usize,
+    n_cells: usize,
+    targets: Vec<f64>,
+    substeps_done: u64,
+    mcs: u64,
+    rng: Xoshiro256PlusPlus,
+    stats: MoveStats,
+    shear: ShearState,
+    recorder: Recorder,
+    /// Rows so far as CSV (CSV keeps NaN, JSON would not).
+    rows_csv: String,
+    /// Seconds of dynamics in earlier sessions, for the speed figures of `meta.json`.
+    dynamics_seconds: f64,
+}
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// Encodes the experiment's state.
+pub fn encode(exp: &Experiment, dynamics_seconds: f64) -> Result<Vec<u8>> {
+    let sim = &exp.sim;
+    let rows_csv =
+        String::from_utf8(crate::io::csv_bytes(&exp.rows)?).expect("csv output is UTF-8");
+    let header = Header {
+        froth_version: env!("CARGO_PKG_VERSION").to_string(),
+        config_toml: render_toml(&exp.config),
+        width: sim.grid.width(),
+        height: sim.grid.height(),
+        n_cells: sim.cells.len(),
+        targets: sim.cells.targets().to_vec(),
+        substeps_done: exp.substeps_done,
+        mcs: sim.mcs,
+        rng: sim.rng.clone(),
+        stats: sim.stats,
+        shear: exp.shear.clone(),
+        recorder: exp.recorder.clone(),
+        rows_csv,
+        dynamics_seconds,
+    };
+    let json = serde_json::to_vec(&header)
+        .map_err(|e| FrothError::io("cannot encode checkpoint", std::io::Error::other(e)))?;
+    let ids = sim.grid.interior();
+    let mut out = Vec::with_capacity(32 + json.len() + 4 * ids.len());
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&(json.len() as u64).to_le_bytes());
+    out.extend_from_slice(&json);
+    out.extend_from_slice(&(ids.len() as u64).to_le_bytes());
+    for id in ids {
+        out.extend_from_slice(&id.to_le_bytes());
+    }
+    let sum = fnv1a(&out);
+    out.extend_from_slice(&sum.to_le_bytes());
+    Ok(out)
+}
+
+/// Writes the checkpoint of `exp` into `dir` atomically.
+pub fn save(dir: &Path, exp: &Experiment, dynamics_seconds: f64) -> Result<()> {
+    write_atomic(&dir.join(FILE_NAME), &encode(exp, dynamics_seconds)?)
+}
+
+fn take<'a>(bytes: &mut &'a [u8], n: usize, what: &str) -> std::result::Result<&'a [u8], String> {
+    if bytes.len() < n {
+        return Err(format!("truncated checkpoint: {what} is cut short"));
+    }
+    let (head, rest) = bytes.split_at(n);
+    *bytes = rest;
+    Ok(head)
+}
+
+fn take_u64(bytes: &mut &[u8], what: &str) -> std::result::Result<u64, String> {
+    let b = take(bytes, 8, what)?;
+    Ok(u64::from_le_bytes(b.try_into().expect("8 bytes")))
+}
+
+/// A decoded checkpoint, not yet joined to a config.
+#[derive(Debug, Clone)]
+pub struct Decoded {
+    header: Header,
+    ids: Vec<u32>,
+}
+
+/// Decodes checkpoint bytes; every inconsistency is an error message, never a panic.
+pub fn decode(bytes: &[u8]) -> std::result::Result<Decoded, String> {
+    if bytes.len() < 8 + 8 + 8 + 8 || &bytes[..8] != MAGIC {
+        return Err("not a froth checkpoint (bad magic or too short)".into());
+    }
+    let (body, sum) = bytes.split_at(bytes.len() - 8);
+    if fnv1a(body) != u64::from_le_bytes(sum.try_into().expect("8 bytes")) {
+        return Err("checksum mismatch: the checkpoint is corrupt or truncated".into());
+    }
+    let mut rest = &body[8..];
+    let json_len = take_u64(&mut rest, "header length")?;
+    let json = take(
+        &mut rest,
+        usize::try_from(json_len).map_err(|_| "header too long")?,
+        "header",
+    )?;
+    let header: Header =
+        serde_json::from_slice(json).map_err(|e| format!("unreadable checkpoint header: {e}"))?;
+    let n = take_u64(&mut rest, "site count")? as usize;
+    if Some(n) != header.width.checked_mul(header.height) {
+        return Err(format!(
+            "site count {n} does not match the {}×{} lattice",
+            header.width, header.height
+        ));
+    }
+    let raw = take(
+        &mut rest,
+        n.checked_mul(4).ok_or("site count too large")?,
+        "lattice",
+    )?;
+    if !rest.is_empty() {
+        return Err("trailing bytes after the lattice".into());
+    }
+    let ids: Vec<u32> = raw
+        .chunks_exact(4)
+        .map(|c| u32::from_le_bytes(c.try_into().expect("4 bytes")))
+        .collect();
+    if let Some(bad) = ids.iter().find(|&&id| id as usize >= header.n_cells) {
+        return Err(format!(
+            "lattice holds id {bad}, but the run has {} cells",
+            header.n_cells
+        ));
+    }
+    if header.targets.len() != header.n_cells || header.shear.shifts().len() != header.height {
+        return Err("cell table or shear state does not match the lattice".into());
+    }
+    Ok(Decoded { header, ids })
+}
+
+/// Rebuilds the experiment of `config` from a checkpoint file.
+pub fn load(path: &Path, config: &Config) -> Result<(Experiment, f64)> {
+    let bad = |message: String| FrothError::Input {
+        path: path.to_path_buf(),
+        message,
+    };
+    let bytes = std::fs::read(path).map_err(|e| bad(format!("cannot read checkpoint: {e}")))?;
+    let Decoded { header: h, ids } = decode(&bytes).map_err(bad)?;
+    if h.config_toml != render_toml(config) {
+        return Err(bad(
+            "the run's config.toml was changed after the run started; resume needs the original"
+                .into(),
+        ));
+    }
+    let labels = Labels {
+        width: h.width,
+        height: h.height,
+        ids,
+    };
+    let mut sim = init::assemble(config, &labels, Some(h.n_cells), 0)?;
+    for (id, &t) in h.targets.iter().enumerate() {
+        sim.cells.set_target(id as u32, t);
+    }
+    sim.rng = h.rng;
+    sim.stats = h.stats;
+    sim.mcs = h.mcs;
+    sim.resync_energy();
+    let mut reader = csv::Reader::from_reader(h.rows_csv.as_bytes());
+    let rows: Vec<Row> = reader
+        .deserialize()
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|e| bad(format!("unreadable rows in checkpoint: {e}")))?;
+    let exp = Experiment {
+        config: config.clone(),
+        sim,
+        shear: h.shear,
+        recorder: h.recorder,
+        rows,
+        substeps_done: h.substeps_done,
+    };
+    Ok((exp, h.dynamics_seconds))
+}
