@@ -163,3 +163,60 @@ fn version_names_the_crate_version() {
         .unwrap()
         .contains(env!("CARGO_PKG_VERSION")));
 }
+
+#[test]
+fn unwritable_outputs_and_broken_lattice_files_are_clear_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = write_small_config(tmp.path());
+    let file = tmp.path().join("a_file");
+    std::fs::write(&file, "x").unwrap();
+    let o = froth()
+        .arg("run")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(file.join("run"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        err.starts_with("error: cannot create") && !err.contains("panicked"),
+        "{err}"
+    );
+
+    let npy = tmp.path().join("broken.npy");
+    std::fs::write(&npy, b"\x93NUMPY\x01\x00garbage").unwrap();
+    let bad = tmp.path().join("from_broken.toml");
+    std::fs::write(&bad, "[foam]\ninit = { from_npy = \"broken.npy\" }\n").unwrap();
+    let out = tmp.path().join("never");
+    let o = froth()
+        .arg("run")
+        .arg(&bad)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        err.contains("broken.npy") && err.contains("not a valid .npy file"),
+        "{err}"
+    );
+    assert!(!out.exists());
+
+    let existing = tmp.path().join("full");
+    std::fs::create_dir(&existing).unwrap();
+    std::fs::write(existing.join("keep.txt"), "mine").unwrap();
+    let o = froth()
+        .arg("run")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&existing)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        std::fs::read_to_string(existing.join("keep.txt")).unwrap(),
+        "mine"
+    );
+}

@@ -36,9 +36,16 @@ fn assert_same_run(a: &Path, b: &Path) {
     };
     assert_eq!(list(a), list(b));
     for f in list(a) {
-        assert_eq!(std::fs::read(a.join(&f)).unwrap(), std::fs::read(b.join(&f)).unwrap(), "{f} differs");
+        assert_eq!(
+            std::fs::read(a.join(&f)).unwrap(),
+            std::fs::read(b.join(&f)).unwrap(),
+            "{f} differs"
+        );
     }
-    assert!(!b.join("checkpoint.bin").exists(), "a complete run drops its checkpoint");
+    assert!(
+        !b.join("checkpoint.bin").exists(),
+        "a complete run drops its checkpoint"
+    );
 }
 
 fn wait_for(path: &Path, child: &mut Child) {
@@ -56,10 +63,23 @@ fn killed_and_resumed_runs_are_byte_identical() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = config(tmp.path());
     let reference = tmp.path().join("reference");
-    assert!(froth().arg("run").arg(&cfg).arg("--out").arg(&reference).status().unwrap().success());
+    assert!(froth()
+        .arg("run")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&reference)
+        .status()
+        .unwrap()
+        .success());
 
     let out = tmp.path().join("killed");
-    let mut child = froth().arg("run").arg(&cfg).arg("--out").arg(&out).spawn().unwrap();
+    let mut child = froth()
+        .arg("run")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&out)
+        .spawn()
+        .unwrap();
     wait_for(&out.join("checkpoint.bin"), &mut child);
     let mut kills = 0;
     for delay_ms in [150, 40, 260, 90, 10] {
@@ -73,9 +93,16 @@ fn killed_and_resumed_runs_are_byte_identical() {
         child = froth().args(["run", "--resume"]).arg(&out).spawn().unwrap();
     }
     assert!(child.wait().unwrap().success());
-    assert!(kills >= 2, "the run was killed mid-way at least twice ({kills})");
+    assert!(
+        kills >= 2,
+        "the run was killed mid-way at least twice ({kills})"
+    );
     assert_same_run(&reference, &out);
-    let again = froth().args(["run", "--resume"]).arg(&out).status().unwrap();
+    let again = froth()
+        .args(["run", "--resume"])
+        .arg(&out)
+        .status()
+        .unwrap();
     assert!(again.success(), "resuming a complete run is a no-op");
 }
 
@@ -85,39 +112,82 @@ fn ctrl_c_checkpoints_and_exits_130_then_resumes_identically() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = config(tmp.path());
     let reference = tmp.path().join("reference");
-    assert!(froth().arg("run").arg(&cfg).arg("--out").arg(&reference).status().unwrap().success());
+    assert!(froth()
+        .arg("run")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&reference)
+        .status()
+        .unwrap()
+        .success());
     let out = tmp.path().join("interrupted");
-    let mut child = froth().arg("run").arg(&cfg).arg("--out").arg(&out).spawn().unwrap();
+    let mut child = froth()
+        .arg("run")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&out)
+        .spawn()
+        .unwrap();
     wait_for(&out.join("checkpoint.bin"), &mut child);
     std::thread::sleep(Duration::from_millis(100));
     let pid = child.id().to_string();
-    assert!(Command::new("kill").args(["-INT", &pid]).status().unwrap().success());
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
     let status = child.wait().unwrap();
     if status.code() == Some(0) {
         return; // finished before the signal: nothing to test on this machine's speed
     }
     assert_eq!(status.code(), Some(130));
-    assert!(!out.join("meta.json").exists(), "an interrupted run is not marked complete");
-    assert!(froth().args(["run", "--resume"]).arg(&out).status().unwrap().success());
+    assert!(
+        !out.join("meta.json").exists(),
+        "an interrupted run is not marked complete"
+    );
+    assert!(froth()
+        .args(["run", "--resume"])
+        .arg(&out)
+        .status()
+        .unwrap()
+        .success());
     assert_same_run(&reference, &out);
 }
 
 #[test]
 fn resume_refuses_what_is_not_a_run_or_was_edited() {
     let tmp = tempfile::tempdir().unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_froth")).args(["run", "--resume"]).arg(tmp.path()).output().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_froth"))
+        .args(["run", "--resume"])
+        .arg(tmp.path())
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("not a froth run directory"));
 
     let cfg = config(tmp.path());
     let out = tmp.path().join("edited");
-    let mut child = froth().arg("run").arg(&cfg).arg("--out").arg(&out).spawn().unwrap();
+    let mut child = froth()
+        .arg("run")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&out)
+        .spawn()
+        .unwrap();
     wait_for(&out.join("checkpoint.bin"), &mut child);
     child.kill().unwrap();
     child.wait().unwrap();
     let text = std::fs::read_to_string(out.join("config.toml")).unwrap();
-    std::fs::write(out.join("config.toml"), text.replace("cycles = 30", "cycles = 31")).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_froth")).args(["run", "--resume"]).arg(&out).output().unwrap();
+    std::fs::write(
+        out.join("config.toml"),
+        text.replace("cycles = 30", "cycles = 31"),
+    )
+    .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_froth"))
+        .args(["run", "--resume"])
+        .arg(&out)
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("config.toml was changed"));
 }

@@ -48,7 +48,14 @@ pub struct ModelConfig {
 #[serde(untagged)]
 pub enum InitSource {
     Generated(Arrangement),
-    FromNpy { from_npy: PathBuf },
+    FromNpy {
+        from_npy: PathBuf,
+    },
+    /// One flat colour per bubble; pixels of `cavity_rgb` are the cavity/medium.
+    FromPng {
+        from_png: PathBuf,
+        cavity_rgb: [u8; 3],
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -202,7 +209,9 @@ impl<'de> Deserialize<'de> for InitSource {
         impl<'de> serde::de::Visitor<'de> for V {
             type Value = InitSource;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str(r#""hexagonal", "voronoi" or { from_npy = "labels.npy" }"#)
+                f.write_str(
+                    r#""hexagonal", "voronoi", { from_npy = "labels.npy" } or { from_png = "foam.png", cavity_rgb = [255, 255, 255] }"#,
+                )
             }
             fn visit_str<E: serde::de::Error>(
                 self,
@@ -220,18 +229,39 @@ impl<'de> Deserialize<'de> for InitSource {
                 self,
                 mut map: A,
             ) -> std::result::Result<Self::Value, A::Error> {
-                let mut path: Option<PathBuf> = None;
+                let mut npy: Option<PathBuf> = None;
+                let mut png: Option<PathBuf> = None;
+                let mut cavity_rgb: Option<[u8; 3]> = None;
                 while let Some(key) = map.next_key::<String>()? {
-                    if key == "from_npy" {
-                        path = Some(map.next_value()?);
-                    } else {
-                        return Err(serde::de::Error::custom(format!(
-                            "unknown field `{key}`, expected `from_npy`"
-                        )));
+                    match key.as_str() {
+                        "from_npy" => npy = Some(map.next_value()?),
+                        "from_png" => png = Some(map.next_value()?),
+                        "cavity_rgb" => cavity_rgb = Some(map.next_value()?),
+                        _ => {
+                            return Err(serde::de::Error::custom(format!(
+                                "unknown field `{key}`, expected `from_npy`, or `from_png` with `cavity_rgb`"
+                            )))
+                        }
                     }
                 }
-                path.map(|from_npy| InitSource::FromNpy { from_npy })
-                    .ok_or_else(|| serde::de::Error::custom("missing field `from_npy`"))
+                match (npy, png) {
+                    (Some(from_npy), None) if cavity_rgb.is_none() => {
+                        Ok(InitSource::FromNpy { from_npy })
+                    }
+                    (None, Some(from_png)) => Ok(InitSource::FromPng {
+                        from_png,
+                        cavity_rgb: cavity_rgb.unwrap_or([255, 255, 255]),
+                    }),
+                    (Some(_), None) => Err(serde::de::Error::custom(
+                        "`cavity_rgb` goes with `from_png`, not `from_npy` (in a .npy, label 0 is the cavity)",
+                    )),
+                    (Some(_), Some(_)) => Err(serde::de::Error::custom(
+                        "give either `from_npy` or `from_png`, not both",
+                    )),
+                    (None, None) => Err(serde::de::Error::custom(
+                        "missing field `from_npy` or `from_png`",
+                    )),
+                }
             }
         }
         d.deserialize_any(V)
@@ -244,9 +274,14 @@ impl Config {
     pub fn from_toml_str(text: &str, file: &str, base_dir: Option<&Path>) -> Result<Self> {
         let mut config: Config =
             toml::from_str(text).map_err(|e| validate::describe_toml_error(&e, text, file))?;
-        if let (InitSource::FromNpy { from_npy }, Some(base)) = (&mut config.foam.init, base_dir) {
-            if from_npy.is_relative() {
-                *from_npy = base.join(&*from_npy);
+        let path = match &mut config.foam.init {
+            InitSource::FromNpy { from_npy } => Some(from_npy),
+            InitSource::FromPng { from_png, .. } => Some(from_png),
+            InitSource::Generated(_) => None,
+        };
+        if let (Some(path), Some(base)) = (path, base_dir) {
+            if path.is_relative() {
+                *path = base.join(&*path);
             }
         }
         config.validate(file)?;

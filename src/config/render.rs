@@ -34,6 +34,13 @@ pub fn render_toml(c: &Config) -> String {
                 string(&from_npy.display().to_string())
             )
         }
+        InitSource::FromPng {
+            from_png,
+            cavity_rgb: [r, g, b],
+        } => format!(
+            "{{ from_png = {}, cavity_rgb = [{r}, {g}, {b}] }}",
+            string(&from_png.display().to_string())
+        ),
     };
     let shape = match c.cavity.shape {
         CavityShape::Ellipse => "ellipse",
@@ -70,8 +77,9 @@ lambda_bubble = {lb}
 lambda_cavity = {lc}
 
 [foam]
-# "hexagonal", "voronoi" (disordered), or {{ from_npy = "labels.npy" }}: a uint32 [y, x] array,
-# 0 = cavity/medium, 1.. = bubbles (relative paths are read from this file's folder).
+# "hexagonal", "voronoi" (disordered), {{ from_npy = "labels.npy" }}: an integer [y, x] array,
+# 0 = cavity/medium, 1.. = bubbles, or {{ from_png = "foam.png", cavity_rgb = [255, 255, 255] }}:
+# one flat colour per bubble, cavity_rgb the cavity's (relative paths: from this file's folder).
 init = {init}
 bubbles_x = {bx}
 bubbles_y = {by}

@@ -96,6 +96,10 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     finite_at_least(file, "protocol.temperature", p.temperature, 0.0)?;
     int_in(file, "protocol.incremental", p.incremental, 1, 10_000)?;
 
+    if matches!(c.foam.init, super::InitSource::Generated(_)) {
+        check_fits(c, file)?;
+    }
+
     let o = &c.output;
     int_in(file, "output.png_scale", o.png_scale as u64, 1, 32)?;
     Ok(())
@@ -149,4 +153,50 @@ pub(super) fn describe_toml_error(e: &toml::de::Error, text: &str, file: &str) -
         message = format!("{message} (line {n})");
     }
     FrothError::config(file, &key, message)
+}
+
+/// The generated lattice must exceed the stencil, and the cavity must fit inside it.
+fn check_fits(c: &Config, file: &str) -> Result<()> {
+    let f = &c.foam;
+    let (w, h) =
+        crate::init::seeds::hexagonal_dimensions(f.bubbles_x, f.bubbles_y, f.bubble_area as f64);
+    let pad = crate::init::stencil_pad(c);
+    for (key, side, n) in [
+        ("foam.bubbles_x", w, f.bubbles_x),
+        ("foam.bubbles_y", h, f.bubbles_y),
+    ] {
+        check(side > 2 * pad + 1, file, key, || {
+            format!(
+                "{n} bubbles of {} sites make a lattice side of {side} sites; the stencil of neighbour order {} / copy order {} needs more than {}",
+                f.bubble_area,
+                c.model.neighbor_order,
+                c.model.copy_order,
+                2 * pad + 1
+            )
+        })?;
+    }
+    let cav = &c.cavity;
+    if cav.area_ratio > 0.0 {
+        let outline = crate::init::CavityOutline::new(
+            cav.shape,
+            cav.area_ratio * f.bubble_area as f64,
+            cav.aspect,
+            cav.angle_deg,
+            w,
+            h,
+        );
+        let (hx, hy) = outline.half_extents();
+        check(
+            2.0 * hx <= w as f64 - 4.0 && 2.0 * hy <= h as f64 - 4.0,
+            file,
+            "cavity.area_ratio",
+            || {
+                format!(
+                    "a cavity of {} bubble areas with aspect {} spans {:.0}×{:.0} sites and does not fit the {w}×{h} lattice of {}×{} bubbles (2 sites of margin each side); lower area_ratio or aspect, or add bubbles",
+                    cav.area_ratio, cav.aspect, 2.0 * hx, 2.0 * hy, f.bubbles_x, f.bubbles_y
+                )
+            },
+        )?;
+    }
+    Ok(())
 }

@@ -10,6 +10,7 @@ use crate::engine::Simulation;
 use crate::error::{FrothError, Result};
 use crate::hamiltonian::{Adhesion, AreaConstraint, Hamiltonian};
 use crate::io::npy::{read_labels, Labels};
+use crate::io::png_labels::read_png_labels;
 use crate::lattice::{BoundaryY, Grid, Neighborhood};
 use crate::measure::connectivity::component_labels;
 use crate::measure::foam_health;
@@ -206,9 +207,17 @@ pub fn prepare(config: &Config) -> Result<Simulation> {
     let dynamics_seed = derive_seed(config.seed, stream::DYNAMICS);
     let mut sim = match &config.foam.init {
         InitSource::FromNpy { from_npy } => {
-            let labels = read_labels(from_npy)?;
-            assemble(config, &labels, None, dynamics_seed)?
+            assemble(config, &read_labels(from_npy)?, None, dynamics_seed)?
         }
+        InitSource::FromPng {
+            from_png,
+            cavity_rgb,
+        } => assemble(
+            config,
+            &read_png_labels(from_png, *cavity_rgb)?,
+            None,
+            dynamics_seed,
+        )?,
         InitSource::Generated(arrangement) => {
             let labels = seeded_labels(config, *arrangement)?;
             let mut sim = assemble(

@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod image;
 pub mod npy;
+pub mod png_labels;
 
 pub use atomic::write_atomic;
 
