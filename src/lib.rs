@@ -6,6 +6,7 @@
 //! [`shear`] (the shear protocol), [`measure`] (pure functions of the lattice), [`experiment`]
 //! (the study's protocol and its run directory), [`io`] and [`config`].
 
+pub mod bench;
 pub mod cells;
 pub mod config;
 pub mod engine;

@@ -39,6 +39,21 @@ pub enum Command {
     },
     /// Print the full default config, commented.
     Config,
+    /// Time the engine on fixed workloads (peer-foam, study-63, study-99, large).
+    Bench {
+        /// Run only these workloads (repeatable); default: all.
+        #[arg(long = "workload", value_name = "NAME")]
+        workloads: Vec<String>,
+        /// Timed MCS per workload (default: 2000; `large` runs a tenth).
+        #[arg(long, default_value_t = 2000)]
+        mcs: u64,
+        /// The peers' start state.
+        #[arg(long, value_name = "NPY")]
+        peer_labels: Option<PathBuf>,
+        /// One JSON object per line instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 /// Runs the parsed command line; returns the process exit code.
@@ -48,6 +63,12 @@ pub fn execute(cli: Cli) -> Result<i32> {
             print!("{}", render_toml(&Config::default()));
             Ok(0)
         }
+        Command::Bench {
+            workloads,
+            mcs,
+            peer_labels,
+            json,
+        } => bench(workloads, mcs, peer_labels, json),
         Command::Run {
             resume: Some(dir), ..
         } => run(None, &dir),
@@ -155,6 +176,52 @@ fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
             Ok(INTERRUPTED)
         }
     }
+}
+
+fn bench(
+    workloads: Vec<String>,
+    mcs: u64,
+    peer_labels: Option<PathBuf>,
+    json: bool,
+) -> Result<i32> {
+    let names: Vec<String> = if workloads.is_empty() {
+        froth::bench::WORKLOADS
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    } else {
+        workloads
+    };
+    let labels = peer_labels.unwrap_or_else(froth::bench::default_peer_labels);
+    if !json {
+        println!(
+            "{:<10} {:>10} {:>7} {:>9} {:>10} {:>12} {:>10}",
+            "workload", "sites", "threads", "MCS", "MCS/s", "attempts/s", "peak MiB"
+        );
+    }
+    for name in names {
+        let n = if name == "large" {
+            (mcs / 10).max(1)
+        } else {
+            mcs
+        };
+        let r = froth::bench::run_workload(&name, n, &labels)?;
+        if json {
+            println!("{}", serde_json::to_string(&r).unwrap_or_default());
+        } else {
+            println!(
+                "{:<10} {:>10} {:>7} {:>9} {:>10.1} {:>12.3e} {:>10.1}",
+                r.workload,
+                r.sites,
+                r.threads,
+                r.mcs,
+                r.mcs_per_second,
+                r.attempts_per_second,
+                r.peak_rss_bytes as f64 / (1 << 20) as f64
+            );
+        }
+    }
+    Ok(0)
 }
 
 /// The exit code for an error: 2 for bad input, 1 for everything else.

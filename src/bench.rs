@@ -1,0 +1,141 @@
+//! `froth bench`: fixed workloads timed on the engine, one line of results each.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::config::{BoundaryY, Config, InitSource};
+use crate::error::Result;
+use crate::experiment::Experiment;
+use crate::init;
+
+/// The workloads of `froth bench`.
+pub const WORKLOADS: [&str; 4] = ["peer-foam", "study-63", "study-99", "large"];
+
+/// One workload's figures.
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchResult {
+    pub workload: String,
+    pub sites: usize,
+    pub threads: usize,
+    pub mcs: u64,
+    pub seconds: f64,
+    pub mcs_per_second: f64,
+    /// Copy attempts per second (one MCS = one attempt per site).
+    pub attempts_per_second: f64,
+    /// Peak resident memory of the process so far, bytes (Linux; 0 elsewhere).
+    pub peak_rss_bytes: u64,
+}
+
+/// The peers' work: the shared 168×168 periodic start state, J = 1, λ = 1, T = 1, Moore
+/// neighbours for energy and copy.
+pub fn peer_config(labels: &Path) -> Config {
+    let mut c = Config::default();
+    c.model.boundary_y = BoundaryY::Periodic;
+    c.model.neighbor_order = 2;
+    c.model.copy_order = 2;
+    c.model.j_bubble_bubble = 1.0;
+    c.model.j_bubble_cavity = 1.0;
+    c.model.lambda_bubble = 1.0;
+    c.model.lambda_cavity = 0.0;
+    c.foam.init = InitSource::FromNpy {
+        from_npy: labels.to_path_buf(),
+    };
+    c.foam.bubble_area = 63;
+    c.protocol.temperature = 1.0;
+    c
+}
+
+/// Default location of the peers' start state: `../shared/peers/` beside the checkout.
+pub fn default_peer_labels() -> PathBuf {
+    PathBuf::from("../shared/peers/init_labels.npy")
+}
+
+fn peak_rss_bytes() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse::<u64>().ok())
+        })
+        .map_or(0, |kb| kb * 1024)
+}
+
+fn result(workload: &str, sites: usize, mcs: u64, seconds: f64) -> BenchResult {
+    let s = seconds.max(1e-9);
+    BenchResult {
+        workload: workload.to_string(),
+        sites,
+        threads: 1,
+        mcs,
+        seconds,
+        mcs_per_second: mcs as f64 / s,
+        attempts_per_second: mcs as f64 * sites as f64 / s,
+        peak_rss_bytes: peak_rss_bytes(),
+    }
+}
+
+/// Runs one workload for `mcs` timed MCS (after its warm-up).
+pub fn run_workload(name: &str, mcs: u64, peer_labels: &Path) -> Result<BenchResult> {
+    match name {
+        "peer-foam" => {
+            let cfg = peer_config(peer_labels);
+            let mut sim = init::prepare(&cfg)?;
+            sim.run_mcs(1000, 1.0);
+            let t = Instant::now();
+            sim.run_mcs(mcs, 1.0);
+            Ok(result(
+                name,
+                sim.grid.sites(),
+                mcs,
+                t.elapsed().as_secs_f64(),
+            ))
+        }
+        "study-63" | "study-99" => {
+            let mut cfg = Config::default();
+            cfg.foam.bubble_area = if name == "study-63" { 63 } else { 99 };
+            let per_cycle = cfg.mcs_per_cycle();
+            cfg.protocol.cycles = mcs.div_ceil(per_cycle).max(1);
+            let mut exp = Experiment::new(&cfg)?;
+            let t = Instant::now();
+            while !exp.finished() {
+                exp.step();
+            }
+            let done = exp.sim.mcs;
+            Ok(result(
+                name,
+                exp.sim.grid.sites(),
+                done,
+                t.elapsed().as_secs_f64(),
+            ))
+        }
+        "large" => {
+            let mut cfg = Config::default();
+            cfg.model.boundary_y = BoundaryY::Periodic;
+            cfg.cavity.area_ratio = 0.0;
+            // 4096 × 4096 sites of 63-site hexagons: 8.53 × 7.39 sites per bubble.
+            cfg.foam.bubbles_x = 480;
+            cfg.foam.bubbles_y = 554;
+            cfg.foam.relax_mcs = 0;
+            let mut sim = init::prepare(&cfg)?;
+            let t = Instant::now();
+            sim.run_mcs(mcs, cfg.protocol.temperature);
+            Ok(result(
+                name,
+                sim.grid.sites(),
+                mcs,
+                t.elapsed().as_secs_f64(),
+            ))
+        }
+        other => Err(crate::error::FrothError::config(
+            "command line",
+            "--workload",
+            format!(
+                "unknown workload `{other}`; allowed: {}",
+                WORKLOADS.join(", ")
+            ),
+        )),
+    }
+}
