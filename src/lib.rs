@@ -12,6 +12,7 @@ pub mod config;
 pub mod engine;
 pub mod error;
 pub mod experiment;
+pub mod fit;
 pub mod hamiltonian;
 pub mod init;
 pub mod io;
