@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::engine::Sampler;
 use crate::error::{FrothError, Result};
 pub use crate::lattice::BoundaryY;
 
@@ -24,6 +25,14 @@ pub struct Config {
     pub cavity: CavityConfig,
     pub protocol: ProtocolConfig,
     pub output: OutputConfig,
+    pub engine: EngineConfig,
+}
+
+/// How the dynamics is computed; never what it is (every choice is the same Markov chain).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct EngineConfig {
+    pub sampler: Sampler,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -136,6 +145,7 @@ impl Default for Config {
             cavity: CavityConfig::default(),
             protocol: ProtocolConfig::default(),
             output: OutputConfig::default(),
+            engine: EngineConfig::default(),
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use super::{Arrangement, BoundaryY, CavityShape, Config, InitSource};
+use super::{Arrangement, BoundaryY, CavityShape, Config, InitSource, Sampler};
 
 /// A TOML float literal that parses back to exactly `v`.
 fn float(v: f64) -> String {
@@ -123,6 +123,12 @@ png_scale = {ps}
 # Write a checkpoint every this many sub-steps (0 = only at the start); `froth run --resume DIR`
 # continues a killed run from it, bit for bit.
 checkpoint_every = {ce}
+
+[engine]
+# How copy attempts are drawn: "naive" (every attempt draws a site and a copy neighbour; the
+# reference) or "skip" (draws only candidate unlike pairs and skips the no-op attempts in
+# between: the same Markov chain, faster where bubble walls are sparse).
+sampler = {sampler}
 "#,
         seed = c.seed,
         boundary = string(boundary),
@@ -153,6 +159,10 @@ checkpoint_every = {ce}
         se = o.snapshot_every,
         ps = o.png_scale,
         ce = o.checkpoint_every,
+        sampler = string(match c.engine.sampler {
+            Sampler::Naive => "naive",
+            Sampler::Skip => "skip",
+        }),
     );
     s
 }

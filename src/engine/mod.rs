@@ -1,7 +1,21 @@
-//! Metropolis dynamics of the Cellular Potts Model (the reference, site-by-site sampler).
+//! Metropolis dynamics of the Cellular Potts Model.
+//!
+//! Two samplers drive the same Markov chain. `Naive` is the reference: every attempt draws a
+//! site and a copy neighbour. `Skip` draws only among candidate unlike pairs ([`PairSet`]) and
+//! advances the attempt clock by the geometric number of no-op attempts the naive sampler
+//! would have made in between, so the MCS clock keeps its meaning.
+
+mod boltzmann;
+mod geometric;
+mod pairs;
+
+pub use boltzmann::Acceptor;
+pub use geometric::Geometric;
+pub use pairs::PairSet;
 
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
+use serde::{Deserialize, Serialize};
 
 use crate::cells::{kind, Cells};
 use crate::hamiltonian::Hamiltonian;
@@ -18,6 +32,17 @@ pub struct MoveStats {
     pub accepted: u64,
 }
 
+/// How copy attempts are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Sampler {
+    /// Every attempt draws a uniform site and copy neighbour (the reference).
+    #[default]
+    Naive,
+    /// Draws only candidate unlike pairs and skips the no-op attempts in between, exactly.
+    Skip,
+}
+
 /// A lattice, its cells, its energy and the random stream that drives it.
 #[derive(Debug, Clone)]
 pub struct Simulation {
@@ -26,6 +51,10 @@ pub struct Simulation {
     pub hamiltonian: Hamiltonian,
     copy_neighborhood: Neighborhood,
     copy_offsets: Vec<isize>,
+    /// `copy_opposite[k]` is the index of the offset −offset(k).
+    copy_opposite: Vec<usize>,
+    /// Reach of the copy stencil: sites this close to an edge have ghost neighbours.
+    copy_reach: usize,
     pub rng: Xoshiro256PlusPlus,
     /// H tracked incrementally by summing accepted ΔH.
     energy: f64,
@@ -35,6 +64,10 @@ pub struct Simulation {
     /// While true, no copy may change a cavity site or grow the cavity (used while the initial
     /// foam relaxes around a cavity of prescribed shape).
     pub freeze_cavity: bool,
+    pub sampler: Sampler,
+    acceptor: Acceptor,
+    /// The skip sampler's candidates; `None` until needed or after the grid was edited.
+    pairs: Option<PairSet>,
 }
 
 impl Simulation {
@@ -51,6 +84,18 @@ impl Simulation {
             .iter()
             .map(|&(dx, dy)| grid.offset(dx, dy))
             .collect();
+        let copy_opposite = copy_neighborhood
+            .offsets()
+            .iter()
+            .map(|&(dx, dy)| {
+                copy_neighborhood
+                    .offsets()
+                    .iter()
+                    .position(|&o| o == (-dx, -dy))
+                    .expect("stencils are symmetric")
+            })
+            .collect();
+        let copy_reach = copy_neighborhood.reach();
         let energy = hamiltonian.total(&grid, &cells);
         Self {
             grid,
@@ -58,12 +103,48 @@ impl Simulation {
             hamiltonian,
             copy_neighborhood,
             copy_offsets,
+            copy_opposite,
+            copy_reach,
             rng: Xoshiro256PlusPlus::seed_from_u64(seed),
             energy,
             mcs: 0,
             stats: MoveStats::default(),
             freeze_cavity: false,
+            sampler: Sampler::default(),
+            acceptor: Acceptor::default(),
+            pairs: None,
         }
+    }
+
+    /// Checks the skip sampler's invariant: its candidates hold every unlike copy pair, each
+    /// once. For tests; builds the set if it does not exist.
+    pub fn candidate_pairs_are_complete(&mut self) -> bool {
+        let wall = self.cells.wall_id();
+        let pairs = self
+            .pairs
+            .get_or_insert_with(|| PairSet::build(&self.grid, &self.copy_offsets, wall));
+        let mut listed: Vec<(usize, usize)> = (0..pairs.len()).map(|i| pairs.get(i)).collect();
+        let n = listed.len();
+        listed.sort_unstable();
+        listed.dedup();
+        if listed.len() != n {
+            return false;
+        }
+        for y in 0..self.grid.height() {
+            for x in 0..self.grid.width() {
+                let idx = self.grid.index(x, y);
+                for (k, &off) in self.copy_offsets.iter().enumerate() {
+                    let nb = self.grid.at((idx as isize + off) as usize);
+                    if nb != self.grid.at(idx)
+                        && nb != wall
+                        && listed.binary_search(&(idx, k)).is_err()
+                    {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
     }
 
     pub fn copy_neighborhood(&self) -> &Neighborhood {
@@ -82,7 +163,10 @@ impl Simulation {
 
     /// Replaces the tracked energy by a full recomputation (after the lattice was edited
     /// outside the dynamics, e.g. by a shear slide) and returns it.
+    /// Call this after any edit of `grid` outside the dynamics: it also drops the sampler's
+    /// candidate pairs, which are rebuilt on the next MCS.
     pub fn resync_energy(&mut self) -> f64 {
+        self.pairs = None;
         self.cells.recount(self.grid.interior().iter());
         self.energy = self.recompute_energy();
         self.energy
@@ -90,15 +174,21 @@ impl Simulation {
 
     /// Runs `n` Monte Carlo steps at temperature `temperature` (0 accepts exactly ΔH ≤ 0).
     pub fn run_mcs(&mut self, n: u64, temperature: f64) {
+        self.acceptor.set_temperature(temperature);
         let attempts = n * self.grid.sites() as u64;
-        for _ in 0..attempts {
-            self.attempt(temperature);
+        match self.sampler {
+            Sampler::Naive => {
+                for _ in 0..attempts {
+                    self.attempt(temperature);
+                }
+            }
+            Sampler::Skip => self.run_skipping(attempts, temperature),
         }
         self.mcs += n;
     }
 
-    /// One copy attempt: a random site takes the id of a random copy neighbour with the
-    /// Metropolis probability.
+    /// One copy attempt of the naive sampler: a random site takes the id of a random copy
+    /// neighbour with the Metropolis probability.
     #[inline(always)]
     pub fn attempt(&mut self, temperature: f64) {
         let (w, h) = (self.grid.width(), self.grid.height());
@@ -107,15 +197,29 @@ impl Simulation {
         let (x, y) = (site % w, site / w);
         let k = self.rng.random_range(0..self.copy_offsets.len() as u32) as usize;
         let idx = self.grid.index(x, y);
+        self.try_copy(idx, k, temperature);
+    }
+
+    /// Interior (x, y) of a storage index.
+    #[inline(always)]
+    fn coordinates(&self, idx: usize) -> (usize, usize) {
+        let (stride, pad) = (self.grid.stride(), self.grid.pad());
+        (idx % stride - pad, idx / stride - pad)
+    }
+
+    /// The Metropolis step on pair (site at storage index `idx`, copy neighbour `k`). Returns
+    /// whether the site changed.
+    #[inline(always)]
+    fn try_copy(&mut self, idx: usize, k: usize, temperature: f64) -> bool {
         let old = self.grid.at(idx);
         let new = self.grid.at((idx as isize + self.copy_offsets[k]) as usize);
         if new == old || new == self.cells.wall_id() {
-            return;
+            return false;
         }
         if self.freeze_cavity
             && (self.cells.kind(old) == kind::CAVITY || self.cells.kind(new) == kind::CAVITY)
         {
-            return;
+            return false;
         }
         self.stats.evaluated += 1;
         let dh = self
@@ -124,15 +228,98 @@ impl Simulation {
         let accept = if dh <= 0.0 {
             true
         } else if temperature > 0.0 {
-            self.rng.random::<f64>() < (-dh / temperature).exp()
+            self.rng.random::<f64>() < self.acceptor.probability(dh)
         } else {
             false
         };
         if accept {
+            let (x, y) = self.coordinates(idx);
             self.grid.set(x, y, new);
             self.cells.transfer(old, new);
             self.energy += dh;
             self.stats.accepted += 1;
+        }
+        accept
+    }
+
+    /// `attempts` naive-equivalent attempts with the skip sampler.
+    ///
+    /// Candidates are drawn from a fixed capacity `C ≥ |pairs|`: an index past the end is a
+    /// phantom pair, a no-op like a stale one. With C fixed between resizes, the number of
+    /// skipped attempts per draw is geometric with the constant p = C / (sites · K), sampled
+    /// from a precomputed table.
+    fn run_skipping(&mut self, attempts: u64, temperature: f64) {
+        let wall = self.cells.wall_id();
+        let mut pairs = match self.pairs.take() {
+            Some(p) => p,
+            None => PairSet::build(&self.grid, &self.copy_offsets, wall),
+        };
+        let total_pairs = (self.grid.sites() * self.copy_offsets.len()) as u64;
+        let mut remaining = attempts;
+        let mut capacity = 0u64;
+        let mut skip = Geometric::default();
+        loop {
+            let len = pairs.len() as u64;
+            if len == 0 {
+                break;
+            }
+            if len > capacity {
+                capacity = (len + len / 4 + 1).min(total_pairs);
+                skip = Geometric::new(capacity as f64 / total_pairs as f64);
+            }
+            // Memoryless, so cutting the wait at the end of the budget is exact.
+            let skipped = skip.sample(&mut self.rng);
+            if skipped >= remaining {
+                break;
+            }
+            remaining -= skipped + 1;
+            let i = self.rng.random_range(0..capacity);
+            let stale = if i < len {
+                let (idx, k) = pairs.get(i as usize);
+                let before = self.stats.evaluated;
+                if self.try_copy(idx, k, temperature) {
+                    self.refresh_pairs_around(&mut pairs, idx);
+                }
+                self.stats.evaluated == before
+            } else {
+                false
+            };
+            if pairs.note_draw(stale) {
+                pairs.compact(&self.grid, &self.copy_offsets);
+                capacity = 0;
+            }
+        }
+        self.stats.attempts += attempts;
+        self.pairs = Some(pairs);
+    }
+
+    /// After site `idx` took id `new`, a pair between it and copy neighbour k, in either
+    /// direction, is unlike exactly when that neighbour's id differs from `new`.
+    #[inline(always)]
+    fn refresh_pairs_around(&self, pairs: &mut PairSet, idx: usize) {
+        let wall = self.cells.wall_id();
+        let new = self.grid.at(idx);
+        let (x, y) = self.coordinates(idx);
+        let r = self.copy_reach;
+        let (w, h) = (self.grid.width(), self.grid.height());
+        let inner = x >= r && x + r < w && y >= r && y + r < h;
+        for (k, &off) in self.copy_offsets.iter().enumerate() {
+            let nb_idx = (idx as isize + off) as usize;
+            let nb = self.grid.at(nb_idx);
+            if nb == new || nb == wall {
+                continue;
+            }
+            pairs.insert(idx, k);
+            let canonical = if inner {
+                nb_idx
+            } else {
+                // A ghost neighbour: key the pair by the interior site it mirrors.
+                let (dx, dy) = self.copy_neighborhood.offsets()[k];
+                let nx = (x as isize + dx as isize).rem_euclid(w as isize) as usize;
+                let ny = (y as isize + dy as isize).rem_euclid(h as isize) as usize;
+                self.grid.index(nx, ny)
+            };
+            pairs.insert(canonical, self.copy_opposite[k]);
         }
     }
 
@@ -149,5 +336,6 @@ impl Simulation {
         self.grid.set(x, y, new);
         self.cells.transfer(old, new);
         self.energy += dh;
+        self.pairs = None;
     }
 }

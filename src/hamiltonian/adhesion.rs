@@ -10,6 +10,9 @@ pub struct Adhesion {
     neighborhood: Neighborhood,
     /// Storage offsets of the full stencil, for the grid this term was built for.
     offsets: Vec<isize>,
+    /// The one J of every pair that can occur (bubble–bubble, bubble–cavity, site–wall), when
+    /// they are all equal: ΔH then only counts neighbours, with no type lookups.
+    uniform: Option<f64>,
 }
 
 impl Adhesion {
@@ -23,11 +26,27 @@ impl Adhesion {
             .iter()
             .map(|&(dx, dy)| grid.offset(dx, dy))
             .collect();
+        let (c, b, w) = (
+            kind::CAVITY as usize,
+            kind::BUBBLE as usize,
+            kind::WALL as usize,
+        );
+        let jb = j[b][b];
+        let uniform = [j[c][b], j[b][c], j[b][w], j[w][b], j[c][w], j[w][c]]
+            .iter()
+            .all(|&v| v == jb)
+            .then_some(jb);
         Self {
             j,
             neighborhood,
             offsets,
+            uniform,
         }
+    }
+
+    /// The common J when all pair energies are equal.
+    pub fn uniform_j(&self) -> Option<f64> {
+        self.uniform
     }
 
     pub fn neighborhood(&self) -> &Neighborhood {
@@ -42,6 +61,26 @@ impl Adhesion {
     /// Change of boundary energy when the site at storage index `site` goes from `old` to `new`.
     #[inline(always)]
     pub fn delta_h(&self, grid: &Grid, cells: &Cells, site: usize, old: u32, new: u32) -> f64 {
+        match self.uniform {
+            Some(j) => self.delta_h_uniform(grid, site, old, new, j),
+            None => self.delta_h_general(grid, cells, site, old, new),
+        }
+    }
+
+    /// ΔH = J·(#neighbours of id `old` − #neighbours of id `new`) when every J is the same.
+    #[inline(always)]
+    fn delta_h_uniform(&self, grid: &Grid, site: usize, old: u32, new: u32, j: f64) -> f64 {
+        let (mut n_old, mut n_new) = (0i32, 0i32);
+        for &off in &self.offsets {
+            let n = grid.at((site as isize + off) as usize);
+            n_old += (n == old) as i32;
+            n_new += (n == new) as i32;
+        }
+        j * (n_old - n_new) as f64
+    }
+
+    #[inline(always)]
+    fn delta_h_general(&self, grid: &Grid, cells: &Cells, site: usize, old: u32, new: u32) -> f64 {
         let (k_old, k_new) = (cells.kind(old) as usize, cells.kind(new) as usize);
         let (j_old, j_new) = (&self.j[k_old], &self.j[k_new]);
         let mut dh = 0.0;

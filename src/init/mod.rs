@@ -94,7 +94,9 @@ pub fn assemble(
     grid.refresh_ghosts();
     let ham = hamiltonian(config, &grid);
     let copy = Neighborhood::new(config.model.copy_order).expect("validated copy_order");
-    Ok(Simulation::new(grid, cells, ham, copy, seed))
+    let mut sim = Simulation::new(grid, cells, ham, copy, seed);
+    sim.sampler = config.engine.sampler;
+    Ok(sim)
 }
 
 /// The seeded label field of a generated foam, before relaxation.

@@ -1,0 +1,44 @@
+//! Metropolis acceptance with a table of exp(−ΔH/T) for integer ΔH (the common case of integer
+//! J, λ and target areas); other ΔH fall back to `exp`. Table entries are computed by the same
+//! expression as the fallback, so the two paths agree bit for bit.
+
+const TABLE_LEN: usize = 4096;
+
+#[derive(Debug, Clone, Default)]
+pub struct Acceptor {
+    temperature: f64,
+    table: Vec<f64>,
+}
+
+impl Acceptor {
+    /// Prepares the table for `temperature` (no work if it is already current).
+    pub fn set_temperature(&mut self, temperature: f64) {
+        if self.temperature == temperature && !self.table.is_empty() {
+            return;
+        }
+        self.temperature = temperature;
+        self.table = (0..TABLE_LEN)
+            .map(|i| boltzmann(i as f64, temperature))
+            .collect();
+    }
+
+    /// Probability of accepting an uphill move `dh > 0`.
+    #[inline(always)]
+    pub fn probability(&self, dh: f64) -> f64 {
+        let i = dh as usize;
+        if i as f64 == dh && i < TABLE_LEN {
+            self.table[i]
+        } else {
+            boltzmann(dh, self.temperature)
+        }
+    }
+}
+
+#[inline(always)]
+fn boltzmann(dh: f64, temperature: f64) -> f64 {
+    if temperature > 0.0 {
+        (-dh / temperature).exp()
+    } else {
+        0.0
+    }
+}

@@ -1,0 +1,47 @@
+//! Exact geometric variates for a fixed success probability p: the number of failed Bernoulli
+//! trials before the first success, P(G ≥ g) = (1 − p)^g.
+//!
+//! Thresholds ⌊(1 − p)^g·2⁶⁴⌋ turn one 64-bit random word into G by counting how many it lies
+//! under; a word under every threshold means G ≥ g_max, and since G is memoryless the rest is
+//! drawn afresh. No logarithm per draw.
+
+use rand::Rng;
+
+#[derive(Debug, Clone, Default)]
+pub struct Geometric {
+    thresholds: Vec<u64>,
+}
+
+impl Geometric {
+    pub fn new(p: f64) -> Self {
+        let q = (1.0 - p).clamp(0.0, 1.0);
+        let mut thresholds = Vec::new();
+        let mut t = 1.0f64;
+        while thresholds.len() < 256 {
+            t *= q;
+            let v = t * 18_446_744_073_709_551_616.0; // 2^64
+            if v < 1.0 {
+                break;
+            }
+            thresholds.push(if v >= u64::MAX as f64 {
+                u64::MAX
+            } else {
+                v as u64
+            });
+        }
+        Self { thresholds }
+    }
+
+    #[inline(always)]
+    pub fn sample<R: Rng>(&self, rng: &mut R) -> u64 {
+        let mut total = 0u64;
+        loop {
+            let r = rng.next_u64();
+            let g = self.thresholds.iter().take_while(|&&t| r < t).count();
+            total += g as u64;
+            if g < self.thresholds.len() {
+                return total;
+            }
+        }
+    }
+}

@@ -1,0 +1,134 @@
+//! The skip sampler is the naive sampler's Markov chain: its candidate set stays complete, its
+//! geometric waits have the right law, and equilibrium averages and the cavity's relaxation
+//! time agree with the reference within 3 standard errors over 8 seeds each.
+
+mod common;
+
+use common::small_config;
+use froth::engine::{Geometric, Sampler};
+use froth::experiment::Experiment;
+use froth::fit::relaxation_fit;
+use froth::init;
+use rand::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+fn mean_se(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0);
+    (m, (var / n).sqrt())
+}
+
+fn assert_agree(name: &str, a: &[f64], b: &[f64]) {
+    let ((ma, sa), (mb, sb)) = (mean_se(a), mean_se(b));
+    let z = (ma - mb) / (sa * sa + sb * sb).sqrt();
+    assert!(
+        z.abs() < 3.0,
+        "{name}: naive {ma} ± {sa}, skip {mb} ± {sb} ({z:.2} standard errors)"
+    );
+}
+
+#[test]
+fn candidate_pairs_stay_complete_through_the_dynamics() {
+    for (order, boundary) in [(1, "walls"), (2, "periodic"), (3, "walls")] {
+        let text = format!(
+            "[model]\ncopy_order = {order}\nboundary_y = \"{boundary}\"\n[foam]\nbubbles_x = 8\nbubbles_y = 8\nbubble_area = 40\n[cavity]\narea_ratio = 4.0\n[engine]\nsampler = \"skip\""
+        );
+        let cfg = froth::Config::from_toml_str(&text, "t.toml", None).unwrap();
+        let mut sim = init::prepare(&cfg).unwrap();
+        for t in [6.0, 0.0, 3.0] {
+            sim.run_mcs(15, t);
+            assert!(
+                sim.candidate_pairs_are_complete(),
+                "copy order {order}, {boundary}, T = {t}"
+            );
+        }
+        let full = sim.recompute_energy();
+        assert!((sim.energy() - full).abs() < 1e-6 * full);
+    }
+}
+
+#[test]
+fn geometric_waits_have_the_geometric_law() {
+    for p in [0.9, 0.3, 0.05] {
+        let g = Geometric::new(p);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+        let n = 200_000;
+        let draws: Vec<f64> = (0..n).map(|_| g.sample(&mut rng) as f64).collect();
+        let (m, se) = mean_se(&draws);
+        let expected = (1.0 - p) / p;
+        assert!(
+            (m - expected).abs() < 4.0 * se,
+            "p = {p}: mean {m} ± {se}, expected {expected}"
+        );
+        let zeros = draws.iter().filter(|&&d| d == 0.0).count() as f64 / n as f64;
+        let se0 = (p * (1.0 - p) / n as f64).sqrt();
+        assert!((zeros - p).abs() < 4.0 * se0, "p = {p}: P(0) = {zeros}");
+    }
+}
+
+/// Mean energy, bubble-area variance and acceptance rate of one equilibrium run.
+fn equilibrium(sampler: Sampler, seed: u64) -> [f64; 3] {
+    let mut cfg = small_config();
+    cfg.seed = seed;
+    cfg.engine.sampler = sampler;
+    let mut sim = init::prepare(&cfg).unwrap();
+    sim.run_mcs(100, 3.0);
+    let (mut energy, mut var, mut samples) = (0.0, 0.0, 0.0);
+    let before = sim.stats;
+    for _ in 0..20 {
+        sim.run_mcs(10, 3.0);
+        energy += sim.energy();
+        let areas: Vec<f64> = sim.cells.areas()[1..].iter().map(|&a| a as f64).collect();
+        let m = areas.iter().sum::<f64>() / areas.len() as f64;
+        var += areas.iter().map(|a| (a - m).powi(2)).sum::<f64>() / areas.len() as f64;
+        samples += 1.0;
+    }
+    let acceptance = (sim.stats.accepted - before.accepted) as f64
+        / (sim.stats.attempts - before.attempts) as f64;
+    [energy / samples, var / samples, acceptance]
+}
+
+#[test]
+fn equilibrium_averages_agree_with_the_reference() {
+    let seeds = 0..8;
+    let naive: Vec<[f64; 3]> = seeds
+        .clone()
+        .map(|s| equilibrium(Sampler::Naive, s))
+        .collect();
+    let skip: Vec<[f64; 3]> = seeds.map(|s| equilibrium(Sampler::Skip, 100 + s)).collect();
+    for (i, name) in ["mean energy", "bubble area variance", "acceptance rate"]
+        .iter()
+        .enumerate()
+    {
+        let a: Vec<f64> = naive.iter().map(|r| r[i]).collect();
+        let b: Vec<f64> = skip.iter().map(|r| r[i]).collect();
+        assert_agree(name, &a, &b);
+    }
+}
+
+/// The cavity's relaxation time in one sheared run.
+fn tau(sampler: Sampler, seed: u64) -> f64 {
+    let text = "[foam]\nbubbles_x = 12\nbubbles_y = 12\nbubble_area = 40\n[cavity]\narea_ratio = 10.0\naspect = 2.5\n\
+                [protocol]\nmax_angle_deg = 27.0\ncycles = 6\nhot_mcs = 50\ncold_mcs = 50\ntemperature = 3.0";
+    let mut cfg = froth::Config::from_toml_str(text, "tau.toml", None).unwrap();
+    cfg.seed = seed;
+    cfg.engine.sampler = sampler;
+    let mut exp = Experiment::new(&cfg).unwrap();
+    while !exp.finished() {
+        exp.step();
+    }
+    let (t, e): (Vec<f64>, Vec<f64>) = exp
+        .rows
+        .iter()
+        .map(|r| (r.mcs as f64, r.eccentricity))
+        .unzip();
+    relaxation_fit(&t, &e).expect("the cavity rounds").tau
+}
+
+#[test]
+fn cavity_relaxation_time_agrees_with_the_reference() {
+    let naive: Vec<f64> = (0..8).map(|s| tau(Sampler::Naive, s)).collect();
+    let skip: Vec<f64> = (0..8).map(|s| tau(Sampler::Skip, 50 + s)).collect();
+    assert_agree("τ_c", &naive, &skip);
+}
