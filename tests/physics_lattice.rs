@@ -81,3 +81,21 @@ fn ghosts_follow_every_write_periodic_and_walls() {
         );
     }
 }
+
+proptest::proptest! {
+    #[test]
+    fn fast_division_is_exact(n in 0usize..(1 << 32), d in 1usize..(1 << 32)) {
+        let f = froth::lattice::FastDiv::new(d);
+        proptest::prop_assert_eq!(f.div_rem(n), (n / d, n % d));
+    }
+}
+
+#[test]
+fn fast_division_is_exact_at_the_edges() {
+    for d in [1usize, 2, 3, 7, 171, 175, 4100, (1 << 32) - 1] {
+        let f = froth::lattice::FastDiv::new(d);
+        for n in [0usize, 1, d - 1, d, d + 1, (1 << 32) - 1, (1 << 32) - 2] {
+            assert_eq!(f.div_rem(n), (n / d, n % d), "{n} / {d}");
+        }
+    }
+}

@@ -34,7 +34,7 @@ fn assert_same_run(a: &Path, b: &Path) {
         v.sort();
         v
     };
-    assert_eq!(list(a), list(b));
+    assert_eq!(list(a), list(b), "the same files, no stray temporaries");
     for f in list(a) {
         assert_eq!(
             std::fs::read(a.join(&f)).unwrap(),

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::cells::{kind, Cells};
 use crate::hamiltonian::Hamiltonian;
-use crate::lattice::{Grid, Neighborhood};
+use crate::lattice::{FastDiv, Grid, Neighborhood};
 
 /// Counters of the dynamics since the simulation was built.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -55,6 +55,11 @@ pub struct Simulation {
     copy_opposite: Vec<usize>,
     /// Reach of the copy stencil: sites this close to an edge have ghost neighbours.
     copy_reach: usize,
+    /// log2 of the copy stencil size rounded up to a power of two: one draw below
+    /// `sites << copy_shift` picks a site and a neighbour together.
+    copy_shift: u32,
+    width_div: FastDiv,
+    stride_div: FastDiv,
     pub rng: Xoshiro256PlusPlus,
     /// H tracked incrementally by summing accepted ΔH.
     energy: f64,
@@ -96,6 +101,9 @@ impl Simulation {
             })
             .collect();
         let copy_reach = copy_neighborhood.reach();
+        let copy_shift = copy_neighborhood.len().next_power_of_two().trailing_zeros();
+        let width_div = FastDiv::new(grid.width());
+        let stride_div = FastDiv::new(grid.stride());
         let energy = hamiltonian.total(&grid, &cells);
         Self {
             grid,
@@ -105,6 +113,9 @@ impl Simulation {
             copy_offsets,
             copy_opposite,
             copy_reach,
+            copy_shift,
+            width_div,
+            stride_div,
             rng: Xoshiro256PlusPlus::seed_from_u64(seed),
             energy,
             mcs: 0,
@@ -191,11 +202,19 @@ impl Simulation {
     /// neighbour with the Metropolis probability.
     #[inline(always)]
     pub fn attempt(&mut self, temperature: f64) {
-        let (w, h) = (self.grid.width(), self.grid.height());
         self.stats.attempts += 1;
-        let site = self.rng.random_range(0..(w * h) as u32) as usize;
-        let (x, y) = (site % w, site / w);
-        let k = self.rng.random_range(0..self.copy_offsets.len() as u32) as usize;
+        // One uniform draw over (site, padded neighbour slot); slots past the stencil are
+        // drawn again, so (site, k) is uniform over sites × stencil.
+        let draws = (self.grid.sites() as u64) << self.copy_shift;
+        let mask = (1u64 << self.copy_shift) - 1;
+        let pair = loop {
+            let r = self.rng.random_range(0..draws);
+            if ((r & mask) as usize) < self.copy_offsets.len() {
+                break r;
+            }
+        };
+        let k = (pair & mask) as usize;
+        let (y, x) = self.width_div.div_rem((pair >> self.copy_shift) as usize);
         let idx = self.grid.index(x, y);
         self.try_copy(idx, k, temperature);
     }
@@ -203,8 +222,9 @@ impl Simulation {
     /// Interior (x, y) of a storage index.
     #[inline(always)]
     fn coordinates(&self, idx: usize) -> (usize, usize) {
-        let (stride, pad) = (self.grid.stride(), self.grid.pad());
-        (idx % stride - pad, idx / stride - pad)
+        let pad = self.grid.pad();
+        let (row, col) = self.stride_div.div_rem(idx);
+        (col - pad, row - pad)
     }
 
     /// The Metropolis step on pair (site at storage index `idx`, copy neighbour `k`). Returns

@@ -8,6 +8,7 @@ use serde::Serialize;
 use super::{Experiment, Row};
 use crate::config::{render_toml, Config};
 use crate::error::{FrothError, Result};
+use crate::io::atomic::remove_temporaries;
 use crate::io::{csv_bytes, image::foam_png, json_bytes, npy::encode_labels, write_atomic};
 use crate::measure::cell_stats;
 
@@ -41,7 +42,7 @@ impl RunDir {
         })
     }
 
-    /// An existing run directory, for `--resume`.
+    /// An existing run directory, for `--resume`; temporaries of a killed writer are removed.
     pub fn open(root: &Path) -> Result<Self> {
         if !root.join("config.toml").is_file() {
             return Err(FrothError::Input {
@@ -49,6 +50,8 @@ impl RunDir {
                 message: "not a froth run directory (no config.toml)".into(),
             });
         }
+        remove_temporaries(root);
+        remove_temporaries(&root.join("snapshots"));
         Ok(Self {
             root: root.to_path_buf(),
         })

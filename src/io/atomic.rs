@@ -7,6 +7,22 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{FrothError, Result};
 
+/// Whether a file name is one of [`write_atomic`]'s temporaries.
+pub fn is_temporary(name: &str) -> bool {
+    name.starts_with('.') && name.contains(".tmp")
+}
+
+/// Removes temporaries left in `dir` by a process killed mid-write.
+pub fn remove_temporaries(dir: &Path) {
+    if let Ok(entries) = fs::read_dir(dir) {
+        for e in entries.flatten() {
+            if is_temporary(&e.file_name().to_string_lossy()) {
+                let _ = fs::remove_file(e.path());
+            }
+        }
+    }
+}
+
 fn temp_path(path: &Path) -> PathBuf {
     let name = path
         .file_name()

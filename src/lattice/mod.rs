@@ -1,7 +1,9 @@
 //! The square lattice: id storage with boundary layers, and neighbour stencils.
 
+mod fastdiv;
 mod grid;
 mod neighborhood;
 
+pub use fastdiv::FastDiv;
 pub use grid::{BoundaryY, Grid};
 pub use neighborhood::{Neighborhood, MAX_ORDER};
