@@ -188,21 +188,35 @@ impl Simulation {
         self.acceptor.set_temperature(temperature);
         let attempts = n * self.grid.sites() as u64;
         match self.sampler {
-            Sampler::Naive => {
-                for _ in 0..attempts {
-                    self.attempt(temperature);
-                }
-            }
+            Sampler::Naive => self.run_naive(attempts, temperature),
             Sampler::Skip => self.run_skipping(attempts, temperature),
         }
         self.mcs += n;
     }
 
-    /// One copy attempt of the naive sampler: a random site takes the id of a random copy
-    /// neighbour with the Metropolis probability.
+    /// `attempts` naive attempts, drawn in blocks: a block's (site, neighbour) choices are drawn
+    /// first, then tried in order. The choices do not depend on the state, so this is the same
+    /// chain; having the block's addresses ahead lets the memory loads overlap.
+    fn run_naive(&mut self, attempts: u64, temperature: f64) {
+        const BLOCK: usize = 64;
+        let mut block = [(0usize, 0usize); BLOCK];
+        let mut left = attempts;
+        while left > 0 {
+            let n = (left as usize).min(BLOCK);
+            for slot in &mut block[..n] {
+                *slot = self.draw_pair();
+            }
+            for &(idx, k) in &block[..n] {
+                self.try_copy(idx, k, temperature);
+            }
+            left -= n as u64;
+        }
+        self.stats.attempts += attempts;
+    }
+
+    /// A uniform (site, copy neighbour) pair: storage index and neighbour slot.
     #[inline(always)]
-    pub fn attempt(&mut self, temperature: f64) {
-        self.stats.attempts += 1;
+    fn draw_pair(&mut self) -> (usize, usize) {
         // One uniform draw over (site, padded neighbour slot); slots past the stencil are
         // drawn again, so (site, k) is uniform over sites × stencil.
         let draws = (self.grid.sites() as u64) << self.copy_shift;
@@ -213,9 +227,16 @@ impl Simulation {
                 break r;
             }
         };
-        let k = (pair & mask) as usize;
         let (y, x) = self.width_div.div_rem((pair >> self.copy_shift) as usize);
-        let idx = self.grid.index(x, y);
+        (self.grid.index(x, y), (pair & mask) as usize)
+    }
+
+    /// One copy attempt of the naive sampler: a random site takes the id of a random copy
+    /// neighbour with the Metropolis probability.
+    #[inline(always)]
+    pub fn attempt(&mut self, temperature: f64) {
+        self.stats.attempts += 1;
+        let (idx, k) = self.draw_pair();
         self.try_copy(idx, k, temperature);
     }
 

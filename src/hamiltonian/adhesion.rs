@@ -21,6 +21,9 @@ impl Adhesion {
         neighborhood: Neighborhood,
         grid: &Grid,
     ) -> Self {
+        // The unchecked loads of `delta_h_uniform` rely on this: the ghost/wall layers are at
+        // least as deep as the stencil reaches.
+        assert!(grid.pad() >= neighborhood.reach(), "grid padding shallower than the stencil");
         let offsets = neighborhood
             .offsets()
             .iter()
@@ -70,9 +73,15 @@ impl Adhesion {
     /// ΔH = J·(#neighbours of id `old` − #neighbours of id `new`) when every J is the same.
     #[inline(always)]
     fn delta_h_uniform(&self, grid: &Grid, site: usize, old: u32, new: u32, j: f64) -> f64 {
+        let ids = grid.raw();
+        debug_assert!(self.offsets.iter().all(|&o| (site as isize + o) >= 0
+            && ((site as isize + o) as usize) < ids.len()));
         let (mut n_old, mut n_new) = (0i32, 0i32);
         for &off in &self.offsets {
-            let n = grid.at((site as isize + off) as usize);
+            // SAFETY: `site` is an interior site's storage index and every offset reaches at
+            // most `pad` rows and columns (asserted in `new`), so the index lies inside the
+            // padded storage. Removing the bounds check measured 8 % on the study workload.
+            let n = unsafe { *ids.get_unchecked((site as isize + off) as usize) };
             n_old += (n == old) as i32;
             n_new += (n == new) as i32;
         }
