@@ -5,7 +5,8 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::config::{BoundaryY, Config, InitSource};
+use crate::config::{BoundaryY, Config, EngineConfig, InitSource};
+use crate::engine::Sampler;
 use crate::error::Result;
 use crate::experiment::Experiment;
 use crate::init;
@@ -17,6 +18,7 @@ pub const WORKLOADS: [&str; 4] = ["peer-foam", "study-63", "study-99", "large"];
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchResult {
     pub workload: String,
+    pub sampler: Sampler,
     pub sites: usize,
     pub threads: usize,
     pub mcs: u64,
@@ -63,12 +65,24 @@ fn peak_rss_bytes() -> u64 {
         .map_or(0, |kb| kb * 1024)
 }
 
-fn result(workload: &str, sites: usize, mcs: u64, seconds: f64) -> BenchResult {
+fn result(
+    workload: &str,
+    engine: &EngineConfig,
+    sites: usize,
+    mcs: u64,
+    seconds: f64,
+) -> BenchResult {
     let s = seconds.max(1e-9);
+    let threads = match (engine.sampler, engine.threads) {
+        (Sampler::Stripes, 0) => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        (Sampler::Stripes, n) => n,
+        _ => 1,
+    };
     BenchResult {
         workload: workload.to_string(),
+        sampler: engine.sampler,
         sites,
-        threads: 1,
+        threads,
         mcs,
         seconds,
         mcs_per_second: mcs as f64 / s,
@@ -77,24 +91,34 @@ fn result(workload: &str, sites: usize, mcs: u64, seconds: f64) -> BenchResult {
     }
 }
 
-/// Runs one workload for `mcs` timed MCS (after its warm-up).
-pub fn run_workload(name: &str, mcs: u64, peer_labels: &Path) -> Result<BenchResult> {
+/// Runs one workload for `mcs` timed MCS (after its warm-up) with the given engine.
+pub fn run_workload(
+    name: &str,
+    mcs: u64,
+    peer_labels: &Path,
+    engine: &EngineConfig,
+) -> Result<BenchResult> {
     match name {
         "peer-foam" => {
-            let cfg = peer_config(peer_labels);
+            let mut cfg = peer_config(peer_labels);
+            cfg.engine = engine.clone();
             let mut sim = init::prepare(&cfg)?;
             sim.run_mcs(1000, 1.0);
             let t = Instant::now();
             sim.run_mcs(mcs, 1.0);
             Ok(result(
                 name,
+                engine,
                 sim.grid.sites(),
                 mcs,
                 t.elapsed().as_secs_f64(),
             ))
         }
         "study-63" | "study-99" => {
-            let mut cfg = Config::default();
+            let mut cfg = Config {
+                engine: engine.clone(),
+                ..Config::default()
+            };
             cfg.foam.bubble_area = if name == "study-63" { 63 } else { 99 };
             let per_cycle = cfg.mcs_per_cycle();
             cfg.protocol.cycles = mcs.div_ceil(per_cycle).max(1);
@@ -106,24 +130,29 @@ pub fn run_workload(name: &str, mcs: u64, peer_labels: &Path) -> Result<BenchRes
             let done = exp.sim.mcs;
             Ok(result(
                 name,
+                engine,
                 exp.sim.grid.sites(),
                 done,
                 t.elapsed().as_secs_f64(),
             ))
         }
         "large" => {
-            let mut cfg = Config::default();
+            let mut cfg = Config {
+                engine: engine.clone(),
+                ..Config::default()
+            };
             cfg.model.boundary_y = BoundaryY::Periodic;
             cfg.cavity.area_ratio = 0.0;
             // 4096 × 4096 sites of 63-site hexagons: 8.53 × 7.39 sites per bubble.
             cfg.foam.bubbles_x = 480;
             cfg.foam.bubbles_y = 554;
-            cfg.foam.relax_mcs = 0;
+            cfg.foam.relax_mcs = 5;
             let mut sim = init::prepare(&cfg)?;
             let t = Instant::now();
             sim.run_mcs(mcs, cfg.protocol.temperature);
             Ok(result(
                 name,
+                engine,
                 sim.grid.sites(),
                 mcs,
                 t.elapsed().as_secs_f64(),

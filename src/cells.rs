@@ -92,6 +92,11 @@ impl Cells {
         }
     }
 
+    /// Every area counter, the wall's included, for the parallel sampler.
+    pub fn areas_mut(&mut self) -> &mut [i64] {
+        &mut self.areas
+    }
+
     pub fn areas(&self) -> &[i64] {
         &self.areas[..self.len()]
     }

@@ -132,3 +132,70 @@ fn cavity_relaxation_time_agrees_with_the_reference() {
     let skip: Vec<f64> = (0..8).map(|s| tau(Sampler::Skip, 50 + s)).collect();
     assert_agree("τ_c", &naive, &skip);
 }
+
+fn stripes_config(seed: u64, threads: usize, sampler: Sampler) -> froth::Config {
+    let text = "[model]\nboundary_y = \"periodic\"\n[foam]\nbubbles_x = 16\nbubbles_y = 24\nbubble_area = 40\n[cavity]\narea_ratio = 6.0";
+    let mut cfg = froth::Config::from_toml_str(text, "stripes.toml", None).unwrap();
+    cfg.seed = seed;
+    cfg.engine.sampler = sampler;
+    cfg.engine.threads = threads;
+    cfg
+}
+
+#[test]
+fn stripes_give_the_same_result_for_any_thread_count_and_exact_energy() {
+    let run = |threads: usize| {
+        let mut sim = init::prepare(&stripes_config(3, threads, Sampler::Stripes)).unwrap();
+        assert!(
+            froth::engine::stripe_count(sim.grid.height(), 2) >= 4,
+            "several stripes"
+        );
+        sim.run_mcs(40, 3.0);
+        let full = sim.recompute_energy();
+        assert!(
+            (sim.energy() - full).abs() < 1e-6 * full,
+            "tracked {} vs {full}",
+            sim.energy()
+        );
+        let mut counted = vec![0i64; sim.cells.len()];
+        sim.grid
+            .interior()
+            .iter()
+            .for_each(|&i| counted[i as usize] += 1);
+        assert_eq!(sim.cells.areas(), &counted[..]);
+        sim.grid.interior()
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(3));
+}
+
+#[test]
+fn stripes_equilibrium_agrees_with_the_reference() {
+    let measure = |sampler: Sampler, seed: u64| {
+        let mut sim = init::prepare(&stripes_config(seed, 2, sampler)).unwrap();
+        sim.run_mcs(60, 3.0);
+        let before = sim.stats;
+        let (mut e, mut var) = (0.0, 0.0);
+        for _ in 0..10 {
+            sim.run_mcs(10, 3.0);
+            e += sim.energy() / 10.0;
+            let areas: Vec<f64> = sim.cells.areas()[1..].iter().map(|&a| a as f64).collect();
+            let m = areas.iter().sum::<f64>() / areas.len() as f64;
+            var += areas.iter().map(|a| (a - m).powi(2)).sum::<f64>() / areas.len() as f64 / 10.0;
+        }
+        let acc = (sim.stats.accepted - before.accepted) as f64
+            / (sim.stats.attempts - before.attempts) as f64;
+        [e, var, acc]
+    };
+    let naive: Vec<[f64; 3]> = (0..8).map(|s| measure(Sampler::Naive, s)).collect();
+    let stripes: Vec<[f64; 3]> = (0..8).map(|s| measure(Sampler::Stripes, 20 + s)).collect();
+    for (i, name) in ["mean energy", "bubble area variance", "acceptance rate"]
+        .iter()
+        .enumerate()
+    {
+        let a: Vec<f64> = naive.iter().map(|r| r[i]).collect();
+        let b: Vec<f64> = stripes.iter().map(|r| r[i]).collect();
+        assert_agree(name, &a, &b);
+    }
+}

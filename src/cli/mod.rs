@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use froth::config::render_toml;
+use froth::config::{EngineConfig, Sampler};
 use froth::experiment::{self, Hooks, Outcome, Progress};
 use froth::{Config, FrothError, Result};
 
@@ -53,6 +54,12 @@ pub enum Command {
         /// One JSON object per line instead of a table.
         #[arg(long)]
         json: bool,
+        /// Sampler: naive, skip or stripes.
+        #[arg(long, default_value = "naive")]
+        sampler: String,
+        /// Threads of the stripes sampler (0 = every core).
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
     },
 }
 
@@ -68,7 +75,29 @@ pub fn execute(cli: Cli) -> Result<i32> {
             mcs,
             peer_labels,
             json,
-        } => bench(workloads, mcs, peer_labels, json),
+            sampler,
+            threads,
+        } => {
+            let sampler = match sampler.as_str() {
+                "naive" => Sampler::Naive,
+                "skip" => Sampler::Skip,
+                "stripes" => Sampler::Stripes,
+                other => {
+                    return Err(FrothError::config(
+                        "command line",
+                        "--sampler",
+                        format!("unknown sampler `{other}`; allowed: naive, skip, stripes"),
+                    ))
+                }
+            };
+            bench(
+                workloads,
+                mcs,
+                peer_labels,
+                json,
+                &EngineConfig { sampler, threads },
+            )
+        }
         Command::Run {
             resume: Some(dir), ..
         } => run(None, &dir),
@@ -183,6 +212,7 @@ fn bench(
     mcs: u64,
     peer_labels: Option<PathBuf>,
     json: bool,
+    engine: &EngineConfig,
 ) -> Result<i32> {
     let names: Vec<String> = if workloads.is_empty() {
         froth::bench::WORKLOADS
@@ -195,8 +225,8 @@ fn bench(
     let labels = peer_labels.unwrap_or_else(froth::bench::default_peer_labels);
     if !json {
         println!(
-            "{:<10} {:>10} {:>7} {:>9} {:>10} {:>12} {:>10}",
-            "workload", "sites", "threads", "MCS", "MCS/s", "attempts/s", "peak MiB"
+            "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10} {:>12} {:>10}",
+            "workload", "sampler", "sites", "threads", "MCS", "MCS/s", "attempts/s", "peak MiB"
         );
     }
     for name in names {
@@ -205,13 +235,14 @@ fn bench(
         } else {
             mcs
         };
-        let r = froth::bench::run_workload(&name, n, &labels)?;
+        let r = froth::bench::run_workload(&name, n, &labels, engine)?;
         if json {
             println!("{}", serde_json::to_string(&r).unwrap_or_default());
         } else {
             println!(
-                "{:<10} {:>10} {:>7} {:>9} {:>10.1} {:>12.3e} {:>10.1}",
+                "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10.1} {:>12.3e} {:>10.1}",
                 r.workload,
+                format!("{:?}", r.sampler).to_lowercase(),
                 r.sites,
                 r.threads,
                 r.mcs,

@@ -29,10 +29,21 @@ pub struct Config {
 }
 
 /// How the dynamics is computed; never what it is (every choice is the same Markov chain).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EngineConfig {
     pub sampler: Sampler,
+    /// Threads of the stripe sampler (0 = every core).
+    pub threads: usize,
+}
+
+impl Default for EngineConfig {
+    fn default() -> Self {
+        Self {
+            sampler: Sampler::default(),
+            threads: 1,
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -126,9 +126,13 @@ checkpoint_every = {ce}
 
 [engine]
 # How copy attempts are drawn: "naive" (every attempt draws a site and a copy neighbour; the
-# reference) or "skip" (draws only candidate unlike pairs and skips the no-op attempts in
-# between: the same Markov chain, faster where bubble walls are sparse).
+# reference), "skip" (draws only candidate unlike pairs and skips the no-op attempts in
+# between: the same Markov chain, faster where bubble walls are sparse) or "stripes"
+# (alternate horizontal stripes of ≥ 32 rows updated in parallel: the same equilibrium, a
+# different update order, identical results for any thread count; for large lattices).
 sampler = {sampler}
+# Threads of the "stripes" sampler (0 = every core); the other samplers use one.
+threads = {threads}
 "#,
         seed = c.seed,
         boundary = string(boundary),
@@ -162,7 +166,9 @@ sampler = {sampler}
         sampler = string(match c.engine.sampler {
             Sampler::Naive => "naive",
             Sampler::Skip => "skip",
+            Sampler::Stripes => "stripes",
         }),
+        threads = c.engine.threads,
     );
     s
 }

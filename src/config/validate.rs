@@ -100,6 +100,8 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
         check_fits(c, file)?;
     }
 
+    int_in(file, "engine.threads", c.engine.threads as u64, 0, 1024)?;
+
     let o = &c.output;
     int_in(file, "output.png_scale", o.png_scale as u64, 1, 32)?;
     Ok(())

@@ -8,10 +8,12 @@
 mod boltzmann;
 mod geometric;
 mod pairs;
+mod stripes;
 
 pub use boltzmann::Acceptor;
 pub use geometric::Geometric;
 pub use pairs::PairSet;
+pub use stripes::{stripe_count, MIN_STRIPE_ROWS};
 
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -41,6 +43,9 @@ pub enum Sampler {
     Naive,
     /// Draws only candidate unlike pairs and skips the no-op attempts in between, exactly.
     Skip,
+    /// Updates alternate horizontal stripes in parallel (the same equilibrium, a different
+    /// update order; identical results for any thread count).
+    Stripes,
 }
 
 /// A lattice, its cells, its energy and the random stream that drives it.
@@ -73,6 +78,9 @@ pub struct Simulation {
     acceptor: Acceptor,
     /// The skip sampler's candidates; `None` until needed or after the grid was edited.
     pairs: Option<PairSet>,
+    /// Threads of the stripe sampler (0 = all cores).
+    pub threads: usize,
+    pool: Option<std::sync::Arc<rayon::ThreadPool>>,
 }
 
 impl Simulation {
@@ -83,7 +91,7 @@ impl Simulation {
         copy_neighborhood: Neighborhood,
         seed: u64,
     ) -> Self {
-        cells.recount(grid.interior().iter());
+        cells.recount(grid.interior_iter());
         let copy_offsets = copy_neighborhood
             .offsets()
             .iter()
@@ -124,6 +132,8 @@ impl Simulation {
             sampler: Sampler::default(),
             acceptor: Acceptor::default(),
             pairs: None,
+            threads: 1,
+            pool: None,
         }
     }
 
@@ -178,7 +188,7 @@ impl Simulation {
     /// candidate pairs, which are rebuilt on the next MCS.
     pub fn resync_energy(&mut self) -> f64 {
         self.pairs = None;
-        self.cells.recount(self.grid.interior().iter());
+        self.cells.recount(self.grid.interior_iter());
         self.energy = self.recompute_energy();
         self.energy
     }
@@ -190,8 +200,29 @@ impl Simulation {
         match self.sampler {
             Sampler::Naive => self.run_naive(attempts, temperature),
             Sampler::Skip => self.run_skipping(attempts, temperature),
+            Sampler::Stripes => {
+                let pool = self.thread_pool();
+                for _ in 0..n {
+                    self.stripe_mcs(temperature, &pool);
+                }
+            }
         }
         self.mcs += n;
+    }
+
+    /// The stripe sampler's worker threads, built on first use.
+    fn thread_pool(&mut self) -> std::sync::Arc<rayon::ThreadPool> {
+        let threads = self.threads;
+        self.pool
+            .get_or_insert_with(|| {
+                std::sync::Arc::new(
+                    rayon::ThreadPoolBuilder::new()
+                        .num_threads(threads)
+                        .build()
+                        .expect("a thread pool"),
+                )
+            })
+            .clone()
     }
 
     /// `attempts` naive attempts, drawn in blocks: a block's (site, neighbour) choices are drawn

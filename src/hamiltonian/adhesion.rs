@@ -1,7 +1,7 @@
 //! Boundary energy: Σ over unordered neighbour pairs of J(τᵢ, τⱼ)·(1 − δ(σᵢ, σⱼ)).
 
 use crate::cells::{kind, Cells};
-use crate::lattice::{Grid, Neighborhood};
+use crate::lattice::{Grid, Neighborhood, SiteRead};
 
 #[derive(Debug, Clone)]
 pub struct Adhesion {
@@ -23,7 +23,10 @@ impl Adhesion {
     ) -> Self {
         // The unchecked loads of `delta_h_uniform` rely on this: the ghost/wall layers are at
         // least as deep as the stencil reaches.
-        assert!(grid.pad() >= neighborhood.reach(), "grid padding shallower than the stencil");
+        assert!(
+            grid.pad() >= neighborhood.reach(),
+            "grid padding shallower than the stencil"
+        );
         let offsets = neighborhood
             .offsets()
             .iter()
@@ -64,24 +67,38 @@ impl Adhesion {
     /// Change of boundary energy when the site at storage index `site` goes from `old` to `new`.
     #[inline(always)]
     pub fn delta_h(&self, grid: &Grid, cells: &Cells, site: usize, old: u32, new: u32) -> f64 {
+        self.delta_h_in(grid.raw(), cells, site, old, new)
+    }
+
+    /// [`Adhesion::delta_h`] over any storage view laid out like the grid it was built for.
+    #[inline(always)]
+    pub fn delta_h_in<R: SiteRead + ?Sized>(
+        &self,
+        ids: &R,
+        cells: &Cells,
+        site: usize,
+        old: u32,
+        new: u32,
+    ) -> f64 {
         match self.uniform {
-            Some(j) => self.delta_h_uniform(grid, site, old, new, j),
-            None => self.delta_h_general(grid, cells, site, old, new),
+            Some(j) => self.delta_h_uniform(ids, site, old, new, j),
+            None => self.delta_h_general(ids, cells, site, old, new),
         }
     }
 
     /// ΔH = J·(#neighbours of id `old` − #neighbours of id `new`) when every J is the same.
     #[inline(always)]
-    fn delta_h_uniform(&self, grid: &Grid, site: usize, old: u32, new: u32, j: f64) -> f64 {
-        let ids = grid.raw();
-        debug_assert!(self.offsets.iter().all(|&o| (site as isize + o) >= 0
-            && ((site as isize + o) as usize) < ids.len()));
+    fn delta_h_uniform<R: SiteRead + ?Sized>(
+        &self,
+        ids: &R,
+        site: usize,
+        old: u32,
+        new: u32,
+        j: f64,
+    ) -> f64 {
         let (mut n_old, mut n_new) = (0i32, 0i32);
         for &off in &self.offsets {
-            // SAFETY: `site` is an interior site's storage index and every offset reaches at
-            // most `pad` rows and columns (asserted in `new`), so the index lies inside the
-            // padded storage. Removing the bounds check measured 8 % on the study workload.
-            let n = unsafe { *ids.get_unchecked((site as isize + off) as usize) };
+            let n = ids.read((site as isize + off) as usize);
             n_old += (n == old) as i32;
             n_new += (n == new) as i32;
         }
@@ -89,12 +106,19 @@ impl Adhesion {
     }
 
     #[inline(always)]
-    fn delta_h_general(&self, grid: &Grid, cells: &Cells, site: usize, old: u32, new: u32) -> f64 {
+    fn delta_h_general<R: SiteRead + ?Sized>(
+        &self,
+        ids: &R,
+        cells: &Cells,
+        site: usize,
+        old: u32,
+        new: u32,
+    ) -> f64 {
         let (k_old, k_new) = (cells.kind(old) as usize, cells.kind(new) as usize);
         let (j_old, j_new) = (&self.j[k_old], &self.j[k_new]);
         let mut dh = 0.0;
         for &off in &self.offsets {
-            let n = grid.at((site as isize + off) as usize);
+            let n = ids.read((site as isize + off) as usize);
             let kn = cells.kind(n) as usize;
             if n != new {
                 dh += j_new[kn];

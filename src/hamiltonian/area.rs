@@ -20,10 +20,24 @@ impl AreaConstraint {
     /// Change of the constraint energy when one site passes from cell `old` to cell `new`.
     #[inline(always)]
     pub fn delta_h(&self, cells: &Cells, old: u32, new: u32) -> f64 {
+        self.delta_h_with_areas(cells, old, cells.area(old), new, cells.area(new))
+    }
+
+    /// The same, with the two cells' current areas given (the parallel sampler reads them from
+    /// shared counters).
+    #[inline(always)]
+    pub fn delta_h_with_areas(
+        &self,
+        cells: &Cells,
+        old: u32,
+        a_old: i64,
+        new: u32,
+        a_new: i64,
+    ) -> f64 {
         let lo = self.lambda(cells.kind(old));
         let ln = self.lambda(cells.kind(new));
-        let d_old = cells.area(old) as f64 - cells.target(old);
-        let d_new = cells.area(new) as f64 - cells.target(new);
+        let d_old = a_old as f64 - cells.target(old);
+        let d_new = a_new as f64 - cells.target(new);
         // (d−1)² − d² = 1 − 2d ; (d+1)² − d² = 1 + 2d
         lo * (1.0 - 2.0 * d_old) + ln * (1.0 + 2.0 * d_new)
     }

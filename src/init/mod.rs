@@ -96,6 +96,7 @@ pub fn assemble(
     let copy = Neighborhood::new(config.model.copy_order).expect("validated copy_order");
     let mut sim = Simulation::new(grid, cells, ham, copy, seed);
     sim.sampler = config.engine.sampler;
+    sim.threads = config.engine.threads;
     Ok(sim)
 }
 
@@ -128,7 +129,13 @@ pub fn seeded_labels(config: &Config, arrangement: Arrangement) -> Result<Labels
     };
     let cavity_sites = mask.iter().filter(|&&m| m).count();
     let total = f.bubbles_x * f.bubbles_y;
-    let n_bubbles = (((w * h - cavity_sites) as f64 / area).round() as usize).min(total);
+    // The cavity takes the place of the bubbles nearest its centre; without one every seed
+    // stays (the rounded lattice then shares its few spare or missing sites among all).
+    let n_bubbles = if cavity_sites == 0 {
+        total
+    } else {
+        (((w * h - cavity_sites) as f64 / area).round() as usize).min(total)
+    };
     if n_bubbles == 0 {
         return Err(FrothError::Init("no room is left for bubbles".into()));
     }
@@ -166,8 +173,8 @@ fn merge_fragments(sim: &mut Simulation) -> usize {
             size[c as usize] += 1;
         }
         let mut largest: Vec<Option<u32>> = vec![None; sim.cells.len()];
-        for (i, &c) in comps.labels.iter().enumerate() {
-            let id = comps.ids[i] as usize;
+        for &c in &comps.labels {
+            let id = comps.component_ids[c as usize] as usize;
             let better = match largest[id] {
                 None => true,
                 Some(l) => size[c as usize] > size[l as usize],
@@ -178,7 +185,7 @@ fn merge_fragments(sim: &mut Simulation) -> usize {
         }
         let mut changed = 0;
         for i in 0..w * h {
-            let id = comps.ids[i];
+            let id = comps.component_ids[comps.labels[i] as usize];
             if sim.cells.kind(id) != kind::BUBBLE || largest[id as usize] == Some(comps.labels[i]) {
                 continue;
             }
@@ -246,12 +253,16 @@ pub fn prepare(config: &Config) -> Result<Simulation> {
 /// fragments after each.
 fn relax(sim: &mut Simulation, config: &Config) {
     let f = &config.foam;
+    // Only the sequential samplers honour the frozen cavity.
+    let sampler = sim.sampler;
+    sim.sampler = crate::engine::Sampler::Naive;
     sim.freeze_cavity = true;
     sim.run_mcs(f.relax_mcs, f.relax_temperature);
     merge_fragments(sim);
     sim.run_mcs(f.relax_mcs, 0.0);
     merge_fragments(sim);
     sim.freeze_cavity = false;
+    sim.sampler = sampler;
     sim.resync_energy();
 }
 

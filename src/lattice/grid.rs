@@ -16,6 +16,23 @@ pub enum BoundaryY {
     Periodic,
 }
 
+/// Read access to lattice storage by index: a slice, or the parallel sampler's shared view.
+pub trait SiteRead {
+    /// The id at storage index `i`; callers guarantee `i` lies inside the storage.
+    fn read(&self, i: usize) -> u32;
+}
+
+impl SiteRead for [u32] {
+    #[inline(always)]
+    fn read(&self, i: usize) -> u32 {
+        debug_assert!(i < self.len());
+        // SAFETY: callers pass interior storage indices plus stencil offsets no deeper than the
+        // padding (asserted where the stencils are built), so `i` is in bounds. Skipping the
+        // check measured ~9 % on the study workload.
+        unsafe { *self.get_unchecked(i) }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Grid {
     width: usize,
@@ -110,6 +127,15 @@ impl Grid {
     /// Sets interior site `(x, y)` and every ghost copy of it.
     #[inline]
     pub fn set(&mut self, x: usize, y: usize, id: u32) {
+        let (copies, n) = self.copies(x, y);
+        for &c in &copies[..n] {
+            self.ids[c] = id;
+        }
+    }
+
+    /// Storage indices of interior site `(x, y)` and of its ghost copies (at most 4).
+    #[inline(always)]
+    pub fn copies(&self, x: usize, y: usize) -> ([usize; 4], usize) {
         let (w, h, p) = (self.width, self.height, self.pad);
         let mut cols = [x + p; 2];
         let mut ncols = 1;
@@ -131,11 +157,20 @@ impl Grid {
                 nrows = 2;
             }
         }
+        let mut out = [0usize; 4];
+        let mut n = 0;
         for &r in &rows[..nrows] {
             for &c in &cols[..ncols] {
-                self.ids[r * self.stride + c] = id;
+                out[n] = r * self.stride + c;
+                n += 1;
             }
         }
+        (out, n)
+    }
+
+    /// Raw storage for the parallel sampler, which writes disjoint stripes from several threads.
+    pub fn raw_mut(&mut self) -> &mut [u32] {
+        &mut self.ids
     }
 
     /// Recomputes every ghost and wall site from the interior.
@@ -173,6 +208,14 @@ impl Grid {
             out.extend_from_slice(&self.ids[start..start + self.width]);
         }
         out
+    }
+
+    /// The interior ids row by row, y = 0 first, without copying.
+    pub fn interior_iter(&self) -> impl Iterator<Item = &u32> + '_ {
+        (0..self.height).flat_map(move |y| {
+            let start = self.index(0, y);
+            self.ids[start..start + self.width].iter()
+        })
     }
 
     /// Mutable access to one interior row; call [`Grid::refresh_ghosts`] afterwards.

@@ -7,13 +7,11 @@ pub fn pieces(grid: &Grid, n_cells: usize) -> Vec<Vec<usize>> {
     let labels = component_labels(grid);
     let mut sizes: Vec<Vec<usize>> = vec![Vec::new(); n_cells];
     let mut comp_size = vec![0usize; labels.count];
-    let mut comp_cell = vec![0u32; labels.count];
-    for (i, &c) in labels.labels.iter().enumerate() {
+    for &c in &labels.labels {
         comp_size[c as usize] += 1;
-        comp_cell[c as usize] = labels.ids[i];
     }
     for (c, &size) in comp_size.iter().enumerate() {
-        let id = comp_cell[c] as usize;
+        let id = labels.component_ids[c] as usize;
         if id < n_cells {
             sizes[id].push(size);
         }
@@ -24,18 +22,19 @@ pub fn pieces(grid: &Grid, n_cells: usize) -> Vec<Vec<usize>> {
     sizes
 }
 
-/// Component index of every interior site (row-major), with the site ids beside them.
+/// Component index of every interior site (row-major), and the cell id of each component.
 pub struct Components {
     pub labels: Vec<u32>,
-    pub ids: Vec<u32>,
+    pub component_ids: Vec<u32>,
     pub count: usize,
 }
 
 /// Flood-fills the interior into connected components of equal id.
 pub fn component_labels(grid: &Grid) -> Components {
     let (w, h) = (grid.width(), grid.height());
-    let ids = grid.interior();
+    let id_at = |s: usize| grid.get(s % w, s / w);
     let mut labels = vec![u32::MAX; w * h];
+    let mut component_ids = Vec::new();
     let mut count = 0u32;
     let mut stack = Vec::new();
     let periodic_y = grid.boundary_y() == BoundaryY::Periodic;
@@ -43,13 +42,14 @@ pub fn component_labels(grid: &Grid) -> Components {
         if labels[start] != u32::MAX {
             continue;
         }
-        let id = ids[start];
+        let id = id_at(start);
+        component_ids.push(id);
         labels[start] = count;
         stack.push(start);
         while let Some(s) = stack.pop() {
             let (x, y) = (s % w, s / w);
             let mut visit = |n: usize| {
-                if labels[n] == u32::MAX && ids[n] == id {
+                if labels[n] == u32::MAX && id_at(n) == id {
                     labels[n] = count;
                     stack.push(n);
                 }
@@ -71,7 +71,7 @@ pub fn component_labels(grid: &Grid) -> Components {
     }
     Components {
         labels,
-        ids,
+        component_ids,
         count: count as usize,
     }
 }
