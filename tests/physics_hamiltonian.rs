@@ -26,12 +26,15 @@ proptest! {
         lambda in proptest::collection::vec(0.0f64..3.0, 2),
         target in 1.0f64..40.0,
         moves in proptest::collection::vec((0usize..169, 0u32..1000), 1..20),
+        uniform in proptest::bool::ANY,
     ) {
         let labels: Vec<u32> = (0..w * h).map(|i| seed_labels[i % seed_labels.len()] % n as u32).collect();
         let pad = froth::lattice::Neighborhood::new(order).unwrap().reach();
         let mut c = cells(n, target);
         let mut grid = grid_from(&labels, w, h, pad, by, c.wall_id());
         let (cv, bb, wl) = (kind::CAVITY as usize, kind::BUBBLE as usize, kind::WALL as usize);
+        // Half the cases have one J for every pair: the counting (and vector) kernels.
+        let j: Vec<f64> = if uniform { vec![j[0]; 4] } else { j };
         let mut jm = [[0.0; kind::COUNT]; kind::COUNT];
         jm[bb][bb] = j[0];
         jm[cv][bb] = j[1]; jm[bb][cv] = j[1];
@@ -52,6 +55,7 @@ proptest! {
                 c.transfer(old, new);
             }
             let after = ham.total(&grid, &c);
+            prop_assert_eq!(ham.adhesion.uniform_j().is_some(), uniform || (j[0] == j[1] && j[1] == j[2] && j[2] == j[3]));
             prop_assert!((after - before - if old == new { 0.0 } else { dh }).abs() < 1e-9 * (1.0 + before.abs()),
                 "order {order} {by:?}: ΔH {dh} vs H after−before {}", after - before);
         }

@@ -38,6 +38,11 @@ unsafe impl Sync for SharedIds {}
 
 impl SiteRead for SharedIds {
     #[inline(always)]
+    fn base_ptr(&self) -> *const u32 {
+        self.ptr
+    }
+
+    #[inline(always)]
     fn read(&self, i: usize) -> u32 {
         debug_assert!(i < self.len);
         // SAFETY: in bounds as for slices (stencils no deeper than the padding); no other

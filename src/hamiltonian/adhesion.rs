@@ -10,6 +10,10 @@ pub struct Adhesion {
     neighborhood: Neighborhood,
     /// Storage offsets of the full stencil, for the grid this term was built for.
     offsets: Vec<isize>,
+    /// Side of the full square (less its centre) the stencil is, if it is one (orders 2
+    /// and 5): these take a vector path.
+    square: Option<usize>,
+    stride: usize,
     /// The one J of every pair that can occur (bubble–bubble, bubble–cavity, site–wall), when
     /// they are all equal: ΔH then only counts neighbours, with no type lookups.
     uniform: Option<f64>,
@@ -42,10 +46,17 @@ impl Adhesion {
             .iter()
             .all(|&v| v == jb)
             .then_some(jb);
+        let square = match (neighborhood.len(), neighborhood.reach()) {
+            (8, 1) => Some(3),
+            (24, 2) => Some(5),
+            _ => None,
+        };
         Self {
             j,
             neighborhood,
             offsets,
+            square,
+            stride: grid.stride(),
             uniform,
         }
     }
@@ -96,6 +107,21 @@ impl Adhesion {
         new: u32,
         j: f64,
     ) -> f64 {
+        #[cfg(target_arch = "x86_64")]
+        match self.square {
+            // SAFETY: orders 2 and 5 are the 3×3 and 5×5 squares less the centre, the padding
+            // is at least as deep (asserted in `new`), and the storage has spare ids after its
+            // last row for the fourth lane of the 3-wide rows, so every load is inside it.
+            Some(5) => {
+                let d = unsafe { count_square5_sse2(ids.base_ptr(), site, self.stride, old, new) };
+                return j * d as f64;
+            }
+            Some(3) => {
+                let d = unsafe { count_square3_sse2(ids.base_ptr(), site, self.stride, old, new) };
+                return j * d as f64;
+            }
+            _ => {}
+        }
         let (mut n_old, mut n_new) = (0i32, 0i32);
         for &off in &self.offsets {
             let n = ids.read((site as isize + off) as usize);
@@ -157,4 +183,69 @@ impl Adhesion {
         }
         h
     }
+}
+
+/// (#`old` − 1) − #`new` over the 5×5 square centred on storage index `site`, whose centre
+/// holds `old`: four sites of each row in one SSE2 compare, the fifth scalar.
+///
+/// # Safety
+/// All 25 sites must lie inside the storage starting at `base`.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn count_square5_sse2(
+    base: *const u32,
+    site: usize,
+    stride: usize,
+    old: u32,
+    new: u32,
+) -> i32 {
+    use std::arch::x86_64::*;
+    let vo = _mm_set1_epi32(old as i32);
+    let vn = _mm_set1_epi32(new as i32);
+    let mut acc = _mm_setzero_si128();
+    let mut tail = 0i32;
+    let first = base.add(site - 2 * stride - 2);
+    for r in 0..5 {
+        let row = first.add(r * stride);
+        let v = _mm_loadu_si128(row as *const __m128i);
+        // cmpeq gives −1 per match: acc gains one per `old` and loses one per `new`.
+        acc = _mm_sub_epi32(acc, _mm_cmpeq_epi32(v, vo));
+        acc = _mm_add_epi32(acc, _mm_cmpeq_epi32(v, vn));
+        let t = row.add(4).read();
+        tail += (t == old) as i32 - (t == new) as i32;
+    }
+    let hi = _mm_shuffle_epi32(acc, 0b01_00_11_10);
+    let s2 = _mm_add_epi32(acc, hi);
+    let s1 = _mm_add_epi32(s2, _mm_shuffle_epi32(s2, 0b10_11_00_01));
+    _mm_cvtsi128_si32(s1) + tail - 1
+}
+
+/// The same over the 3×3 square: one 4-wide compare per row, the fourth lane masked off.
+///
+/// # Safety
+/// The 3×3 square must lie inside the storage at `base`, with one more id readable after it.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn count_square3_sse2(
+    base: *const u32,
+    site: usize,
+    stride: usize,
+    old: u32,
+    new: u32,
+) -> i32 {
+    use std::arch::x86_64::*;
+    let vo = _mm_set1_epi32(old as i32);
+    let vn = _mm_set1_epi32(new as i32);
+    let keep = _mm_set_epi32(0, -1, -1, -1);
+    let mut acc = _mm_setzero_si128();
+    let first = base.add(site - stride - 1);
+    for r in 0..3 {
+        let v = _mm_loadu_si128(first.add(r * stride) as *const __m128i);
+        let d = _mm_sub_epi32(_mm_cmpeq_epi32(v, vn), _mm_cmpeq_epi32(v, vo));
+        acc = _mm_add_epi32(acc, _mm_and_si128(d, keep));
+    }
+    let hi = _mm_shuffle_epi32(acc, 0b01_00_11_10);
+    let s2 = _mm_add_epi32(acc, hi);
+    let s1 = _mm_add_epi32(s2, _mm_shuffle_epi32(s2, 0b10_11_00_01));
+    _mm_cvtsi128_si32(s1) - 1
 }

@@ -16,13 +16,23 @@ pub enum BoundaryY {
     Periodic,
 }
 
+/// Spare ids at the end of the storage (see `Grid::new`).
+pub const STORAGE_SLACK: usize = 4;
+
 /// Read access to lattice storage by index: a slice, or the parallel sampler's shared view.
 pub trait SiteRead {
     /// The id at storage index `i`; callers guarantee `i` lies inside the storage.
     fn read(&self, i: usize) -> u32;
+    /// Start of the storage, for vector loads of whole stencil rows.
+    fn base_ptr(&self) -> *const u32;
 }
 
 impl SiteRead for [u32] {
+    #[inline(always)]
+    fn base_ptr(&self) -> *const u32 {
+        self.as_ptr()
+    }
+
     #[inline(always)]
     fn read(&self, i: usize) -> u32 {
         debug_assert!(i < self.len());
@@ -66,7 +76,9 @@ impl Grid {
             stride,
             boundary_y,
             wall_id,
-            ids: vec![fill; stride * (height + 2 * pad)],
+            // A few spare ids after the last row let stencil kernels load 4 ids at a time at
+            // the last site without leaving the allocation.
+            ids: vec![fill; stride * (height + 2 * pad) + STORAGE_SLACK],
         };
         grid.refresh_ghosts();
         grid
