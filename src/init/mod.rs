@@ -153,12 +153,30 @@ pub fn seeded_labels(config: &Config, arrangement: Arrangement) -> Result<Labels
             .total_cmp(&outline.radius(p.0, p.1))
     });
     all.truncate(n_bubbles);
-    let ids = seeds::nearest_seed_labels(&all, w, h, periodic_y, &mask, 0, 1);
+    let mut ids = seeds::nearest_seed_labels(&all, w, h, periodic_y, &mask, 0, 1);
+    renumber_in_scan_order(&mut ids);
     Ok(Labels {
         width: w,
         height: h,
         ids,
     })
+}
+
+/// Renumbers bubbles 1, 2, … in order of first appearance from the bottom row up, so that
+/// neighbouring bubbles have nearby ids and the cell table is read with good locality.
+fn renumber_in_scan_order(ids: &mut [u32]) {
+    let n = ids.iter().copied().max().unwrap_or(0) as usize + 1;
+    let mut map = vec![u32::MAX; n];
+    map[0] = 0;
+    let mut next = 1;
+    for id in ids.iter_mut() {
+        let m = &mut map[*id as usize];
+        if *m == u32::MAX {
+            *m = next;
+            next += 1;
+        }
+        *id = *m;
+    }
 }
 
 /// Reassigns every piece of a bubble but its largest to the neighbouring bubble it touches
