@@ -220,3 +220,36 @@ fn unwritable_outputs_and_broken_lattice_files_are_clear_errors() {
         "mine"
     );
 }
+
+#[test]
+fn bench_prints_one_json_line_per_workload() {
+    let o = froth()
+        .args([
+            "bench",
+            "--workload",
+            "study-63",
+            "--mcs",
+            "10",
+            "--json",
+            "--sampler",
+            "stripes",
+            "--threads",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let v: serde_json::Value = serde_json::from_str(text.trim()).unwrap();
+    assert_eq!(v["workload"], "study-63");
+    assert_eq!(v["sampler"], "stripes");
+    assert_eq!(v["threads"], 2);
+    assert!(v["mcs"].as_u64().unwrap() >= 10);
+    assert!(v["attempts_per_second"].as_f64().unwrap() > 0.0);
+    let bad = froth()
+        .args(["bench", "--workload", "nope"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown workload `nope`"));
+}

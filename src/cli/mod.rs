@@ -183,11 +183,17 @@ fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
     bar.finish_and_clear();
     match result? {
         Outcome::Complete(summary) => {
+            let shape = if summary.eccentricity_initial.is_nan() {
+                "no cavity".to_string()
+            } else {
+                format!(
+                    "e {:.4} → {:.4}",
+                    summary.eccentricity_initial, summary.eccentricity_final
+                )
+            };
             eprintln!(
-                "done: {} cycles, e {:.4} → {:.4}; results in {}",
+                "done: {} cycles, {shape}; results in {}",
                 summary.cycles,
-                summary.eccentricity_initial,
-                summary.eccentricity_final,
                 out.display()
             );
             Ok(0)
