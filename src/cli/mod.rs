@@ -168,8 +168,8 @@ fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
         bar.set_length(p.cycles * 4);
         bar.set_position(p.substep);
         bar.set_message(format!(
-            "{}/{}  e = {:.4}  {:.2e} attempts/s",
-            p.cycle, p.cycles, p.eccentricity, p.attempts_per_second
+            "{}/{}  e = {:.4}  {:.0} MCS/s  {:.2e} attempts/s",
+            p.cycle, p.cycles, p.eccentricity, p.mcs_per_second, p.attempts_per_second
         ));
     };
     let hooks = Hooks {

@@ -27,6 +27,7 @@ pub struct Progress {
     pub mcs: u64,
     pub eccentricity: f64,
     pub attempts_per_second: f64,
+    pub mcs_per_second: f64,
 }
 
 /// A running experiment: the simulation, the shear position and the measurements so far.
@@ -206,6 +207,9 @@ fn drive(dir: &RunDir, mut exp: Experiment, earlier_seconds: f64, hooks: Hooks) 
             mcs: exp.sim.mcs,
             eccentricity: exp.rows.last().map_or(f64::NAN, |r| r.eccentricity),
             attempts_per_second: (exp.sim.stats.attempts - attempts_at_start) as f64 / elapsed,
+            mcs_per_second: (exp.sim.stats.attempts - attempts_at_start) as f64
+                / exp.sim.grid.sites() as f64
+                / elapsed,
         });
         if stop && !exp.finished() {
             return Ok(Outcome::Interrupted {
