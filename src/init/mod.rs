@@ -253,8 +253,7 @@ pub fn prepare(config: &Config) -> Result<Simulation> {
                 None,
                 derive_seed(config.seed, stream::RELAX),
             )?;
-            relax(&mut sim, config);
-            check_relaxed(&sim)?;
+            relax(&mut sim, config)?;
             sim.rng = stream_rng(config.seed, stream::DYNAMICS);
             sim.mcs = 0;
             sim.stats = Default::default();
@@ -267,21 +266,32 @@ pub fn prepare(config: &Config) -> Result<Simulation> {
     Ok(sim)
 }
 
-/// Heals a seeded foam with the cavity held fixed: hot MCS, then T = 0 MCS, merging stray
-/// fragments after each.
-fn relax(sim: &mut Simulation, config: &Config) {
+/// Rounds of relaxation tried before a foam that stays out of tolerance is an error.
+const RELAX_ROUNDS: usize = 8;
+
+/// Heals a seeded foam with the cavity held fixed: rounds of hot MCS then T = 0 MCS, merging
+/// stray fragments after each, until every bubble is whole and near its target area.
+fn relax(sim: &mut Simulation, config: &Config) -> Result<()> {
     let f = &config.foam;
     // Only the sequential samplers honour the frozen cavity.
     let sampler = sim.sampler;
     sim.sampler = crate::engine::Sampler::Naive;
     sim.freeze_cavity = true;
-    sim.run_mcs(f.relax_mcs, f.relax_temperature);
-    merge_fragments(sim);
-    sim.run_mcs(f.relax_mcs, 0.0);
-    merge_fragments(sim);
+    let mut outcome = Ok(());
+    for _ in 0..RELAX_ROUNDS {
+        sim.run_mcs(f.relax_mcs, f.relax_temperature);
+        merge_fragments(sim);
+        sim.run_mcs(f.relax_mcs, 0.0);
+        merge_fragments(sim);
+        outcome = check_relaxed(sim);
+        if outcome.is_ok() || f.relax_mcs == 0 {
+            break;
+        }
+    }
     sim.freeze_cavity = false;
     sim.sampler = sampler;
     sim.resync_energy();
+    outcome
 }
 
 fn check_relaxed(sim: &Simulation) -> Result<()> {
