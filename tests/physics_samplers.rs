@@ -199,3 +199,24 @@ fn stripes_equilibrium_agrees_with_the_reference() {
         assert_agree(name, &a, &b);
     }
 }
+
+#[test]
+fn auto_is_naive_when_hot_and_skip_when_cold() {
+    let run = |sampler: Sampler, t: f64| {
+        let mut cfg = small_config();
+        cfg.engine.sampler = sampler;
+        let mut sim = init::prepare(&cfg).unwrap();
+        sim.run_mcs(20, t);
+        sim.grid.interior()
+    };
+    assert_eq!(run(Sampler::Auto, 3.0), run(Sampler::Naive, 3.0));
+    assert_eq!(run(Sampler::Auto, 0.0), run(Sampler::Skip, 0.0));
+    assert_ne!(run(Sampler::Auto, 0.0), run(Sampler::Naive, 0.0));
+}
+
+#[test]
+fn auto_relaxation_time_agrees_with_the_reference() {
+    let naive: Vec<f64> = (0..8).map(|s| tau(Sampler::Naive, s)).collect();
+    let auto: Vec<f64> = (0..8).map(|s| tau(Sampler::Auto, 70 + s)).collect();
+    assert_agree("τ_c (auto)", &naive, &auto);
+}

@@ -98,8 +98,8 @@ pub enum Command {
         /// One JSON object per line instead of a table.
         #[arg(long)]
         json: bool,
-        /// Sampler: naive, skip or stripes.
-        #[arg(long, default_value = "naive")]
+        /// Sampler: auto, naive, skip or stripes.
+        #[arg(long, default_value = "auto")]
         sampler: String,
         /// Threads of the stripes sampler (0 = every core).
         #[arg(long, default_value_t = 1)]
@@ -139,6 +139,7 @@ pub fn execute(cli: Cli) -> Result<i32> {
             threads,
         } => {
             let sampler = match sampler.as_str() {
+                "auto" => Sampler::Auto,
                 "naive" => Sampler::Naive,
                 "skip" => Sampler::Skip,
                 "stripes" => Sampler::Stripes,
@@ -146,7 +147,7 @@ pub fn execute(cli: Cli) -> Result<i32> {
                     return Err(FrothError::config(
                         "command line",
                         "--sampler",
-                        format!("unknown sampler `{other}`; allowed: naive, skip, stripes"),
+                        format!("unknown sampler `{other}`; allowed: auto, naive, skip, stripes"),
                     ))
                 }
             };

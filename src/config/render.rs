@@ -132,7 +132,8 @@ checkpoint_every = {ce}
 [engine]
 # How copy attempts are drawn: "naive" (every attempt draws a site and a copy neighbour; the
 # reference), "skip" (draws only candidate unlike pairs and skips the no-op attempts in
-# between: the same Markov chain, faster where bubble walls are sparse) or "stripes"
+# between: the same Markov chain, faster where few moves are accepted), "auto" (skip at T = 0,
+# naive above: the fastest of the two on the study's protocol) or "stripes"
 # (alternate horizontal stripes of ≥ 32 rows updated in parallel: the same equilibrium, a
 # different update order, identical results for any thread count; for large lattices).
 sampler = {sampler}
@@ -182,6 +183,7 @@ fit_points = {fp}
         ps = o.png_scale,
         ce = o.checkpoint_every,
         sampler = string(match c.engine.sampler {
+            Sampler::Auto => "auto",
             Sampler::Naive => "naive",
             Sampler::Skip => "skip",
             Sampler::Stripes => "stripes",

@@ -38,8 +38,11 @@ pub struct MoveStats {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Sampler {
-    /// Every attempt draws a uniform site and copy neighbour (the reference).
+    /// `skip` at T = 0, where almost every evaluated move is rejected and skipping the no-op
+    /// attempts pays most; `naive` at T > 0. Both are the same chain, so mixing them is too.
     #[default]
+    Auto,
+    /// Every attempt draws a uniform site and copy neighbour (the reference).
     Naive,
     /// Draws only candidate unlike pairs and skips the no-op attempts in between, exactly.
     Skip,
@@ -200,6 +203,8 @@ impl Simulation {
         match self.sampler {
             Sampler::Naive => self.run_naive(attempts, temperature),
             Sampler::Skip => self.run_skipping(attempts, temperature),
+            Sampler::Auto if temperature == 0.0 => self.run_skipping(attempts, temperature),
+            Sampler::Auto => self.run_naive(attempts, temperature),
             Sampler::Stripes => {
                 let pool = self.thread_pool();
                 for _ in 0..n {
