@@ -104,7 +104,7 @@ impl Simulation {
                 active
                     .par_iter()
                     .map(|&i| {
-                        let first = y0 + i * h / stripes;
+                        let first = (y0 + i * h / stripes) % h;
                         let rows = (i + 1) * h / stripes - i * h / stripes;
                         let mut rng =
                             Xoshiro256PlusPlus::seed_from_u64(derive_seed(base, i as u64));
@@ -153,7 +153,9 @@ impl Simulation {
             };
             let k = (pair & mask) as usize;
             let (row, x) = width_div.div_rem((pair >> shift) as usize);
-            let y = (first + row) % h;
+            // `first < 2h`: one conditional subtraction instead of a division.
+            let y = first + row;
+            let y = if y >= h { y - h } else { y };
             let idx = self.grid.index(x, y);
             let old = ids.read(idx);
             let new = ids.read((idx as isize + self.copy_offsets[k]) as usize);
