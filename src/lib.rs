@@ -18,8 +18,10 @@ pub mod init;
 pub mod io;
 pub mod lattice;
 pub mod measure;
+pub mod plot;
 pub mod rng;
 pub mod shear;
+pub mod sweep;
 
 pub use config::Config;
 pub use engine::Simulation;

@@ -100,3 +100,85 @@ fn random_walk_msd_gives_its_diffusion_coefficient() {
         "D = {measured}, expected {d}"
     );
 }
+
+fn window_rules() -> froth::fit::WindowRules {
+    froth::fit::WindowRules {
+        skip: 800.0,
+        noise_floor: 0.03,
+        saturation_margin: 0.1,
+        smooth: 1600.0,
+        min_points: 4,
+    }
+}
+
+#[test]
+fn the_window_skips_the_transient_and_stops_at_saturation() {
+    use froth::fit::{choose_window, EndRule};
+    // e relaxes to a plateau of 0.1 (a small cavity that saturates), after a transient jump.
+    let tau = 3000.0;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(9);
+    let t: Vec<f64> = (0..80).map(|i| 400.0 * i as f64).collect();
+    let e: Vec<f64> = t
+        .iter()
+        .map(|&ti| {
+            let clean = if ti < 800.0 {
+                0.5
+            } else {
+                0.35 * (-(ti - 800.0) / tau).exp() + 0.1
+            };
+            clean * (1.0 + 0.02 * normal(&mut rng))
+        })
+        .collect();
+    let w = choose_window(&t, &e, &window_rules()).unwrap();
+    assert_eq!(t[w.start], 800.0, "the transient is skipped");
+    assert_eq!(w.ended_by, EndRule::Saturation);
+    // The plateau starts about where 0.35·exp(−t/τ) falls to a tenth of the plateau.
+    assert!(
+        (4000.0..16000.0).contains(&t[w.end - 1]),
+        "window ends at {}",
+        t[w.end - 1]
+    );
+}
+
+#[test]
+fn the_window_stops_at_the_noise_floor_and_the_fit_in_it_finds_tau() {
+    use froth::fit::{choose_window, EndRule};
+    let tau = 4000.0;
+    for seed in 0..6 {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let t: Vec<f64> = (0..100).map(|i| 400.0 * i as f64).collect();
+        // Exponential to e ≈ 0.004 at the end, read with an additive noise of 0.01: below
+        // ~0.03 the readings are noise.
+        let e: Vec<f64> = t
+            .iter()
+            .map(|&ti| (0.5 * (-ti / tau).exp() + 0.01 * normal(&mut rng).abs()).max(1e-4))
+            .collect();
+        let w = choose_window(&t, &e, &window_rules()).unwrap();
+        assert_eq!(w.ended_by, EndRule::NoiseFloor, "seed {seed}");
+        let f = relaxation_fit(&t[w.start..w.end], &e[w.start..w.end]).unwrap();
+        // The additive noise biases the last points up a little: 10 % and 4 stated errors.
+        assert!(
+            (f.tau - tau).abs() < 0.1 * tau + 4.0 * f.tau_stderr,
+            "seed {seed}: τ = {} ± {}",
+            f.tau,
+            f.tau_stderr
+        );
+    }
+}
+
+#[test]
+fn a_flat_series_gets_the_full_window() {
+    use froth::fit::{choose_window, EndRule};
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(4);
+    let t: Vec<f64> = (0..40).map(|i| 400.0 * i as f64).collect();
+    let e: Vec<f64> = t
+        .iter()
+        .map(|_| 0.45 * (1.0 + 0.02 * normal(&mut rng)))
+        .collect();
+    let w = choose_window(&t, &e, &window_rules()).unwrap();
+    assert_eq!((w.start, w.end), (2, 40));
+    assert!(matches!(
+        w.ended_by,
+        EndRule::Full | EndRule::Saturation | EndRule::End
+    ));
+}

@@ -39,6 +39,32 @@ pub enum Command {
     },
     /// Print the full default config, commented.
     Config,
+    /// Run a parameter sweep (grid × replicates) in parallel; resumable, shardable.
+    Sweep {
+        /// Sweep file: `base`, `replicates`, `seed`, `[set]`, `[grid]` (see docs/sweeps.md).
+        sweep: PathBuf,
+        /// Output directory (default: sweeps/<sweep file stem>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Parallel runs (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Only the I-th of N round-robin slices of the runs (1-based), e.g. for array jobs.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<froth::sweep::Shard>,
+        /// Copy the complete runs of these shard output directories into --out, then aggregate.
+        #[arg(long, value_name = "DIR")]
+        merge: Vec<PathBuf>,
+        /// Only write sweep.csv and groups.csv from the runs already complete.
+        #[arg(long)]
+        aggregate_only: bool,
+    },
+    /// Refit finished runs (relaxation time, diffusion slope) and rewrite their summary.json.
+    Fit {
+        /// Run directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+    },
     /// Time the engine on fixed workloads (peer-foam, study-63, study-99, large).
     Bench {
         /// Run only these workloads (repeatable); default: all.
@@ -63,6 +89,15 @@ pub fn execute(cli: Cli) -> Result<i32> {
             print!("{}", render_toml(&Config::default()));
             Ok(0)
         }
+        Command::Fit { dirs } => fit(&dirs),
+        Command::Sweep {
+            sweep,
+            out,
+            jobs,
+            shard,
+            merge,
+            aggregate_only,
+        } => sweep_command(&sweep, out, jobs, shard, &merge, aggregate_only),
         Command::Bench {
             workloads,
             mcs,
@@ -176,6 +211,85 @@ fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
             Ok(INTERRUPTED)
         }
     }
+}
+
+/// Threads to use when `--jobs` is not given: every core.
+pub fn default_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+fn sweep_command(
+    file: &Path,
+    out: Option<PathBuf>,
+    jobs: Option<usize>,
+    shard: Option<froth::sweep::Shard>,
+    merge: &[PathBuf],
+    aggregate_only: bool,
+) -> Result<i32> {
+    use froth::sweep::{aggregate, execute, merge_shards, Shard, SweepSpec};
+    let spec = SweepSpec::from_file(file)?;
+    let runs = spec.runs()?;
+    let out = out.unwrap_or_else(|| {
+        let stem = file
+            .file_stem()
+            .map_or_else(|| "sweep".into(), |s| s.to_string_lossy().into_owned());
+        PathBuf::from("sweeps").join(stem)
+    });
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
+    let mut code = 0;
+    if !merge.is_empty() {
+        let shards: Vec<&Path> = merge.iter().map(PathBuf::as_path).collect();
+        let n = merge_shards(&runs, &shards, &out)?;
+        eprintln!("merged {n} runs into {}", out.display());
+    } else if !aggregate_only {
+        let shard = shard.unwrap_or(Shard::WHOLE);
+        let jobs = jobs.unwrap_or_else(default_jobs);
+        let report = execute(&runs, &out, shard, jobs, &STOP, &|run, k, n, secs| {
+            eprintln!("[{k}/{n}] {} done in {secs:.1} s", run.name);
+        })?;
+        eprintln!(
+            "{} runs finished, {} already complete, {} interrupted",
+            report.finished, report.skipped, report.interrupted
+        );
+        if report.interrupted > 0 {
+            code = INTERRUPTED;
+        }
+    }
+    let records = aggregate(&runs, &spec.keys(), &out)?;
+    eprintln!(
+        "{} of {} runs complete; wrote {} and {}",
+        records.len(),
+        runs.len(),
+        out.join("sweep.csv").display(),
+        out.join("groups.csv").display()
+    );
+    Ok(code)
+}
+
+fn fmt_opt(v: Option<f64>) -> String {
+    v.map_or_else(|| "none".into(), |x| format!("{x:.4}"))
+}
+
+fn fit(dirs: &[PathBuf]) -> Result<i32> {
+    for dir in dirs {
+        let s = experiment::output::refit(dir)?;
+        let a = &s.analysis;
+        let msd = a.msd.as_ref();
+        println!(
+            "{}: tau = {} ± {} MCS ({} cycles), R² = {}, window {}..{} MCS ({:?}); MSD slope = {} ± {} sites²/MCS",
+            dir.display(),
+            fmt_opt(a.tau_mcs),
+            fmt_opt(a.tau_stderr_mcs),
+            fmt_opt(a.tau_cycles),
+            fmt_opt(a.r2),
+            a.relaxation_half_cycle.window_start_mcs.unwrap_or(0),
+            a.relaxation_half_cycle.window_end_mcs.unwrap_or(0),
+            a.relaxation_half_cycle.ended_by,
+            fmt_opt(msd.map(|m| m.slope)),
+            fmt_opt(msd.map(|m| m.slope_stderr)),
+        );
+    }
+    Ok(0)
 }
 
 fn bench(

@@ -24,6 +24,7 @@ pub struct Config {
     pub cavity: CavityConfig,
     pub protocol: ProtocolConfig,
     pub output: OutputConfig,
+    pub analysis: AnalysisConfig,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -127,6 +128,45 @@ pub struct OutputConfig {
     pub checkpoint_every: u64,
 }
 
+/// Which lattice positions the default relaxation fit uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FitPoints {
+    /// Every half cycle: the lattice back at zero shear.
+    HalfCycle,
+    /// Whole cycles only.
+    IntegerCycle,
+}
+
+/// How `summary.json`'s relaxation time and diffusion slope are fitted (see `fit::window`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AnalysisConfig {
+    /// Cycles left out at the start: the transient while the rasterised cavity and the bubble
+    /// areas settle.
+    pub fit_skip_cycles: f64,
+    /// The fit window ends before the smoothed e first falls below this.
+    pub fit_noise_floor: f64,
+    /// The window ends where the smoothed log(e) comes within this of its minimum (saturation).
+    pub fit_saturation_margin: f64,
+    /// Width of the running median that smooths e for the two rules above, in cycles.
+    pub fit_smooth_cycles: f64,
+    /// The points of the default fit (`tau_mcs`, `tau_cycles`, `tau_stderr_mcs`, `r2`).
+    pub fit_points: FitPoints,
+}
+
+impl Default for AnalysisConfig {
+    fn default() -> Self {
+        Self {
+            fit_skip_cycles: 1.0,
+            fit_noise_floor: 0.03,
+            fit_saturation_margin: 0.1,
+            fit_smooth_cycles: 2.0,
+            fit_points: FitPoints::HalfCycle,
+        }
+    }
+}
+
 impl Default for Config {
     fn default() -> Self {
         Self {
@@ -136,6 +176,7 @@ impl Default for Config {
             cavity: CavityConfig::default(),
             protocol: ProtocolConfig::default(),
             output: OutputConfig::default(),
+            analysis: AnalysisConfig::default(),
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use super::{Arrangement, BoundaryY, CavityShape, Config, InitSource};
+use super::{Arrangement, BoundaryY, CavityShape, Config, FitPoints, InitSource};
 
 /// A TOML float literal that parses back to exactly `v`.
 fn float(v: f64) -> String {
@@ -51,6 +51,11 @@ pub fn render_toml(c: &Config) -> String {
     let cav = &c.cavity;
     let p = &c.protocol;
     let o = &c.output;
+    let a = &c.analysis;
+    let fit_points = match a.fit_points {
+        FitPoints::HalfCycle => "half_cycle",
+        FitPoints::IntegerCycle => "integer_cycle",
+    };
     // `write!` into a String cannot fail.
     let _ = write!(
         s,
@@ -123,6 +128,19 @@ png_scale = {ps}
 # Write a checkpoint every this many sub-steps (0 = only at the start); `froth run --resume DIR`
 # continues a killed run from it, bit for bit.
 checkpoint_every = {ce}
+
+[analysis]
+# The relaxation fit of summary.json: least squares of ln(e) against MCS over a window that
+# opens after fit_skip_cycles (the transient of the rasterised cavity and bubble areas) and
+# closes before the smoothed e falls below fit_noise_floor, or where the smoothed ln(e) comes
+# within fit_saturation_margin of its minimum (saturation), whichever is first. e is smoothed
+# by a running median over fit_smooth_cycles cycles. Refit an old run with `froth fit DIR`.
+fit_skip_cycles = {fsk}
+fit_noise_floor = {fnf}
+fit_saturation_margin = {fsm}
+fit_smooth_cycles = {fsc}
+# "half_cycle" (every half cycle, the lattice back at zero shear) or "integer_cycle".
+fit_points = {fp}
 "#,
         seed = c.seed,
         boundary = string(boundary),
@@ -153,6 +171,11 @@ checkpoint_every = {ce}
         se = o.snapshot_every,
         ps = o.png_scale,
         ce = o.checkpoint_every,
+        fsk = float(a.fit_skip_cycles),
+        fnf = float(a.fit_noise_floor),
+        fsm = float(a.fit_saturation_margin),
+        fsc = float(a.fit_smooth_cycles),
+        fp = string(fit_points),
     );
     s
 }

@@ -102,6 +102,52 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
 
     let o = &c.output;
     int_in(file, "output.png_scale", o.png_scale as u64, 1, 32)?;
+
+    let a = &c.analysis;
+    check(
+        a.fit_skip_cycles.is_finite() && (0.0..=1e6).contains(&a.fit_skip_cycles),
+        file,
+        "analysis.fit_skip_cycles",
+        || {
+            format!(
+                "must be a number of cycles in 0..=1e6, got {}",
+                a.fit_skip_cycles
+            )
+        },
+    )?;
+    check(
+        a.fit_noise_floor.is_finite() && (0.0..1.0).contains(&a.fit_noise_floor),
+        file,
+        "analysis.fit_noise_floor",
+        || {
+            format!(
+                "must be an eccentricity in [0, 1), got {}",
+                a.fit_noise_floor
+            )
+        },
+    )?;
+    check(
+        a.fit_saturation_margin.is_finite() && a.fit_saturation_margin >= 0.0,
+        file,
+        "analysis.fit_saturation_margin",
+        || {
+            format!(
+                "must be a finite number ≥ 0 (in ln e), got {}",
+                a.fit_saturation_margin
+            )
+        },
+    )?;
+    check(
+        a.fit_smooth_cycles.is_finite() && (0.0..=1e6).contains(&a.fit_smooth_cycles),
+        file,
+        "analysis.fit_smooth_cycles",
+        || {
+            format!(
+                "must be a number of cycles in 0..=1e6, got {}",
+                a.fit_smooth_cycles
+            )
+        },
+    )?;
     Ok(())
 }
 

@@ -1,6 +1,7 @@
 //! The study's experiment: shear cycles with hot and cold relaxation, measured into a run
 //! directory (`config.toml`, `meta.json`, `timeseries.csv`, `summary.json`, `snapshots/`).
 
+pub mod analysis;
 pub mod checkpoint;
 pub mod output;
 pub mod record;
@@ -68,11 +69,23 @@ impl Experiment {
         self.substeps_done >= self.total_substeps()
     }
 
-    /// Runs `n` MCS at `temperature`, adding `measure_every` rows inside the sub-step.
-    fn relax_phase(&mut self, n: u64, temperature: f64, phase: Phase, ends_substep: bool) {
+    /// Runs `n` MCS at `temperature`, adding `measure_every` rows inside the sub-step and
+    /// showing the simulation to `observer` every `observe_every` MCS (0: never).
+    fn relax_phase(
+        &mut self,
+        n: u64,
+        temperature: f64,
+        phase: Phase,
+        ends_substep: bool,
+        observe_every: u64,
+        observer: &mut dyn FnMut(&Simulation, f64),
+    ) {
         let every = self.config.output.measure_every;
         for i in 0..n {
             self.sim.run_mcs(1, temperature);
+            if observe_every > 0 && self.sim.mcs.is_multiple_of(observe_every) {
+                observer(&self.sim, self.shear.angle_deg());
+            }
             let last = ends_substep && i + 1 == n;
             if every > 0 && self.sim.mcs.is_multiple_of(every) && !last {
                 let row = self.recorder.measure(
@@ -96,16 +109,32 @@ impl Experiment {
     /// One sub-step: the slide (in `incremental` pieces), each piece followed by its share of
     /// hot and cold MCS; ends with a measurement.
     pub fn step(&mut self) {
+        self.step_observed(0, &mut |_, _| {});
+    }
+
+    /// [`step`](Self::step), showing the simulation and the shear angle to `observer` after
+    /// each slide and every `every` MCS (for animations; measurements are unchanged).
+    pub fn step_observed(&mut self, every: u64, observer: &mut dyn FnMut(&Simulation, f64)) {
         let p = self.config.protocol.clone();
         let (from, to) = cycle_legs(p.max_angle_deg)[(self.substeps_done % 4) as usize];
         let n = p.incremental;
         for k in 1..=n {
             self.slide(increment_strain(from, to, k, n));
+            if every > 0 {
+                observer(&self.sim, self.shear.angle_deg());
+            }
             let hot = p.hot_mcs * k / n - p.hot_mcs * (k - 1) / n;
             let cold = p.cold_mcs * k / n - p.cold_mcs * (k - 1) / n;
             let last = k == n;
-            self.relax_phase(hot, p.temperature, Phase::Hot, last && cold == 0);
-            self.relax_phase(cold, 0.0, Phase::Cold, last);
+            self.relax_phase(
+                hot,
+                p.temperature,
+                Phase::Hot,
+                last && cold == 0,
+                every,
+                observer,
+            );
+            self.relax_phase(cold, 0.0, Phase::Cold, last, every, observer);
         }
         self.substeps_done += 1;
         let phase = if p.cold_mcs > 0 {
@@ -134,7 +163,7 @@ pub struct Hooks<'a> {
 /// How a run ended.
 #[derive(Debug, Clone)]
 pub enum Outcome {
-    Complete(Summary),
+    Complete(Box<Summary>),
     /// Stopped on request after this many sub-steps; a checkpoint was written.
     Interrupted {
         substeps_done: u64,
@@ -215,10 +244,10 @@ fn drive(dir: &RunDir, mut exp: Experiment, earlier_seconds: f64, hooks: Hooks) 
     }
     dir.write_snapshot(&exp)?;
     dir.write_timeseries(&exp.rows)?;
-    let summary = Summary::from_rows(&config, &exp);
+    let summary = Summary::from_rows(&config, &exp.rows).expect("a run has an MCS 0 row");
     dir.write_summary(&summary)?;
     let meta = Meta::new(&config, &exp, seconds(&started), exp.sim.stats.attempts);
     dir.write_meta(&meta)?;
     dir.remove_checkpoint();
-    Ok(Outcome::Complete(summary))
+    Ok(Outcome::Complete(Box::new(summary)))
 }

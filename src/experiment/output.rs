@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use super::analysis::{analyse, Analysis};
 use super::{Experiment, Row};
 use crate::config::{render_toml, Config};
 use crate::error::{FrothError, Result};
@@ -116,8 +117,8 @@ pub fn is_complete(root: &Path) -> bool {
         .is_some_and(|v| v["complete"] == serde_json::Value::Bool(true))
 }
 
-/// `summary.json`: the run's headline numbers.
-#[derive(Debug, Clone, Serialize)]
+/// `summary.json`: the run's headline numbers and its fits.
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct Summary {
     pub seed: u64,
     pub cycles: u64,
@@ -129,13 +130,16 @@ pub struct Summary {
     pub bubbles_alive_final: usize,
     pub bubbles_fragmented_final: usize,
     pub energy_final: f64,
+    #[serde(flatten)]
+    pub analysis: Analysis,
 }
 
 impl Summary {
-    pub fn from_rows(config: &Config, exp: &Experiment) -> Self {
-        let first = exp.rows.first().expect("a run has an MCS 0 row");
-        let last = exp.rows.last().expect("a run has an MCS 0 row");
-        Self {
+    /// The summary of a run's rows; `None` for no rows.
+    pub fn from_rows(config: &Config, rows: &[Row]) -> Option<Self> {
+        let first = rows.first()?;
+        let last = rows.last()?;
+        Some(Self {
             seed: config.seed,
             cycles: config.protocol.cycles,
             mcs: last.mcs,
@@ -146,8 +150,51 @@ impl Summary {
             bubbles_alive_final: last.bubbles_alive,
             bubbles_fragmented_final: last.bubbles_fragmented,
             energy_final: last.energy,
-        }
+            analysis: analyse(config, rows),
+        })
     }
+}
+
+/// Reads a run directory's `timeseries.csv`.
+pub fn read_rows(root: &Path) -> Result<Vec<Row>> {
+    let path = root.join("timeseries.csv");
+    let bad = |message: String| FrothError::Input {
+        path: path.clone(),
+        message,
+    };
+    let mut reader = csv::Reader::from_path(&path).map_err(|e| bad(format!("cannot read: {e}")))?;
+    reader
+        .deserialize()
+        .enumerate()
+        .map(|(i, r)| r.map_err(|e| bad(format!("row {}: {e}", i + 1))))
+        .collect()
+}
+
+/// Recomputes the fits of the finished run in `root` from its `config.toml` and
+/// `timeseries.csv` and rewrites its `summary.json` (`froth fit`).
+pub fn refit(root: &Path) -> Result<Summary> {
+    let dir = RunDir::open(root)?;
+    let config = Config::from_file(&root.join("config.toml"))?;
+    let rows = read_rows(root)?;
+    let summary = Summary::from_rows(&config, &rows).ok_or_else(|| FrothError::Input {
+        path: root.join("timeseries.csv"),
+        message: "no rows".into(),
+    })?;
+    dir.write_summary(&summary)?;
+    Ok(summary)
+}
+
+/// Reads a run directory's `summary.json`.
+pub fn read_summary(root: &Path) -> Result<Summary> {
+    let path = root.join("summary.json");
+    let bytes = std::fs::read(&path).map_err(|e| FrothError::Input {
+        path: path.clone(),
+        message: format!("cannot read: {e}"),
+    })?;
+    serde_json::from_slice(&bytes).map_err(|e| FrothError::Input {
+        path,
+        message: format!("not a summary: {e}"),
+    })
 }
 
 /// `meta.json`: provenance and speed. The only file with wall-clock values.

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::engine::Simulation;
-use crate::measure::{cell_shape, foam_health};
+use crate::measure::{cell_shape, changed_pairs, contact_pairs, foam_health};
 
 /// Where in the protocol a measurement was taken.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -37,6 +37,10 @@ pub struct Row {
     pub mean_bubble_area: f64,
     /// Accepted / attempted copies since the previous row.
     pub acceptance: f64,
+    /// Bubble pairs that lost or gained a shared wall since the previous row (first
+    /// neighbours, cavity excluded; see `measure::t1`). Runs older than this column read 0.
+    #[serde(default)]
+    pub t1: u64,
 }
 
 /// Tracks what must stay continuous between measurements (the cavity's unwrapped centre) and
@@ -46,6 +50,9 @@ pub struct Recorder {
     pub cavity_reference: Option<(f64, f64)>,
     last_attempts: u64,
     last_accepted: u64,
+    /// Bubble contacts at the previous row, for the `t1` count.
+    #[serde(default)]
+    contacts: Vec<(u32, u32)>,
 }
 
 impl Recorder {
@@ -78,6 +85,13 @@ impl Recorder {
             self.cavity_reference = Some((s.x, s.y));
         }
         let health = foam_health(&sim.grid, &sim.cells);
+        let contacts = contact_pairs(&sim.grid, &sim.cells);
+        let (lost, gained) = if substep == 0 && phase == Phase::Start {
+            (0, 0)
+        } else {
+            changed_pairs(&self.contacts, &contacts)
+        };
+        self.contacts = contacts;
         let (da, dc) = (
             sim.stats.attempts - self.last_attempts,
             sim.stats.accepted - self.last_accepted,
@@ -101,6 +115,7 @@ impl Recorder {
             bubbles_fragmented: health.bubbles_fragmented,
             mean_bubble_area: health.mean_bubble_area,
             acceptance: if da > 0 { dc as f64 / da as f64 } else { 0.0 },
+            t1: (lost + gained) as u64,
         }
     }
 }

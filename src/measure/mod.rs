@@ -4,7 +4,9 @@ pub mod cavity;
 pub mod cells;
 pub mod connectivity;
 pub mod shape;
+pub mod t1;
 
 pub use cavity::cell_shape;
 pub use cells::{cell_stats, foam_health, CellStats, FoamHealth};
 pub use shape::{shape_of_sites, MomentAccumulator, Shape};
+pub use t1::{changed_pairs, contact_pairs};

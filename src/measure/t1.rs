@@ -1,0 +1,57 @@
+//! Rearrangements: which bubble pairs touch, and how many pairs changed between two moments.
+//!
+//! Two bubbles touch when at least one pair of first-neighbour sites (sharing an edge) holds
+//! one site of each: they share a wall. The cavity and the walls are left out, so a bubble
+//! leaving or joining the cavity's rim is not counted; only bubble–bubble contacts are. An
+//! ideal T1 (four bubbles, one contact lost, one gained) changes two pairs.
+
+use crate::cells::{kind, Cells};
+use crate::lattice::Grid;
+
+/// Every unordered pair `(a, b)`, `a < b`, of bubbles sharing a wall; sorted, unique.
+pub fn contact_pairs(grid: &Grid, cells: &Cells) -> Vec<(u32, u32)> {
+    let (w, h) = (grid.width(), grid.height());
+    let mut pairs = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let a = grid.get(x, y);
+            if cells.kind(a) != kind::BUBBLE {
+                continue;
+            }
+            // Beyond the top row the neighbour is the wall id (walls) or wraps (periodic).
+            for (dx, dy) in [(1, 0), (0, 1)] {
+                let b = grid.neighbor(x, y, dx, dy);
+                if b != a && b != cells.wall_id() && cells.kind(b) == kind::BUBBLE {
+                    pairs.push((a.min(b), a.max(b)));
+                }
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    pairs
+}
+
+/// Pairs in exactly one of two sorted, unique lists: (lost, gained) going from `before` to
+/// `after`.
+pub fn changed_pairs(before: &[(u32, u32)], after: &[(u32, u32)]) -> (usize, usize) {
+    let (mut i, mut j) = (0, 0);
+    let (mut lost, mut gained) = (0, 0);
+    while i < before.len() && j < after.len() {
+        match before[i].cmp(&after[j]) {
+            std::cmp::Ordering::Less => {
+                lost += 1;
+                i += 1;
+            }
+            std::cmp::Ordering::Greater => {
+                gained += 1;
+                j += 1;
+            }
+            std::cmp::Ordering::Equal => {
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    (lost + before.len() - i, gained + after.len() - j)
+}

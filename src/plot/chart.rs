@@ -1,0 +1,231 @@
+//! Charts of (x, y ± error) series, one or several panels per figure, drawn to SVG and PNG.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{ensure_font, FAMILY};
+use crate::error::{FrothError, Result};
+use crate::io::{image::encode_png, write_atomic};
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// Points joined by a line, with error bars.
+    LineMarkers,
+    /// A line only (long time series).
+    Line,
+    /// Points with error bars, no line.
+    Markers,
+}
+
+#[derive(Debug, Clone)]
+pub struct Series {
+    pub label: String,
+    /// (x, y, y standard error); a NaN or zero error draws no bar.
+    pub points: Vec<(f64, f64, f64)>,
+    pub style: Style,
+    /// Index into the palette; series of one figure keep their colour across panels.
+    pub color: usize,
+    /// Filled (true) or open (false) markers.
+    pub filled: bool,
+}
+
+#[derive(Debug, Clone)]
+pub struct Chart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Figure {
+    pub panels: Vec<Chart>,
+    pub columns: usize,
+    pub panel_size: (u32, u32),
+}
+
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+    RGBColor(140, 86, 75),
+    RGBColor(127, 127, 127),
+];
+
+pub fn color(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if hi - lo < 1e-12 {
+        let d = lo.abs().max(1.0) * 0.05;
+        return (lo - d, hi + d);
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+fn draw_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &Chart,
+) -> std::result::Result<(), String> {
+    let err = |e: &dyn std::fmt::Debug| format!("{e:?}");
+    let xs = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0));
+    let ys = chart.series.iter().flat_map(|s| {
+        s.points.iter().flat_map(|p| {
+            let e = if p.2.is_finite() { p.2 } else { 0.0 };
+            [p.1 - e, p.1 + e]
+        })
+    });
+    let (x0, x1) = range(xs);
+    let (y0, y1) = range(ys);
+    let mut ctx = ChartBuilder::on(area)
+        .caption(&chart.title, (FAMILY, 18))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| err(&e))?;
+    ctx.configure_mesh()
+        .x_desc(&chart.x_label)
+        .y_desc(&chart.y_label)
+        .label_style((FAMILY, 13))
+        .axis_desc_style((FAMILY, 15))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| err(&e))?;
+    let mut any_label = false;
+    for s in &chart.series {
+        let c = color(s.color);
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .map(|p| (p.0, p.1))
+            .collect();
+        for p in &s.points {
+            if s.style != Style::Line && p.2.is_finite() && p.2 > 0.0 && p.1.is_finite() {
+                ctx.draw_series(std::iter::once(PathElement::new(
+                    vec![(p.0, p.1 - p.2), (p.0, p.1 + p.2)],
+                    c.stroke_width(1),
+                )))
+                .map_err(|e| err(&e))?;
+            }
+        }
+        let marker_style = if s.filled {
+            c.filled()
+        } else {
+            c.stroke_width(2)
+        };
+        if s.style != Style::Line {
+            ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 4, marker_style)))
+                .map_err(|e| err(&e))?;
+        }
+        // The labelled series is the line (or, for markers only, an invisible line through
+        // the same points), so the legend shows the series' colour.
+        let line_style = if s.style == Style::Markers {
+            c.mix(0.0).stroke_width(0)
+        } else {
+            c.stroke_width(2)
+        };
+        let anno = ctx
+            .draw_series(LineSeries::new(pts.clone(), line_style))
+            .map_err(|e| err(&e))?;
+        if !s.label.is_empty() {
+            any_label = true;
+            anno.label(&s.label).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(3))
+            });
+        }
+    }
+    if any_label {
+        ctx.configure_series_labels()
+            .label_font((FAMILY, 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(180, 180, 180))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| err(&e))?;
+    }
+    Ok(())
+}
+
+fn draw_figure<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    fig: &Figure,
+) -> std::result::Result<(), String> {
+    root.fill(&WHITE).map_err(|e| format!("{e:?}"))?;
+    let cols = fig.columns.max(1);
+    let rows = fig.panels.len().div_ceil(cols).max(1);
+    let areas = root.split_evenly((rows, cols));
+    for (chart, area) in fig.panels.iter().zip(areas.iter()) {
+        draw_chart(area, chart)?;
+    }
+    root.present().map_err(|e| format!("{e:?}"))
+}
+
+impl Figure {
+    pub fn single(chart: Chart) -> Self {
+        Self {
+            panels: vec![chart],
+            columns: 1,
+            panel_size: (720, 480),
+        }
+    }
+
+    /// Pixel size of the whole figure.
+    pub fn size(&self) -> (u32, u32) {
+        let cols = self.columns.max(1);
+        let rows = self.panels.len().div_ceil(cols).max(1);
+        (
+            self.panel_size.0 * cols as u32,
+            self.panel_size.1 * rows as u32,
+        )
+    }
+
+    /// Writes `<stem>.svg` and `<stem>.png`.
+    pub fn write(&self, stem: &Path) -> Result<()> {
+        ensure_font();
+        let (w, h) = self.size();
+        let fail = |m: String| {
+            FrothError::io(
+                format!("cannot draw {}", stem.display()),
+                std::io::Error::other(m),
+            )
+        };
+        let mut svg = String::new();
+        draw_figure(
+            SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area(),
+            self,
+        )
+        .map_err(fail)?;
+        write_atomic(&stem.with_extension("svg"), svg.as_bytes())?;
+        let mut rgb = vec![255u8; (w * h * 3) as usize];
+        draw_figure(
+            BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(),
+            self,
+        )
+        .map_err(fail)?;
+        write_atomic(
+            &stem.with_extension("png"),
+            &encode_png(w as usize, h as usize, &rgb)?,
+        )
+    }
+}

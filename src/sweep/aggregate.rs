@@ -1,0 +1,242 @@
+//! `sweep.csv` (one row per complete run) and `groups.csv` (mean ± standard error over the
+//! replicates of each grid point), from the run directories; and the merge of shards' output
+//! directories into one.
+
+use std::path::Path;
+
+use super::exec::run_dir;
+use super::RunSpec;
+use crate::error::{FrothError, Result};
+use crate::experiment::output::{is_complete, read_summary};
+use crate::experiment::Summary;
+use crate::io::write_atomic;
+
+/// A complete run's headline numbers.
+#[derive(Debug, Clone)]
+pub struct RunRecord {
+    pub run: RunSpec,
+    pub summary: Summary,
+}
+
+/// The per-run quantities that `sweep.csv` and `groups.csv` report, in column order.
+pub const QUANTITIES: [&str; 19] = [
+    "tau_mcs",
+    "tau_stderr_mcs",
+    "tau_cycles",
+    "r2",
+    "rate_half_per_mcs",
+    "tau_half_mcs",
+    "tau_integer_mcs",
+    "tau_integer_stderr_mcs",
+    "rate_integer_per_mcs",
+    "r2_integer",
+    "log_e_drop",
+    "msd_slope",
+    "msd_slope_stderr",
+    "msd_max",
+    "t1_per_substep",
+    "eccentricity_initial",
+    "eccentricity_final",
+    "bubbles_fragmented_final",
+    "mean_bubble_area_final",
+];
+
+/// The values of [`QUANTITIES`] for one run.
+pub fn quantities(s: &Summary) -> [Option<f64>; 19] {
+    let a = &s.analysis;
+    let i = &a.relaxation_integer_cycle;
+    let h = &a.relaxation_half_cycle;
+    let msd = a.msd.as_ref();
+    [
+        a.tau_mcs,
+        a.tau_stderr_mcs,
+        a.tau_cycles,
+        a.r2,
+        h.rate_per_mcs,
+        h.tau_mcs,
+        i.tau_mcs,
+        i.tau_stderr_mcs,
+        i.rate_per_mcs,
+        i.r2,
+        a.log_e_drop,
+        msd.map(|m| m.slope),
+        msd.map(|m| m.slope_stderr),
+        msd.map(|m| m.max_squared_displacement),
+        Some(a.t1_per_substep),
+        Some(s.eccentricity_initial),
+        Some(s.eccentricity_final),
+        Some(s.bubbles_fragmented_final as f64),
+        Some(a.mean_bubble_area_final),
+    ]
+}
+
+/// Mean and standard error of the mean of the finite values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroupStats {
+    pub n: usize,
+    pub mean: f64,
+    pub stderr: f64,
+}
+
+impl GroupStats {
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Option<Self> {
+        let v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
+        let n = v.len();
+        if n == 0 {
+            return None;
+        }
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let stderr = if n > 1 {
+            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64 / n as f64).sqrt()
+        } else {
+            f64::NAN
+        };
+        Some(Self { n, mean, stderr })
+    }
+}
+
+fn cell(v: Option<f64>) -> String {
+    v.map_or_else(String::new, |x| format!("{x}"))
+}
+
+fn csv_text(header: &[String], rows: &[Vec<String>]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let err = |e: csv::Error| FrothError::io("cannot encode csv", std::io::Error::other(e));
+    w.write_record(header).map_err(err)?;
+    for r in rows {
+        w.write_record(r).map_err(err)?;
+    }
+    w.into_inner()
+        .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e.to_string())))
+}
+
+/// Reads every complete run of `runs` under `out`; the others are left out.
+pub fn collect(runs: &[RunSpec], out: &Path) -> Result<Vec<RunRecord>> {
+    let mut records = Vec::new();
+    for run in runs {
+        let dir = run_dir(out, run);
+        if is_complete(&dir) {
+            records.push(RunRecord {
+                run: run.clone(),
+                summary: read_summary(&dir)?,
+            });
+        }
+    }
+    Ok(records)
+}
+
+/// Writes `sweep.csv` and `groups.csv` into `out` from the complete runs there; returns the
+/// records (runs not complete yet are missing from both files).
+pub fn aggregate(runs: &[RunSpec], keys: &[String], out: &Path) -> Result<Vec<RunRecord>> {
+    let records = collect(runs, out)?;
+    let names = QUANTITIES;
+    let mut header: Vec<String> = ["run", "point", "replicate", "seed"]
+        .map(String::from)
+        .to_vec();
+    header.extend(keys.iter().cloned());
+    header.extend(names.iter().map(|s| s.to_string()));
+    let mut rows = Vec::new();
+    for r in &records {
+        let mut row = vec![
+            r.run.name.clone(),
+            r.run.point.to_string(),
+            r.run.replicate.to_string(),
+            r.run.config.seed.to_string(),
+        ];
+        row.extend(param_values(&r.run, keys));
+        row.extend(quantities(&r.summary).into_iter().map(cell));
+        rows.push(row);
+    }
+    write_atomic(&out.join("sweep.csv"), &csv_text(&header, &rows)?)?;
+
+    let mut gheader: Vec<String> = vec!["point".into()];
+    gheader.extend(keys.iter().cloned());
+    gheader.push("runs_complete".into());
+    for n in &names {
+        gheader.push(format!("{n}_mean"));
+        gheader.push(format!("{n}_se"));
+    }
+    let mut grows = Vec::new();
+    let points = runs.iter().map(|r| r.point).max().map_or(0, |m| m + 1);
+    for p in 0..points {
+        let Some(first) = runs.iter().find(|r| r.point == p) else {
+            continue;
+        };
+        let members: Vec<&RunRecord> = records.iter().filter(|r| r.run.point == p).collect();
+        let mut row = vec![p.to_string()];
+        row.extend(param_values(first, keys));
+        row.push(members.len().to_string());
+        for (k, _) in names.iter().enumerate() {
+            let g = GroupStats::of(members.iter().filter_map(|m| quantities(&m.summary)[k]));
+            row.push(cell(g.map(|g| g.mean)));
+            row.push(cell(g.map(|g| g.stderr)));
+        }
+        grows.push(row);
+    }
+    write_atomic(&out.join("groups.csv"), &csv_text(&gheader, &grows)?)?;
+    Ok(records)
+}
+
+fn param_values(run: &RunSpec, keys: &[String]) -> Vec<String> {
+    keys.iter()
+        .map(|k| {
+            run.params
+                .iter()
+                .find(|(pk, _)| pk == k)
+                .map_or_else(String::new, |(_, v)| v.clone())
+        })
+        .collect()
+}
+
+fn copy_dir(from: &Path, to: &Path) -> std::io::Result<()> {
+    std::fs::create_dir_all(to)?;
+    for entry in std::fs::read_dir(from)? {
+        let entry = entry?;
+        let target = to.join(entry.file_name());
+        if entry.file_type()?.is_dir() {
+            copy_dir(&entry.path(), &target)?;
+        } else {
+            std::fs::copy(entry.path(), target)?;
+        }
+    }
+    Ok(())
+}
+
+/// Copies the complete runs of each shard directory in `shards` that `out` lacks into `out`
+/// (a run is copied under a temporary name, then renamed, so `out` never holds half of one).
+/// Returns how many runs were copied.
+pub fn merge_shards(runs: &[RunSpec], shards: &[&Path], out: &Path) -> Result<usize> {
+    std::fs::create_dir_all(out.join("runs"))
+        .map_err(|e| FrothError::io(format!("cannot create {}", out.display()), e))?;
+    let mut copied = 0;
+    for run in runs {
+        let target = run_dir(out, run);
+        if is_complete(&target) {
+            continue;
+        }
+        for shard in shards {
+            let source = run_dir(shard, run);
+            if !is_complete(&source) {
+                continue;
+            }
+            let tmp = out.join("runs").join(format!(".{}.merge", run.name));
+            let io = |e| {
+                FrothError::io(
+                    format!("cannot copy {} into {}", source.display(), out.display()),
+                    e,
+                )
+            };
+            if tmp.exists() {
+                std::fs::remove_dir_all(&tmp).map_err(io)?;
+            }
+            copy_dir(&source, &tmp).map_err(io)?;
+            if target.exists() {
+                std::fs::remove_dir_all(&target).map_err(io)?;
+            }
+            std::fs::rename(&tmp, &target).map_err(io)?;
+            copied += 1;
+            break;
+        }
+    }
+    Ok(copied)
+}

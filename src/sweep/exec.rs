@@ -1,0 +1,142 @@
+//! Running a sweep's runs in parallel, each in its own directory; complete runs are skipped and
+//! unfinished ones resumed, so an interrupted sweep continues where it stopped.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::{RunSpec, Shard};
+use crate::config::render_toml;
+use crate::error::{FrothError, Result};
+use crate::experiment::{self, output::is_complete, Hooks, Outcome};
+
+/// What a call of [`execute`] did.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ExecReport {
+    /// Runs of the shard that were already complete.
+    pub skipped: usize,
+    /// Runs finished by this call (fresh or resumed).
+    pub finished: usize,
+    /// Runs stopped by the stop flag (checkpointed; run again to continue).
+    pub interrupted: usize,
+    /// Names of the runs done, in sweep order.
+    pub done: Vec<String>,
+}
+
+/// Directory of a run inside a sweep's output directory.
+pub fn run_dir(out: &Path, run: &RunSpec) -> PathBuf {
+    out.join("runs").join(&run.name)
+}
+
+/// A run directory must hold the run's own config, or the sweep file changed under it.
+fn check_same_config(dir: &Path, run: &RunSpec) -> Result<()> {
+    let path = dir.join("config.toml");
+    let text = std::fs::read_to_string(&path).map_err(|e| FrothError::Input {
+        path: path.clone(),
+        message: format!("cannot read: {e}"),
+    })?;
+    if text != render_toml(&run.config) {
+        return Err(FrothError::Input {
+            path,
+            message: "this run's config differs from what the sweep now asks for (the sweep file changed?); use another --out or remove the run directory".into(),
+        });
+    }
+    Ok(())
+}
+
+enum Done {
+    Skipped,
+    Finished,
+    Interrupted,
+}
+
+fn one(out: &Path, run: &RunSpec, stop: &AtomicBool) -> Result<Done> {
+    let dir = run_dir(out, run);
+    let mut quiet = |_: &experiment::Progress| {};
+    let hooks = Hooks {
+        on_progress: &mut quiet,
+        stop,
+    };
+    let outcome = if dir.join("config.toml").is_file() {
+        check_same_config(&dir, run)?;
+        if is_complete(&dir) {
+            return Ok(Done::Skipped);
+        }
+        experiment::resume(&dir, hooks)?
+    } else {
+        // Killed before its config was written: nothing in it is worth keeping.
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir)
+                .map_err(|e| FrothError::io(format!("cannot clear {}", dir.display()), e))?;
+        }
+        experiment::run(&run.config, &dir, hooks)?
+    };
+    Ok(match outcome {
+        Outcome::Complete(_) | Outcome::AlreadyComplete => Done::Finished,
+        Outcome::Interrupted { .. } => Done::Interrupted,
+    })
+}
+
+/// Runs the runs of `shard` on `jobs` threads into `out/runs/<name>`. `on_done` is told each
+/// finished run's name and seconds. The first error stops nothing else; every error is
+/// returned together, one line each.
+pub fn execute(
+    runs: &[RunSpec],
+    out: &Path,
+    shard: Shard,
+    jobs: usize,
+    stop: &AtomicBool,
+    on_done: &(dyn Fn(&RunSpec, usize, usize, f64) + Sync),
+) -> Result<ExecReport> {
+    std::fs::create_dir_all(out.join("runs"))
+        .map_err(|e| FrothError::io(format!("cannot create {}", out.display()), e))?;
+    let mine: Vec<&RunSpec> = runs.iter().filter(|r| shard.contains(r.index)).collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| FrothError::io("cannot start worker threads", std::io::Error::other(e)))?;
+    let counter = AtomicUsize::new(0);
+    let total = mine.len();
+    let results: Vec<(String, Result<Done>)> = pool.install(|| {
+        mine.par_iter()
+            .with_max_len(1)
+            .map(|run| {
+                if stop.load(Ordering::SeqCst) {
+                    return (run.name.clone(), Ok(Done::Interrupted));
+                }
+                let started = Instant::now();
+                let r = one(out, run, stop);
+                if matches!(r, Ok(Done::Finished)) {
+                    let k = counter.fetch_add(1, Ordering::SeqCst) + 1;
+                    on_done(run, k, total, started.elapsed().as_secs_f64());
+                }
+                (run.name.clone(), r)
+            })
+            .collect()
+    });
+    let mut report = ExecReport::default();
+    let mut errors = Vec::new();
+    for (name, r) in results {
+        match r {
+            Ok(Done::Skipped) => {
+                report.skipped += 1;
+                report.done.push(name);
+            }
+            Ok(Done::Finished) => {
+                report.finished += 1;
+                report.done.push(name);
+            }
+            Ok(Done::Interrupted) => report.interrupted += 1,
+            Err(e) => errors.push(format!("run {name}: {e}")),
+        }
+    }
+    match errors.len() {
+        0 => Ok(report),
+        _ => Err(FrothError::Input {
+            path: out.to_path_buf(),
+            message: errors.join("\n"),
+        }),
+    }
+}

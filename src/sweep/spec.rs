@@ -1,0 +1,189 @@
+//! The sweep file:
+//!
+//! ```toml
+//! base = "base.toml"     # optional: a run config (relative to this file); default: the defaults
+//! replicates = 6         # seeds per grid point
+//! seed = 1               # base seed; run i gets rng::derive_seed(seed, 1000 + i)
+//! [set]                  # keys fixed for every run
+//! "protocol.cycles" = 10
+//! [grid]                 # one array per swept key; the sweep is every combination
+//! "protocol.max_angle_deg" = [9.0, 18.0, 27.0]
+//! "cavity.shape" = ["ellipse", "rectangle"]
+//! ```
+//!
+//! Keys are the run config's, dotted (`section.key`) or as nested tables.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use super::grid::{apply_overrides, expand_grid, value_text};
+use super::{plan, RunSpec};
+use crate::config::{render_toml, Config};
+use crate::error::{FrothError, Result};
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Raw {
+    base: Option<PathBuf>,
+    replicates: Option<i64>,
+    seed: Option<i64>,
+    #[serde(default)]
+    set: toml::Table,
+    #[serde(default)]
+    grid: toml::Table,
+}
+
+/// A parsed, checked sweep file.
+#[derive(Debug, Clone)]
+pub struct SweepSpec {
+    pub file: String,
+    pub base: Config,
+    pub base_dir: Option<PathBuf>,
+    pub replicates: usize,
+    pub seed: u64,
+    pub set: Vec<(String, toml::Value)>,
+    pub axes: Vec<(String, Vec<toml::Value>)>,
+}
+
+/// Flattens nested tables into dotted keys, stopping at values that are not config sections.
+fn flatten(
+    prefix: &str,
+    table: &toml::Table,
+    sections: &toml::Table,
+    out: &mut Vec<(String, toml::Value)>,
+) {
+    for (k, v) in table {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match (v, sections.get(k)) {
+            (toml::Value::Table(inner), Some(toml::Value::Table(section))) => {
+                flatten(&key, inner, section, out)
+            }
+            _ => out.push((key, v.clone())),
+        }
+    }
+}
+
+impl SweepSpec {
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| FrothError::Input {
+            path: path.to_path_buf(),
+            message: format!("cannot read sweep file: {e}"),
+        })?;
+        let dir = path
+            .parent()
+            .map(|p| {
+                if p.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    p
+                }
+            })
+            .and_then(|p| std::fs::canonicalize(p).ok());
+        Self::from_toml_str(&text, &path.display().to_string(), dir.as_deref())
+    }
+
+    /// Parses sweep text; `file` names it in errors, `dir` resolves a relative `base`.
+    pub fn from_toml_str(text: &str, file: &str, dir: Option<&Path>) -> Result<Self> {
+        let raw: Raw = toml::from_str(text)
+            .map_err(|e| FrothError::config(file, "(document)", e.message().trim().to_string()))?;
+        let (base, base_dir) = match &raw.base {
+            Some(p) => {
+                let p = match dir {
+                    Some(d) if p.is_relative() => d.join(p),
+                    _ => p.clone(),
+                };
+                let base_dir = p.parent().map(Path::to_path_buf);
+                (Config::from_file(&p)?, base_dir)
+            }
+            None => (Config::default(), dir.map(Path::to_path_buf)),
+        };
+        let replicates = raw.replicates.unwrap_or(1);
+        if !(1..=10_000).contains(&replicates) {
+            return Err(FrothError::config(
+                file,
+                "replicates",
+                format!("must be an integer in 1..=10000, got {replicates}"),
+            ));
+        }
+        let seed = match raw.seed {
+            Some(s) if s < 0 => {
+                return Err(FrothError::config(
+                    file,
+                    "seed",
+                    format!("must be ≥ 0, got {s}"),
+                ))
+            }
+            Some(s) => s as u64,
+            None => base.seed,
+        };
+        let sections: toml::Table = toml::from_str(&render_toml(&Config::default()))
+            .map_err(|e| FrothError::config(file, "base", e.to_string()))?;
+        let mut set = Vec::new();
+        flatten("", &raw.set, &sections, &mut set);
+        let mut flat_grid = Vec::new();
+        flatten("", &raw.grid, &sections, &mut flat_grid);
+        let mut axes = Vec::new();
+        for (key, v) in flat_grid {
+            match v {
+                toml::Value::Array(values) if !values.is_empty() => axes.push((key, values)),
+                _ => {
+                    return Err(FrothError::config(
+                        file,
+                        &format!("grid.{key}"),
+                        "a grid key takes a non-empty array of values, e.g. [9.0, 18.0, 27.0]",
+                    ))
+                }
+            }
+        }
+        let spec = Self {
+            file: file.to_string(),
+            base,
+            base_dir,
+            replicates: replicates as usize,
+            seed,
+            set,
+            axes,
+        };
+        spec.runs()?;
+        Ok(spec)
+    }
+
+    /// Every run of the sweep, each config validated.
+    pub fn runs(&self) -> Result<Vec<RunSpec>> {
+        let base = apply_overrides(
+            &self.base,
+            &self.set,
+            &self.file,
+            "set",
+            "set",
+            self.base_dir.as_deref(),
+        )?;
+        let mut points = Vec::new();
+        for (i, point) in expand_grid(&self.axes).into_iter().enumerate() {
+            let config = apply_overrides(
+                &base,
+                &point,
+                &self.file,
+                "grid",
+                &format!("grid point {i}"),
+                self.base_dir.as_deref(),
+            )?;
+            let params = point
+                .iter()
+                .map(|(k, v)| (k.clone(), value_text(v)))
+                .collect();
+            points.push((params, config));
+        }
+        Ok(plan(points, self.replicates, self.seed))
+    }
+
+    /// The swept keys, in column order.
+    pub fn keys(&self) -> Vec<String> {
+        self.axes.iter().map(|(k, _)| k.clone()).collect()
+    }
+}

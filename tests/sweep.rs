@@ -1,0 +1,173 @@
+//! Sweeps: grid expansion, seeds, resume after interruption, and shards that add up to the
+//! whole sweep with no run twice.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+use froth::experiment::output::is_complete;
+use froth::sweep::{aggregate, execute, merge_shards, Shard, SweepSpec};
+
+const SWEEP: &str = r#"
+replicates = 2
+seed = 11
+[set]
+"protocol.cycles" = 1
+"protocol.hot_mcs" = 5
+"protocol.cold_mcs" = 5
+foam = { bubbles_x = 6, bubbles_y = 6, bubble_area = 30 }
+"cavity.area_ratio" = 3
+[grid]
+"protocol.max_angle_deg" = [9, 18, 27]
+cavity.shape = ["ellipse", "rectangle"]
+"#;
+
+fn spec() -> SweepSpec {
+    SweepSpec::from_toml_str(SWEEP, "s.toml", None).unwrap()
+}
+
+#[test]
+fn the_grid_is_every_combination_times_replicates_with_distinct_seeds() {
+    let runs = spec().runs().unwrap();
+    assert_eq!(runs.len(), 3 * 2 * 2);
+    let names: BTreeSet<_> = runs.iter().map(|r| r.name.clone()).collect();
+    let seeds: BTreeSet<_> = runs.iter().map(|r| r.config.seed).collect();
+    assert_eq!((names.len(), seeds.len()), (12, 12));
+    let mut combos = BTreeSet::new();
+    for r in &runs {
+        assert_eq!(r.config.protocol.cycles, 1);
+        assert_eq!(r.config.foam.bubble_area, 30);
+        assert_eq!(r.index, r.point * 2 + r.replicate);
+        combos.insert((
+            r.config.protocol.max_angle_deg.to_bits(),
+            format!("{:?}", r.config.cavity.shape),
+        ));
+        // The run's seed comes from the sweep's seed and the run's index only.
+        assert_eq!(r.config.seed, froth::sweep::run_seed(11, r.index));
+    }
+    assert_eq!(combos.len(), 6);
+    // Same file, same runs.
+    assert_eq!(spec().runs().unwrap(), runs);
+}
+
+#[test]
+fn bad_sweep_keys_name_the_file_and_key() {
+    let cases = [
+        (
+            "[grid]\n\"protocol.max_angel_deg\" = [9.0]\n",
+            "grid.protocol.max_angel_deg",
+        ),
+        (
+            "[grid]\n\"protocol.max_angle_deg\" = 9.0\n",
+            "grid.protocol.max_angle_deg",
+        ),
+        (
+            "[grid]\n\"protocol.max_angle_deg\" = [9.0, 50.0]\n",
+            "protocol.max_angle_deg",
+        ),
+        ("[set]\nseed = 3\n", "set.seed"),
+        ("replicates = 0\n", "replicates"),
+        ("replicate = 3\n", "(document)"),
+    ];
+    for (text, key) in cases {
+        let e = SweepSpec::from_toml_str(text, "bad.toml", None).unwrap_err();
+        let msg = e.to_string();
+        assert!(e.is_bad_input(), "{msg}");
+        assert!(msg.starts_with("bad.toml"), "{msg}");
+        assert!(
+            msg.contains(&format!("`{key}`")),
+            "expected key {key}: {msg}"
+        );
+    }
+}
+
+fn complete_names(out: &Path) -> BTreeSet<String> {
+    std::fs::read_dir(out.join("runs"))
+        .map(|d| {
+            d.filter_map(|e| e.ok())
+                .filter(|e| is_complete(&e.path()))
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+#[test]
+fn shards_partition_the_sweep_and_merge_into_the_whole() {
+    let s = spec();
+    let runs = s.runs().unwrap();
+    let stop = AtomicBool::new(false);
+    let tmp = tempfile::tempdir().unwrap();
+    let mut seen = BTreeSet::new();
+    let mut shard_dirs = Vec::new();
+    for i in 1..=3 {
+        let out = tmp.path().join(format!("shard{i}"));
+        let shard = Shard { index: i, count: 3 };
+        let report = execute(&runs, &out, shard, 2, &stop, &|_, _, _, _| {}).unwrap();
+        let names = complete_names(&out);
+        assert_eq!(report.finished, names.len());
+        for n in &names {
+            assert!(seen.insert(n.clone()), "run {n} ran in two shards");
+        }
+        shard_dirs.push(out);
+    }
+    let all: BTreeSet<_> = runs.iter().map(|r| r.name.clone()).collect();
+    assert_eq!(seen, all, "the shards together are the whole sweep");
+
+    let merged = tmp.path().join("merged");
+    let dirs: Vec<&Path> = shard_dirs.iter().map(|p| p.as_path()).collect();
+    assert_eq!(merge_shards(&runs, &dirs, &merged).unwrap(), 12);
+    let records = aggregate(&runs, &s.keys(), &merged).unwrap();
+    assert_eq!(records.len(), 12);
+    let groups = std::fs::read_to_string(merged.join("groups.csv")).unwrap();
+    assert_eq!(groups.lines().count(), 1 + 6);
+    assert!(groups
+        .lines()
+        .skip(1)
+        .all(|l| l.split(',').nth(3) == Some("2")));
+    let sweep = std::fs::read_to_string(merged.join("sweep.csv")).unwrap();
+    assert_eq!(sweep.lines().count(), 1 + 12);
+    // Merging again copies nothing.
+    assert_eq!(merge_shards(&runs, &dirs, &merged).unwrap(), 0);
+    "shard".parse::<Shard>().unwrap_err();
+    "0/3".parse::<Shard>().unwrap_err();
+    "4/3".parse::<Shard>().unwrap_err();
+    assert_eq!(
+        "2/3".parse::<Shard>().unwrap(),
+        Shard { index: 2, count: 3 }
+    );
+}
+
+#[test]
+fn a_rerun_skips_complete_runs_and_finishes_the_rest_identically() {
+    let runs = spec().runs().unwrap();
+    let stop = AtomicBool::new(false);
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let first = execute(&runs, &out, Shard::WHOLE, 2, &stop, &|_, _, _, _| {}).unwrap();
+    assert_eq!((first.finished, first.skipped), (12, 0));
+    let run_a = out.join("runs").join(&runs[3].name);
+    let reference = std::fs::read(run_a.join("timeseries.csv")).unwrap();
+    // An interrupted run: not marked complete (its meta.json gone, as if killed before).
+    std::fs::remove_file(run_a.join("meta.json")).unwrap();
+    std::fs::remove_file(run_a.join("timeseries.csv")).unwrap();
+    // A run killed before it wrote its config.
+    let run_b = out.join("runs").join(&runs[7].name);
+    std::fs::remove_dir_all(&run_b).unwrap();
+    std::fs::create_dir_all(run_b.join("snapshots")).unwrap();
+    let second = execute(&runs, &out, Shard::WHOLE, 2, &stop, &|_, _, _, _| {}).unwrap();
+    assert_eq!((second.finished, second.skipped), (2, 10));
+    assert_eq!(
+        std::fs::read(run_a.join("timeseries.csv")).unwrap(),
+        reference
+    );
+    assert!(is_complete(&run_b));
+    let third = execute(&runs, &out, Shard::WHOLE, 1, &stop, &|_, _, _, _| {}).unwrap();
+    assert_eq!((third.finished, third.skipped), (0, 12));
+
+    // A sweep file changed under a finished run is refused, not silently mixed.
+    let mut changed = runs.clone();
+    changed[0].config.protocol.hot_mcs = 6;
+    let e = execute(&changed, &out, Shard::WHOLE, 1, &stop, &|_, _, _, _| {}).unwrap_err();
+    assert!(e.to_string().contains("differs"), "{e}");
+}
