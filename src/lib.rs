@@ -18,6 +18,7 @@ pub mod init;
 pub mod io;
 pub mod lattice;
 pub mod measure;
+pub mod paper;
 pub mod plot;
 pub mod rng;
 pub mod shear;

@@ -59,6 +59,24 @@ pub enum Command {
         #[arg(long)]
         aggregate_only: bool,
     },
+    /// Regenerate the study's figures (SVG, PNG, CSV) and docs-ready reproduction.md.
+    Paper {
+        /// A reduced version of everything (small foam, few cycles and replicates): ~1 minute.
+        #[arg(long)]
+        quick: bool,
+        /// Only figure N (1–8 the study's, 9 controls, 10 T1s, 11 calibration); no report.
+        #[arg(long, value_name = "N")]
+        figure: Option<u32>,
+        /// Figures go to OUT/figures, the report to OUT/reproduction.md.
+        #[arg(long, default_value = "paper")]
+        out: PathBuf,
+        /// Run directories (default: OUT/runs); complete runs there are reused.
+        #[arg(long)]
+        runs: Option<PathBuf>,
+        /// Parallel runs (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
     /// Refit finished runs (relaxation time, diffusion slope) and rewrite their summary.json.
     Fit {
         /// Run directories.
@@ -90,6 +108,13 @@ pub fn execute(cli: Cli) -> Result<i32> {
             Ok(0)
         }
         Command::Fit { dirs } => fit(&dirs),
+        Command::Paper {
+            quick,
+            figure,
+            out,
+            runs,
+            jobs,
+        } => paper(quick, figure, out, runs, jobs),
         Command::Sweep {
             sweep,
             out,
@@ -264,6 +289,49 @@ fn sweep_command(
         out.join("groups.csv").display()
     );
     Ok(code)
+}
+
+fn paper(
+    quick: bool,
+    figure: Option<u32>,
+    out: PathBuf,
+    runs: Option<PathBuf>,
+    jobs: Option<usize>,
+) -> Result<i32> {
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
+    let mut command = String::from("froth paper");
+    if quick {
+        command.push_str(" --quick");
+    }
+    command.push_str(&format!(" --out {}", out.display()));
+    if let Some(r) = &runs {
+        command.push_str(&format!(" --runs {}", r.display()));
+    }
+    let opts = froth::paper::PaperOptions {
+        quick,
+        figure,
+        out,
+        runs,
+        jobs: jobs.unwrap_or_else(default_jobs),
+        command,
+    };
+    let started = std::time::Instant::now();
+    let outcome = froth::paper::paper(&opts, &STOP, &|name, k, n, secs| {
+        eprintln!("[{k}/{n}] {name} done in {secs:.1} s");
+    })?;
+    if outcome.interrupted > 0 {
+        eprintln!("interrupted; run the same command again to continue");
+        return Ok(INTERRUPTED);
+    }
+    eprintln!(
+        "{} runs in {:.0} s; {} files written in {:.0} s total under {}",
+        outcome.runs,
+        outcome.run_seconds,
+        outcome.files.len(),
+        started.elapsed().as_secs_f64(),
+        opts.out.display()
+    );
+    Ok(0)
 }
 
 fn fmt_opt(v: Option<f64>) -> String {

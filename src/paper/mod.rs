@@ -1,0 +1,170 @@
+//! `froth paper`: every run behind the study's figures (in parallel, resumable), the figures
+//! as SVG + PNG with CSV data, and `reproduction.md` comparing each claim with the data.
+
+pub mod cycle;
+pub mod data;
+pub mod figures;
+pub mod plan;
+pub mod report;
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use crate::config::{CavityShape, Config};
+use crate::error::{FrothError, Result};
+use crate::io::write_atomic;
+use crate::sweep::{self, Shard};
+
+pub use plan::{Point, Scale};
+
+/// What to make and where.
+#[derive(Debug, Clone)]
+pub struct PaperOptions {
+    pub quick: bool,
+    /// Only this figure (1–11); `None`: all of them and the report.
+    pub figure: Option<u32>,
+    /// Figures go to `out/figures`, the report to `out/reproduction.md`.
+    pub out: PathBuf,
+    /// Run directories (default `out/runs`).
+    pub runs: Option<PathBuf>,
+    pub jobs: usize,
+    /// How the report names the command that made it.
+    pub command: String,
+}
+
+/// Files written and how long the runs took.
+#[derive(Debug, Clone)]
+pub struct PaperOutcome {
+    pub files: Vec<PathBuf>,
+    pub run_seconds: f64,
+    pub runs: usize,
+    pub interrupted: usize,
+}
+
+/// Base seed of the paper's runs.
+pub const SEED: u64 = 1;
+
+/// The config of figure 1's cycle: rectangular cavity (as in the study's figure), largest angle.
+fn cycle_config(scale: &Scale, base: &Config) -> Config {
+    let p = Point {
+        shape: CavityShape::Rectangle,
+        ratio: scale.ratios[3],
+        large_bubbles: false,
+        angle: scale.angles[2],
+        temperature: base.protocol.temperature,
+    };
+    let mut c = p.config(scale, base);
+    c.seed = SEED;
+    c
+}
+
+/// Makes the figures (and, for all of them, the report).
+pub fn paper(
+    opts: &PaperOptions,
+    stop: &AtomicBool,
+    on_run: &(dyn Fn(&str, usize, usize, f64) + Sync),
+) -> Result<PaperOutcome> {
+    if let Some(n) = opts.figure {
+        if !(1..=11).contains(&n) {
+            return Err(FrothError::Input {
+                path: PathBuf::from("--figure"),
+                message: format!("figure {n} does not exist; figures are 1 to 11 (1–8 the study's, 9 controls, 10 T1s, 11 calibration)"),
+            });
+        }
+    }
+    let scale = if opts.quick {
+        Scale::quick()
+    } else {
+        Scale::full()
+    };
+    let base = Config::default();
+    let t = base.protocol.temperature;
+    let points = plan::points(&scale, t);
+    let wanted: Vec<u32> = match opts.figure {
+        Some(n) => vec![n],
+        None => (1..=11).collect(),
+    };
+    let specs: Vec<(Vec<(String, String)>, Config)> = points
+        .iter()
+        .map(|p| {
+            (
+                vec![("point".to_string(), p.label())],
+                p.config(&scale, &base),
+            )
+        })
+        .collect();
+    let all_runs = sweep::plan(specs, scale.replicates, SEED);
+    let needed: Vec<sweep::RunSpec> = all_runs
+        .iter()
+        .filter(|r| {
+            wanted
+                .iter()
+                .any(|&n| figures::needs(n, &points[r.point], &scale, t))
+        })
+        .cloned()
+        .collect();
+    let runs_dir = opts.runs.clone().unwrap_or_else(|| opts.out.join("runs"));
+    let fig_dir = opts.out.join("figures");
+    std::fs::create_dir_all(&fig_dir)
+        .map_err(|e| FrothError::io(format!("cannot create {}", fig_dir.display()), e))?;
+    let started = Instant::now();
+    let report = sweep::execute(
+        &needed,
+        &runs_dir,
+        Shard::WHOLE,
+        opts.jobs,
+        stop,
+        &|r, k, n, secs| on_run(&r.name, k, n, secs),
+    )?;
+    let run_seconds = started.elapsed().as_secs_f64();
+    let mut files = Vec::new();
+    if report.interrupted > 0 {
+        return Ok(PaperOutcome {
+            files,
+            run_seconds,
+            runs: needed.len(),
+            interrupted: report.interrupted,
+        });
+    }
+    let groups = data::load(&points, &all_runs, &runs_dir)?;
+    let ext = ["svg", "png", "csv"];
+    for &n in &wanted {
+        if n == 1 {
+            cycle::draw(
+                &cycle_config(&scale, &base),
+                &fig_dir,
+                if opts.quick { 3 } else { 2 },
+            )?;
+            files.push(fig_dir.join(format!("{}.gif", figures::stem(1))));
+        } else {
+            figures::draw(n, &groups, &scale, t, &fig_dir)?;
+        }
+        files.extend(
+            ext.iter()
+                .map(|e| fig_dir.join(format!("{}.{e}", figures::stem(n)))),
+        );
+    }
+    if opts.figure.is_none() {
+        let md = report::render(&groups, &scale, &base, run_seconds, &opts.command);
+        let path = opts.out.join("reproduction.md");
+        write_atomic(&path, md.as_bytes())?;
+        files.push(path);
+        let aggregate_keys = vec!["point".to_string()];
+        sweep::aggregate(&all_runs, &aggregate_keys, &runs_dir)?;
+    }
+    Ok(PaperOutcome {
+        files,
+        run_seconds,
+        runs: needed.len(),
+        interrupted: 0,
+    })
+}
+
+/// Whether every file of `outcome` exists and is not empty.
+pub fn all_written(outcome: &PaperOutcome) -> bool {
+    outcome
+        .files
+        .iter()
+        .all(|f| Path::new(f).metadata().is_ok_and(|m| m.len() > 0))
+}

@@ -1,0 +1,159 @@
+//! The runs behind the study's figures: which grid points, at which scale.
+
+use crate::config::{CavityShape, Config};
+
+/// Size and length of everything `froth paper` runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scale {
+    pub name: &'static str,
+    pub bubbles: usize,
+    /// The study's 63- and 99-site bubbles (or smaller ones in the same ratio for `--quick`).
+    pub area_small: u32,
+    pub area_large: u32,
+    pub cycles: u64,
+    pub hot_mcs: u64,
+    pub cold_mcs: u64,
+    pub replicates: usize,
+    pub ratios: [f64; 4],
+    pub angles: [f64; 3],
+    /// Angles of the shear-only control (T = 0), up to the study's 30°.
+    pub shear_only_angles: [f64; 4],
+    /// Temperatures of the calibration scan (the default's is added).
+    pub calibration_temperatures: Vec<f64>,
+}
+
+impl Scale {
+    /// The study: 20×20 bubbles of 63 and 99 sites, 100 + 100 MCS per sub-step.
+    pub fn full() -> Self {
+        Self {
+            name: "full",
+            bubbles: 20,
+            area_small: 63,
+            area_large: 99,
+            cycles: 20,
+            hot_mcs: 100,
+            cold_mcs: 100,
+            replicates: 6,
+            ratios: [1.0, 6.0, 24.0, 35.0],
+            angles: [9.0, 18.0, 27.0],
+            shear_only_angles: [9.0, 18.0, 27.0, 30.0],
+            calibration_temperatures: vec![0.5, 1.0, 2.5],
+        }
+    }
+
+    /// Everything, smaller and shorter: a check that the pipeline works, not physics.
+    pub fn quick() -> Self {
+        Self {
+            name: "quick",
+            bubbles: 12,
+            area_small: 36,
+            area_large: 56,
+            cycles: 6,
+            hot_mcs: 40,
+            cold_mcs: 40,
+            replicates: 2,
+            ratios: [1.0, 6.0, 24.0, 35.0],
+            angles: [9.0, 18.0, 27.0],
+            shear_only_angles: [9.0, 18.0, 27.0, 30.0],
+            calibration_temperatures: vec![1.0],
+        }
+    }
+}
+
+/// One grid point of the paper's runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    pub shape: CavityShape,
+    pub ratio: f64,
+    pub large_bubbles: bool,
+    pub angle: f64,
+    pub temperature: f64,
+}
+
+impl Point {
+    pub fn label(&self) -> String {
+        let shape = match self.shape {
+            CavityShape::Ellipse => "ellipse",
+            CavityShape::Rectangle => "rectangle",
+        };
+        format!(
+            "{shape} ratio {} bubbles {} θ {}° T {}",
+            self.ratio,
+            if self.large_bubbles { "large" } else { "small" },
+            self.angle,
+            self.temperature
+        )
+    }
+
+    pub fn config(&self, scale: &Scale, base: &Config) -> Config {
+        let mut c = base.clone();
+        c.foam.bubbles_x = scale.bubbles;
+        c.foam.bubbles_y = scale.bubbles;
+        c.foam.bubble_area = if self.large_bubbles {
+            scale.area_large
+        } else {
+            scale.area_small
+        };
+        c.cavity.shape = self.shape;
+        c.cavity.area_ratio = self.ratio;
+        c.protocol.max_angle_deg = self.angle;
+        c.protocol.temperature = self.temperature;
+        c.protocol.cycles = scale.cycles;
+        c.protocol.hot_mcs = scale.hot_mcs;
+        c.protocol.cold_mcs = scale.cold_mcs;
+        c.output.snapshot_every = 0;
+        c
+    }
+}
+
+/// Every point the figures need, each once: the default temperature `t` for the sheared runs.
+pub fn points(scale: &Scale, t: f64) -> Vec<Point> {
+    let big_ratio = scale.ratios[3];
+    let p = |shape, ratio, large_bubbles, angle, temperature| Point {
+        shape,
+        ratio,
+        large_bubbles,
+        angle,
+        temperature,
+    };
+    let mut v = Vec::new();
+    for &a in &scale.angles {
+        v.push(p(CavityShape::Ellipse, big_ratio, false, a, t));
+        v.push(p(CavityShape::Rectangle, big_ratio, false, a, t));
+        v.push(p(CavityShape::Ellipse, big_ratio, true, a, t));
+    }
+    for &r in &scale.ratios[..3] {
+        v.push(p(CavityShape::Ellipse, r, false, scale.angles[0], t));
+    }
+    // Controls: thermal only, shear only (T = 0), neither.
+    v.push(p(CavityShape::Ellipse, big_ratio, false, 0.0, t));
+    for &a in &scale.shear_only_angles {
+        v.push(p(CavityShape::Ellipse, big_ratio, false, a, 0.0));
+    }
+    v.push(p(CavityShape::Ellipse, big_ratio, false, 0.0, 0.0));
+    // Calibration: the rounding against temperature, without and with shear.
+    for &temp in &scale.calibration_temperatures {
+        v.push(p(CavityShape::Ellipse, big_ratio, false, 0.0, temp));
+        v.push(p(
+            CavityShape::Ellipse,
+            big_ratio,
+            false,
+            scale.angles[0],
+            temp,
+        ));
+        v.push(p(
+            CavityShape::Ellipse,
+            big_ratio,
+            false,
+            scale.angles[2],
+            temp,
+        ));
+    }
+    let mut unique: Vec<Point> = Vec::new();
+    for q in v {
+        if !unique.contains(&q) {
+            unique.push(q);
+        }
+    }
+    unique
+}

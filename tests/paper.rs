@@ -1,0 +1,68 @@
+//! `froth paper --quick` makes every figure (SVG, PNG, CSV; the cycle's GIF) and the report.
+
+use std::process::Command;
+
+#[test]
+fn paper_quick_writes_every_figure_and_the_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("paper");
+    let o = Command::new(env!("CARGO_BIN_EXE_froth"))
+        .args(["paper", "--quick", "--jobs", "2", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stems = [
+        "fig1_shear_cycle",
+        "fig2_relaxation_vs_angle",
+        "fig3_tau_vs_angle",
+        "fig4_relaxation_vs_size",
+        "fig5_tau_vs_size",
+        "fig6_com_tracks",
+        "fig7_msd_vs_size",
+        "fig8_msd_vs_angle",
+        "fig9_controls",
+        "fig10_t1",
+        "fig11_calibration",
+    ];
+    for stem in stems {
+        for ext in ["svg", "png", "csv"] {
+            let p = out.join("figures").join(format!("{stem}.{ext}"));
+            let len = std::fs::metadata(&p).map(|m| m.len()).unwrap_or(0);
+            assert!(len > 100, "{} missing or empty", p.display());
+        }
+    }
+    let gif = std::fs::read(out.join("figures/fig1_shear_cycle.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+    let png = std::fs::read(out.join("figures/fig3_tau_vs_angle.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let report = std::fs::read_to_string(out.join("reproduction.md")).unwrap();
+    for needle in [
+        "## Claims",
+        "| 8 |",
+        "fig11_calibration.png",
+        "froth paper --quick",
+    ] {
+        assert!(report.contains(needle), "report lacks {needle}");
+    }
+    assert!(out.join("runs/sweep.csv").is_file() && out.join("runs/groups.csv").is_file());
+
+    // A second call reuses every complete run and makes one figure only.
+    let again = Command::new(env!("CARGO_BIN_EXE_froth"))
+        .args(["paper", "--quick", "--figure", "3", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(again.status.success());
+    assert!(
+        !String::from_utf8_lossy(&again.stderr).contains("done in"),
+        "no run is repeated"
+    );
+    let bad = Command::new(env!("CARGO_BIN_EXE_froth"))
+        .args(["paper", "--quick", "--figure", "12", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("figures are 1 to 11"));
+}
