@@ -80,8 +80,8 @@ fn one(out: &Path, run: &RunSpec, stop: &AtomicBool) -> Result<Done> {
 }
 
 /// Runs the runs of `shard` on `jobs` threads into `out/runs/<name>`. `on_done` is told each
-/// finished run's name and seconds. The first error stops nothing else; every error is
-/// returned together, one line each.
+/// finished run's name, its rank, the shard's run count and its seconds. A failing run stops
+/// no other; one error is returned as is, several together, one line each.
 pub fn execute(
     runs: &[RunSpec],
     out: &Path,
@@ -129,14 +129,21 @@ pub fn execute(
                 report.done.push(name);
             }
             Ok(Done::Interrupted) => report.interrupted += 1,
-            Err(e) => errors.push(format!("run {name}: {e}")),
+            Err(e) => errors.push((name, e)),
         }
     }
-    match errors.len() {
-        0 => Ok(report),
-        _ => Err(FrothError::Input {
+    if errors.len() > 1 {
+        let lines: Vec<String> = errors
+            .iter()
+            .map(|(n, e)| format!("run {n}: {e}"))
+            .collect();
+        return Err(FrothError::Input {
             path: out.to_path_buf(),
-            message: errors.join("\n"),
-        }),
+            message: format!("{} runs failed:\n{}", errors.len(), lines.join("\n")),
+        });
+    }
+    match errors.pop() {
+        Some((_, e)) => Err(e),
+        None => Ok(report),
     }
 }
