@@ -107,7 +107,7 @@ fn window_rules() -> froth::fit::WindowRules {
         noise_floor: 0.03,
         saturation_margin: 0.1,
         smooth: 1600.0,
-        min_points: 4,
+        min_points: 6,
     }
 }
 
@@ -181,4 +181,25 @@ fn a_flat_series_gets_the_full_window() {
         w.ended_by,
         EndRule::Full | EndRule::Saturation | EndRule::End
     ));
+}
+
+#[test]
+fn a_slow_noisy_decay_is_fitted_whole_not_cut_at_a_dip() {
+    use froth::fit::{choose_window, EndRule};
+    // ln e falls by 0.1 in total, with 4 % noise: well within twice the saturation margin, so
+    // an early dip must not close the window.
+    for seed in 0..6 {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(100 + seed);
+        let t: Vec<f64> = (0..41).map(|i| 400.0 * i as f64).collect();
+        let e: Vec<f64> = t
+            .iter()
+            .map(|&ti| 0.45 * (-ti / 160_000.0).exp() * (1.0 + 0.04 * normal(&mut rng)))
+            .collect();
+        let w = choose_window(&t, &e, &window_rules()).unwrap();
+        assert_eq!(
+            (w.start, w.end, w.ended_by),
+            (2, 41, EndRule::Full),
+            "seed {seed}"
+        );
+    }
 }

@@ -87,7 +87,7 @@ pub fn tau_fit(config: &Config, rows: &[Row], every: u64) -> TauFit {
         noise_floor: a.fit_noise_floor,
         saturation_margin: a.fit_saturation_margin,
         smooth: a.fit_smooth_cycles * mcs_per_cycle,
-        min_points: 4,
+        min_points: 6,
     };
     let name = if every == 4 {
         "integer_cycle"

@@ -9,8 +9,10 @@
 //! - the end of the series.
 //!
 //! "Smoothed" is a running median over `smooth` time units centred on the point, so single
-//! noisy readings neither open nor close a window. A window left with fewer than
-//! `min_points` points is widened to the whole series after the transient (`EndRule::Full`).
+//! noisy readings neither open nor close a window. When the smoothed ln e never falls by more
+//! than twice `saturation_margin` below its first value (no clear decay: the rules would only
+//! cut the noise), or the rules leave fewer than `min_points` points, the window is the whole
+//! series after the transient (`EndRule::Full`).
 
 use serde::{Deserialize, Serialize};
 
@@ -31,7 +33,7 @@ pub enum EndRule {
     End,
     NoiseFloor,
     Saturation,
-    /// The rules left too few points; the whole post-transient series is used.
+    /// No clear decay, or the rules left too few points: the whole post-transient series.
     Full,
 }
 
@@ -98,7 +100,8 @@ pub fn choose_window(t: &[f64], e: &[f64], rules: &WindowRules) -> Option<Window
             ended_by = EndRule::Saturation;
         }
     }
-    if end < rules.min_points.max(3) {
+    let no_clear_decay = logs[0] - min_log < 2.0 * rules.saturation_margin;
+    if end < rules.min_points.max(3) || (no_clear_decay && ended_by == EndRule::Saturation) {
         end = t.len();
         ended_by = EndRule::Full;
     }
