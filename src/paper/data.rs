@@ -18,6 +18,8 @@ pub struct RunData {
     pub half: Vec<(f64, f64, f64, f64)>,
     /// (MCS, t1) after every sub-step.
     pub t1: Vec<(f64, f64)>,
+    /// Seconds the run's dynamics took (`meta.json`), summed over its sessions.
+    pub wall_seconds: f64,
 }
 
 /// The replicates of one grid point.
@@ -31,7 +33,13 @@ fn load_run(dir: &Path, config: &Config) -> Result<RunData> {
     let rows = read_rows(dir)?;
     let per = config.protocol.hot_mcs + config.protocol.cold_mcs;
     let ends: Vec<_> = rows.iter().filter(|r| r.mcs == r.substep * per).collect();
+    let wall_seconds = std::fs::read(dir.join("meta.json"))
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .and_then(|v| v["wall_seconds"].as_f64())
+        .unwrap_or(f64::NAN);
     Ok(RunData {
+        wall_seconds,
         summary: read_summary(dir)?,
         half: ends
             .iter()
