@@ -65,7 +65,7 @@ pub fn color(i: usize) -> RGBColor {
 /// Axis numbers: integers when large, a few significant digits otherwise.
 fn tick(v: &f64) -> String {
     let a = v.abs();
-    if a == 0.0 {
+    if a < 1e-12 {
         "0".into()
     } else if a >= 100.0 {
         format!("{v:.0}")
@@ -157,10 +157,12 @@ fn draw_chart<DB: DrawingBackend>(
         }
         // The labelled series is the line (or, for markers only, an invisible line through
         // the same points), so the legend shows the series' colour.
+        // Width 1: plotters' bitmap backend mis-draws thicker, nearly horizontal segments
+        // (they run off to the chart's edge); the SVG would be fine either way.
         let line_style = if s.style == Style::Markers {
             c.mix(0.0).stroke_width(0)
         } else {
-            c.stroke_width(2)
+            c.stroke_width(1)
         };
         let anno = ctx
             .draw_series(LineSeries::new(pts.clone(), line_style))
