@@ -152,6 +152,18 @@ pub fn paper(
         files.push(path);
         let aggregate_keys = vec!["point".to_string()];
         sweep::aggregate(&all_runs, &aggregate_keys, &runs_dir)?;
+        // Every run's and every point's numbers beside the figures, for the record.
+        for (from, to) in [
+            ("sweep.csv", "all_runs.csv"),
+            ("groups.csv", "all_points.csv"),
+        ] {
+            let bytes = std::fs::read(runs_dir.join(from)).map_err(|e| {
+                FrothError::io(format!("cannot read {}", runs_dir.join(from).display()), e)
+            })?;
+            let path = fig_dir.join(to);
+            write_atomic(&path, &bytes)?;
+            files.push(path);
+        }
     }
     Ok(PaperOutcome {
         files,

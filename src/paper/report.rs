@@ -469,7 +469,7 @@ pub fn render(groups: &[Group], s: &Scale, base: &Config, seconds: f64, command:
     }
     let _ = writeln!(
         o,
-        "Every figure has its data beside it as `figures/<name>.csv`, and an SVG.\n"
+        "Every figure has its data beside it as `figures/<name>.csv`, and an SVG; `figures/all_runs.csv` and `figures/all_points.csv` hold every run's and every point's fitted numbers (the sweep tables).\n"
     );
     closing(&mut o, &c, &verdicts);
     o
