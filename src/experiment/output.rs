@@ -123,7 +123,10 @@ pub struct Summary {
     pub seed: u64,
     pub cycles: u64,
     pub mcs: u64,
+    /// NaN (JSON null) when the cavity has no site.
+    #[serde(deserialize_with = "nan_if_null")]
     pub eccentricity_initial: f64,
+    #[serde(deserialize_with = "nan_if_null")]
     pub eccentricity_final: f64,
     pub cavity_area_initial: u64,
     pub cavity_area_final: u64,
@@ -153,6 +156,11 @@ impl Summary {
             analysis: analyse(config, rows),
         })
     }
+}
+
+/// JSON has no NaN: serde_json writes it as null, and this reads null back as NaN.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {
+    Ok(<Option<f64> as serde::Deserialize>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// Reads a run directory's `timeseries.csv`.

@@ -269,7 +269,24 @@ pub fn render(groups: &[Group], s: &Scale, base: &Config, seconds: f64, command:
             (Some(x), Some(y)) => Some(x >= 0.5 && x > y),
             _ => None,
         };
-        let _ = writeln!(o, "| 5b | the relaxation of small cavities slows down and saturates (Fig. 4) | runs whose fit window was closed by saturation or the noise floor: {} (rule: at least half of the smallest cavity's runs, more than the largest's) | {} |", sat.join(", "), record(&mut verdicts, "5b", ok));
+        let gone: Vec<String> = s
+            .ratios
+            .iter()
+            .map(|&r| {
+                let g = size(r);
+                let (n, k) = g.map_or((0, 0), |g| {
+                    (
+                        g.runs.len(),
+                        g.runs
+                            .iter()
+                            .filter(|x| x.summary.cavity_area_final == 0)
+                            .count(),
+                    )
+                });
+                format!("ratio {r}: {k}/{n}")
+            })
+            .collect();
+        let _ = writeln!(o, "| 5b | the relaxation of small cavities slows down and saturates (Fig. 4) | runs whose fit window was closed by saturation or the noise floor: {} (rule: at least half of the smallest cavity's runs, more than the largest's); runs whose cavity disappeared altogether (bubbles absorbed it; λ_cavity = 0 leaves its area free): {} | {} |", sat.join(", "), gone.join(", "), record(&mut verdicts, "5b", ok));
     }
     // 6. Half vs integer cycles.
     {
@@ -409,14 +426,14 @@ pub fn render(groups: &[Group], s: &Scale, base: &Config, seconds: f64, command:
         let _ = writeln!(o, "| 9 | bubbles stay whole, areas near target (model requirement) | {} runs; runs ending with a fragmented bubble: {fragmented_runs}, at most {frag} bubble(s); mean bubble area / target area at the end {} | {} |", runs.len(), pm(areas, 3), record(&mut verdicts, "9", Some(fragmented_runs * 20 <= runs.len())));
     }
 
-    let _ = writeln!(o, "\n## Every grid point\n\n| point | runs | τ_c (MCS) | τ_c (cycles) | rate (1/MCS) | R² | ln e drop | MSD slope (sites²/MCS) | T1 pairs per sub-step | e final |\n|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(o, "\n## Every grid point\n\n| point | runs | τ_c (MCS) | τ_c (cycles) | rate (1/MCS) | R² | ln e drop | MSD slope (sites²/MCS) | T1 pairs per sub-step | e final | cavity gone |\n|---|---|---|---|---|---|---|---|---|---|---|");
     for g in groups {
         if g.runs.is_empty() {
             continue;
         }
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             g.point.label(),
             g.runs.len(),
             pm(stat(g, tau), 0),
@@ -427,6 +444,10 @@ pub fn render(groups: &[Group], s: &Scale, base: &Config, seconds: f64, command:
             sci(stat(g, |x| x.analysis.msd.map(|m| m.slope))),
             pm(stat(g, |x| Some(x.analysis.t1_per_substep)), 1),
             pm(stat(g, |x| Some(x.eccentricity_final)), 3),
+            g.runs
+                .iter()
+                .filter(|r| r.summary.cavity_area_final == 0)
+                .count(),
         );
     }
     let _ = writeln!(o, "\n## Figures\n");
