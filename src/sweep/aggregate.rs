@@ -95,8 +95,11 @@ impl GroupStats {
     }
 }
 
+/// A CSV cell: empty for a missing or non-finite value (a vanished cavity's e, the standard
+/// error of a single run).
 fn cell(v: Option<f64>) -> String {
-    v.map_or_else(String::new, |x| format!("{x}"))
+    v.filter(|x| x.is_finite())
+        .map_or_else(String::new, |x| format!("{x}"))
 }
 
 fn csv_text(header: &[String], rows: &[Vec<String>]) -> Result<Vec<u8>> {
