@@ -213,12 +213,17 @@ pub fn render(groups: &[Group], s: &Scale, base: &Config, seconds: f64, command:
             s.ratios.iter().map(|&r| g_stat(size(r), rate)).collect();
         let taus: Vec<Option<GroupStats>> =
             s.ratios.iter().map(|&r| g_stat(size(r), tau)).collect();
-        let zz = z(rates[0], rates[3]);
+        // The smallest cavity with at least two replicates to compare (small ones can vanish).
+        let first = (0..rates.len())
+            .find(|&i| rates[i].is_some_and(|g| g.n > 1))
+            .unwrap_or(0);
+        let zz = z(rates[first], rates[3]);
+        let z_tau = z(taus[3], taus[first]);
         let ok = zz.map(|v| {
             v > Z_DIFFERENT
                 && rates
                     .windows(2)
-                    .all(|w| matches!((w[0], w[1]), (Some(x), Some(y)) if x.mean >= y.mean))
+                    .all(|w| z(w[1], w[0]).is_none_or(|v| v <= Z_DIFFERENT))
         });
         let cells: Vec<String> = s
             .ratios
@@ -226,7 +231,7 @@ pub fn render(groups: &[Group], s: &Scale, base: &Config, seconds: f64, command:
             .zip(rates.iter().zip(&taus))
             .map(|(r, (ra, ta))| format!("ratio {r}: rate {}, τ_c {} MCS", sci(*ra), pm(*ta, 0)))
             .collect();
-        let _ = writeln!(o, "| 5a | smaller cavities round faster (Figs. 4, 5) | {}; z(ratio {} vs {}) = {} (rule: rates fall with size, first vs last by > {Z_DIFFERENT} SE) | {} |", cells.join("; "), s.ratios[0], s.ratios[3], zz.map_or("—".into(), |v| format!("{v:.1}")), record(&mut verdicts, "5a", ok));
+        let _ = writeln!(o, "| 5a | smaller cavities round faster (Figs. 4, 5) | {}; z(ratio {} vs {}) = {}; the same comparison of τ_c over the runs that have one (a selection: runs whose e did not decay drop out) gives z = {} (rule, on rates: the smallest cavity with two replicates or more faster than the largest by > {Z_DIFFERENT} SE, and no cavity significantly faster than the next smaller one) | {} |", cells.join("; "), s.ratios[first], s.ratios[3], zz.map_or("—".into(), |v| format!("{v:.1}")), z_tau.map_or("—".into(), |v| format!("{v:.1}")), record(&mut verdicts, "5a", ok));
         let sat: Vec<String> = s
             .ratios
             .iter()
@@ -292,6 +297,7 @@ pub fn render(groups: &[Group], s: &Scale, base: &Config, seconds: f64, command:
     {
         let mut cells = Vec::new();
         let mut ok = Some(true);
+        let mut compared = 0;
         for &r in &s.ratios {
             let g = size(r);
             let h = g_stat(g, |x| x.analysis.relaxation_half_cycle.rate_per_mcs);
@@ -303,11 +309,13 @@ pub fn render(groups: &[Group], s: &Scale, base: &Config, seconds: f64, command:
                 sci(i),
                 zz.map_or("—".into(), |v| format!("{v:.1}"))
             ));
-            ok = match (ok, zz) {
-                (Some(o), Some(v)) => Some(o && v.abs() <= Z_DIFFERENT),
-                _ => None,
-            };
+            compared += usize::from(zz.is_some());
+            if let Some(v) = zz {
+                ok = ok.map(|o| o && v.abs() <= Z_DIFFERENT);
+            }
         }
+        // Points without two replicates to compare are left out; two compared points at least.
+        let ok = if compared >= 2 { ok } else { None };
         let _ = writeln!(o, "| 6 | fits on half-cycle and on integer-cycle points agree (Fig. 5) | rates /MCS, half vs integer: {} (both fits use the same runs, so agreement is expected and the test is weak) | {} |", cells.join("; "), record(&mut verdicts, "6", ok));
     }
     // 7. COM wanders more when small; no significant diffusion.
