@@ -1,0 +1,69 @@
+//! `froth bench`.
+
+use std::path::PathBuf;
+
+use froth::config::{EngineConfig, Sampler};
+use froth::{FrothError, Result};
+
+pub(super) fn bench(
+    workloads: Vec<String>,
+    mcs: u64,
+    peer_labels: Option<PathBuf>,
+    json: bool,
+    engine: &EngineConfig,
+) -> Result<i32> {
+    let names: Vec<String> = if workloads.is_empty() {
+        froth::bench::WORKLOADS
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    } else {
+        workloads
+    };
+    let labels = peer_labels.unwrap_or_else(froth::bench::default_peer_labels);
+    if !json {
+        println!(
+            "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10} {:>12} {:>10}",
+            "workload", "sampler", "sites", "threads", "MCS", "MCS/s", "attempts/s", "peak MiB"
+        );
+    }
+    for name in names {
+        let n = if name == "large" {
+            (mcs / 10).max(1)
+        } else {
+            mcs
+        };
+        let r = froth::bench::run_workload(&name, n, &labels, engine)?;
+        if json {
+            println!("{}", serde_json::to_string(&r).unwrap_or_default());
+        } else {
+            println!(
+                "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10.1} {:>12.3e} {:>10.1}",
+                r.workload,
+                format!("{:?}", r.sampler).to_lowercase(),
+                r.sites,
+                r.threads,
+                r.mcs,
+                r.mcs_per_second,
+                r.attempts_per_second,
+                r.peak_rss_bytes as f64 / (1 << 20) as f64
+            );
+        }
+    }
+    Ok(0)
+}
+
+/// The `--sampler` argument.
+pub(super) fn parse_sampler(name: &str) -> Result<Sampler> {
+    match name {
+        "auto" => Ok(Sampler::Auto),
+        "naive" => Ok(Sampler::Naive),
+        "skip" => Ok(Sampler::Skip),
+        "stripes" => Ok(Sampler::Stripes),
+        other => Err(FrothError::config(
+            "command line",
+            "--sampler",
+            format!("unknown sampler `{other}`; allowed: auto, naive, skip, stripes"),
+        )),
+    }
+}

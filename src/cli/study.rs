@@ -1,0 +1,127 @@
+//! `froth sweep`, `froth paper` and `froth fit`.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+
+use froth::experiment;
+use froth::Result;
+
+use super::default_jobs;
+use super::run::{INTERRUPTED, STOP};
+
+pub(super) fn sweep_command(
+    file: &Path,
+    out: Option<PathBuf>,
+    jobs: Option<usize>,
+    shard: Option<froth::sweep::Shard>,
+    merge: &[PathBuf],
+    aggregate_only: bool,
+) -> Result<i32> {
+    use froth::sweep::{aggregate, execute, merge_shards, Shard, SweepSpec};
+    let spec = SweepSpec::from_file(file)?;
+    let runs = spec.runs()?;
+    let out = out.unwrap_or_else(|| {
+        let stem = file
+            .file_stem()
+            .map_or_else(|| "sweep".into(), |s| s.to_string_lossy().into_owned());
+        PathBuf::from("sweeps").join(stem)
+    });
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
+    let mut code = 0;
+    if !merge.is_empty() {
+        let shards: Vec<&Path> = merge.iter().map(PathBuf::as_path).collect();
+        let n = merge_shards(&runs, &shards, &out)?;
+        eprintln!("merged {n} runs into {}", out.display());
+    } else if !aggregate_only {
+        let shard = shard.unwrap_or(Shard::WHOLE);
+        let jobs = jobs.unwrap_or_else(default_jobs);
+        let report = execute(&runs, &out, shard, jobs, &STOP, &|run, k, n, secs| {
+            eprintln!("[{k}/{n}] {} done in {secs:.1} s", run.name);
+        })?;
+        eprintln!(
+            "{} runs finished, {} already complete, {} interrupted",
+            report.finished, report.skipped, report.interrupted
+        );
+        if report.interrupted > 0 {
+            code = INTERRUPTED;
+        }
+    }
+    let records = aggregate(&runs, &spec.keys(), &out)?;
+    eprintln!(
+        "{} of {} runs complete; wrote {} and {}",
+        records.len(),
+        runs.len(),
+        out.join("sweep.csv").display(),
+        out.join("groups.csv").display()
+    );
+    Ok(code)
+}
+
+pub(super) fn paper(
+    quick: bool,
+    figure: Option<u32>,
+    out: PathBuf,
+    runs: Option<PathBuf>,
+    jobs: Option<usize>,
+) -> Result<i32> {
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
+    let mut command = String::from("froth paper");
+    if quick {
+        command.push_str(" --quick");
+    }
+    command.push_str(&format!(" --out {}", out.display()));
+    if let Some(r) = &runs {
+        command.push_str(&format!(" --runs {}", r.display()));
+    }
+    let opts = froth::paper::PaperOptions {
+        quick,
+        figure,
+        out,
+        runs,
+        jobs: jobs.unwrap_or_else(default_jobs),
+        command,
+    };
+    let started = std::time::Instant::now();
+    let outcome = froth::paper::paper(&opts, &STOP, &|name, k, n, secs| {
+        eprintln!("[{k}/{n}] {name} done in {secs:.1} s");
+    })?;
+    if outcome.interrupted > 0 {
+        eprintln!("interrupted; run the same command again to continue");
+        return Ok(INTERRUPTED);
+    }
+    eprintln!(
+        "{} runs in {:.0} s; {} files written in {:.0} s total under {}",
+        outcome.runs,
+        outcome.run_seconds,
+        outcome.files.len(),
+        started.elapsed().as_secs_f64(),
+        opts.out.display()
+    );
+    Ok(0)
+}
+
+pub(super) fn fmt_opt(v: Option<f64>) -> String {
+    v.map_or_else(|| "none".into(), |x| format!("{x:.4}"))
+}
+
+pub(super) fn fit(dirs: &[PathBuf]) -> Result<i32> {
+    for dir in dirs {
+        let s = experiment::output::refit(dir)?;
+        let a = &s.analysis;
+        let msd = a.msd.as_ref();
+        println!(
+            "{}: tau = {} ± {} MCS ({} cycles), R² = {}, window {}..{} MCS ({:?}); MSD slope = {} ± {} sites²/MCS",
+            dir.display(),
+            fmt_opt(a.tau_mcs),
+            fmt_opt(a.tau_stderr_mcs),
+            fmt_opt(a.tau_cycles),
+            fmt_opt(a.r2),
+            a.relaxation_half_cycle.window_start_mcs.unwrap_or(0),
+            a.relaxation_half_cycle.window_end_mcs.unwrap_or(0),
+            a.relaxation_half_cycle.ended_by,
+            fmt_opt(msd.map(|m| m.slope)),
+            fmt_opt(msd.map(|m| m.slope_stderr)),
+        );
+    }
+    Ok(0)
+}
