@@ -267,15 +267,6 @@ impl Simulation {
         (self.grid.index(x, y), (pair & mask) as usize)
     }
 
-    /// One copy attempt of the naive sampler: a random site takes the id of a random copy
-    /// neighbour with the Metropolis probability.
-    #[inline(always)]
-    pub fn attempt(&mut self, temperature: f64) {
-        self.stats.attempts += 1;
-        let (idx, k) = self.draw_pair();
-        self.try_copy(idx, k, temperature);
-    }
-
     /// Interior (x, y) of a storage index.
     #[inline(always)]
     fn coordinates(&self, idx: usize) -> (usize, usize) {
