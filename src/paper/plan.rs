@@ -23,17 +23,19 @@ pub struct Scale {
 }
 
 impl Scale {
-    /// The study: 20×20 bubbles of 63 and 99 sites, 100 + 100 MCS per sub-step.
+    /// The study: 20×20 bubbles of 63 and 99 sites, 100 + 100 MCS per sub-step; 40 cycles and
+    /// 12 seeds per point, since at 20 cycles × 6 seeds two full runs on different streams
+    /// disagreed on three of the report's verdicts.
     pub fn full() -> Self {
         Self {
             name: "full",
             bubbles: 20,
             area_small: 63,
             area_large: 99,
-            cycles: 20,
+            cycles: 40,
             hot_mcs: 100,
             cold_mcs: 100,
-            replicates: 6,
+            replicates: 12,
             ratios: [1.0, 6.0, 24.0, 35.0],
             angles: [9.0, 18.0, 27.0],
             shear_only_angles: [9.0, 18.0, 27.0, 30.0],
