@@ -50,7 +50,13 @@ fn candidate_pairs_stay_complete_through_the_dynamics() {
 
 #[test]
 fn geometric_waits_have_the_geometric_law() {
-    for p in [0.9, 0.3, 0.05] {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(2);
+    let certain = Geometric::new(1.0);
+    assert!(
+        (0..1000).all(|_| certain.sample(&mut rng) == 0),
+        "p = 1 never waits"
+    );
+    for p in [0.999, 0.9, 0.3, 0.05, 0.001] {
         let g = Geometric::new(p);
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
         let n = 200_000;

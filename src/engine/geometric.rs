@@ -7,9 +7,20 @@
 
 use rand::Rng;
 
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct Geometric {
     thresholds: Vec<u64>,
+    /// G for every word whose top byte is the index, when the whole byte range gives the same
+    /// G; `AMBIGUOUS` where a threshold falls inside it. Most draws end with this one lookup.
+    by_top_byte: [u8; 256],
+}
+
+const AMBIGUOUS: u8 = u8::MAX;
+
+impl Default for Geometric {
+    fn default() -> Self {
+        Self::new(1.0)
+    }
 }
 
 impl Geometric {
@@ -29,7 +40,20 @@ impl Geometric {
                 v as u64
             });
         }
-        Self { thresholds }
+        let count = |r: u64| thresholds.partition_point(|&t| r < t);
+        // p = 1 (no threshold): every draw is G = 0.
+        let mut by_top_byte = [if thresholds.is_empty() { 0 } else { AMBIGUOUS }; 256];
+        for (b, slot) in by_top_byte.iter_mut().enumerate() {
+            let lo = (b as u64) << 56;
+            let g = count(lo);
+            if g == count(lo | ((1 << 56) - 1)) && g < thresholds.len() && g < AMBIGUOUS as usize {
+                *slot = g as u8;
+            }
+        }
+        Self {
+            thresholds,
+            by_top_byte,
+        }
     }
 
     #[inline(always)]
@@ -37,6 +61,10 @@ impl Geometric {
         let mut total = 0u64;
         loop {
             let r = rng.next_u64();
+            let fast = self.by_top_byte[(r >> 56) as usize];
+            if fast != AMBIGUOUS {
+                return total + fast as u64;
+            }
             let g = self.thresholds.iter().take_while(|&&t| r < t).count();
             total += g as u64;
             if g < self.thresholds.len() {
