@@ -7,6 +7,17 @@ fn froth() -> Command {
     Command::new(env!("CARGO_BIN_EXE_froth"))
 }
 
+/// `froth run CONFIG --out OUT`, its exit status and output.
+fn run_into(config: &Path, out: &Path) -> std::process::Output {
+    froth()
+        .arg("run")
+        .arg(config)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
 fn write_small_config(dir: &Path) -> PathBuf {
     let path = dir.join("small.toml");
     std::fs::write(
@@ -119,13 +130,7 @@ fn bad_input_exits_2_with_one_line_and_leaves_nothing() {
     let bad = tmp.path().join("bad.toml");
     std::fs::write(&bad, "[protocol]\nmax_angle_deg = 50.0\n").unwrap();
     let out = tmp.path().join("never");
-    let o = froth()
-        .arg("run")
-        .arg(&bad)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = run_into(&bad, &out);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8(o.stderr).unwrap();
     assert_eq!(err.lines().count(), 1, "{err}");
@@ -170,13 +175,7 @@ fn unwritable_outputs_and_broken_lattice_files_are_clear_errors() {
     let cfg = write_small_config(tmp.path());
     let file = tmp.path().join("a_file");
     std::fs::write(&file, "x").unwrap();
-    let o = froth()
-        .arg("run")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(file.join("run"))
-        .output()
-        .unwrap();
+    let o = run_into(&cfg, &file.join("run"));
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8(o.stderr).unwrap();
     assert!(
@@ -189,13 +188,7 @@ fn unwritable_outputs_and_broken_lattice_files_are_clear_errors() {
     let bad = tmp.path().join("from_broken.toml");
     std::fs::write(&bad, "[foam]\ninit = { from_npy = \"broken.npy\" }\n").unwrap();
     let out = tmp.path().join("never");
-    let o = froth()
-        .arg("run")
-        .arg(&bad)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = run_into(&bad, &out);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8(o.stderr).unwrap();
     assert!(
@@ -207,13 +200,7 @@ fn unwritable_outputs_and_broken_lattice_files_are_clear_errors() {
     let existing = tmp.path().join("full");
     std::fs::create_dir(&existing).unwrap();
     std::fs::write(existing.join("keep.txt"), "mine").unwrap();
-    let o = froth()
-        .arg("run")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&existing)
-        .output()
-        .unwrap();
+    let o = run_into(&cfg, &existing);
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(
         std::fs::read_to_string(existing.join("keep.txt")).unwrap(),

@@ -58,29 +58,40 @@ fn wait_for(path: &Path, child: &mut Child) {
     }
 }
 
+/// Runs `cfg` into `out` uninterrupted.
+fn run_to_end(cfg: &Path, out: &Path) {
+    let status = froth()
+        .arg("run")
+        .arg(cfg)
+        .arg("--out")
+        .arg(out)
+        .status()
+        .unwrap();
+    assert!(status.success());
+}
+
+/// Starts `cfg` into `out` and returns once its first checkpoint exists (or it has ended).
+fn start(cfg: &Path, out: &Path) -> Child {
+    let mut child = froth()
+        .arg("run")
+        .arg(cfg)
+        .arg("--out")
+        .arg(out)
+        .spawn()
+        .unwrap();
+    wait_for(&out.join("checkpoint.bin"), &mut child);
+    child
+}
+
 #[test]
 fn killed_and_resumed_runs_are_byte_identical() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = config(tmp.path());
     let reference = tmp.path().join("reference");
-    assert!(froth()
-        .arg("run")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&reference)
-        .status()
-        .unwrap()
-        .success());
+    run_to_end(&cfg, &reference);
 
     let out = tmp.path().join("killed");
-    let mut child = froth()
-        .arg("run")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&out)
-        .spawn()
-        .unwrap();
-    wait_for(&out.join("checkpoint.bin"), &mut child);
+    let mut child = start(&cfg, &out);
     let mut kills = 0;
     for delay_ms in [150, 40, 260, 90, 10] {
         std::thread::sleep(Duration::from_millis(delay_ms));
@@ -112,23 +123,9 @@ fn ctrl_c_checkpoints_and_exits_130_then_resumes_identically() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = config(tmp.path());
     let reference = tmp.path().join("reference");
-    assert!(froth()
-        .arg("run")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&reference)
-        .status()
-        .unwrap()
-        .success());
+    run_to_end(&cfg, &reference);
     let out = tmp.path().join("interrupted");
-    let mut child = froth()
-        .arg("run")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&out)
-        .spawn()
-        .unwrap();
-    wait_for(&out.join("checkpoint.bin"), &mut child);
+    let mut child = start(&cfg, &out);
     std::thread::sleep(Duration::from_millis(100));
     let pid = child.id().to_string();
     assert!(Command::new("kill")
@@ -167,14 +164,7 @@ fn resume_refuses_what_is_not_a_run_or_was_edited() {
 
     let cfg = config(tmp.path());
     let out = tmp.path().join("edited");
-    let mut child = froth()
-        .arg("run")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&out)
-        .spawn()
-        .unwrap();
-    wait_for(&out.join("checkpoint.bin"), &mut child);
+    let mut child = start(&cfg, &out);
     child.kill().unwrap();
     child.wait().unwrap();
     let text = std::fs::read_to_string(out.join("config.toml")).unwrap();

@@ -330,6 +330,12 @@ impl<'de> Deserialize<'de> for InitSource {
     }
 }
 
+/// The absolute folder holding `path`, against which relative paths inside it are resolved.
+pub fn containing_dir(path: &Path) -> Option<PathBuf> {
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+    std::fs::canonicalize(parent.unwrap_or(Path::new("."))).ok()
+}
+
 impl Config {
     /// Parses TOML text; `file` names the source in error messages. Relative `from_npy`
     /// paths are resolved against `base_dir`.
@@ -356,17 +362,7 @@ impl Config {
             path: path.to_path_buf(),
             message: format!("cannot read config: {e}"),
         })?;
-        let base = path
-            .parent()
-            .map(|p| {
-                if p.as_os_str().is_empty() {
-                    Path::new(".")
-                } else {
-                    p
-                }
-            })
-            .and_then(|p| std::fs::canonicalize(p).ok());
-        Self::from_toml_str(&text, &file, base.as_deref())
+        Self::from_toml_str(&text, &file, containing_dir(path).as_deref())
     }
 
     /// Checks every value against its allowed range.

@@ -2,6 +2,8 @@
 //! J, λ and target areas); other ΔH fall back to `exp`. Table entries are computed by the same
 //! expression as the fallback, so the two paths agree bit for bit.
 
+use rand::{Rng, RngExt};
+
 const TABLE_LEN: usize = 4096;
 
 #[derive(Debug, Clone, Default)]
@@ -20,6 +22,20 @@ impl Acceptor {
         self.table = (0..TABLE_LEN)
             .map(|i| boltzmann(i as f64, temperature))
             .collect();
+    }
+
+    /// The Metropolis decision for a move of energy change `dh` at the prepared temperature:
+    /// always downhill or flat; uphill with probability exp(−ΔH/T), a uniform drawn only then;
+    /// never uphill at T = 0.
+    #[inline(always)]
+    pub fn accepts<R: Rng>(&self, dh: f64, rng: &mut R) -> bool {
+        if dh <= 0.0 {
+            true
+        } else if self.temperature > 0.0 {
+            rng.random::<f64>() < self.probability(dh)
+        } else {
+            false
+        }
     }
 
     /// Probability of accepting an uphill move `dh > 0`.

@@ -201,14 +201,14 @@ impl Simulation {
         self.acceptor.set_temperature(temperature);
         let attempts = n * self.grid.sites() as u64;
         match self.sampler {
-            Sampler::Naive => self.run_naive(attempts, temperature),
-            Sampler::Skip => self.run_skipping(attempts, temperature),
-            Sampler::Auto if temperature == 0.0 => self.run_skipping(attempts, temperature),
-            Sampler::Auto => self.run_naive(attempts, temperature),
+            Sampler::Naive => self.run_naive(attempts),
+            Sampler::Skip => self.run_skipping(attempts),
+            Sampler::Auto if temperature == 0.0 => self.run_skipping(attempts),
+            Sampler::Auto => self.run_naive(attempts),
             Sampler::Stripes => {
                 let pool = self.thread_pool();
                 for _ in 0..n {
-                    self.stripe_mcs(temperature, &pool);
+                    self.stripe_mcs(&pool);
                 }
             }
         }
@@ -233,7 +233,7 @@ impl Simulation {
     /// `attempts` naive attempts, drawn in blocks: a block's (site, neighbour) choices are drawn
     /// first, then tried in order. The choices do not depend on the state, so this is the same
     /// chain; having the block's addresses ahead lets the memory loads overlap.
-    fn run_naive(&mut self, attempts: u64, temperature: f64) {
+    fn run_naive(&mut self, attempts: u64) {
         const BLOCK: usize = 64;
         let mut block = [(0usize, 0usize); BLOCK];
         let mut left = attempts;
@@ -243,7 +243,7 @@ impl Simulation {
                 *slot = self.draw_pair();
             }
             for &(idx, k) in &block[..n] {
-                self.try_copy(idx, k, temperature);
+                self.try_copy(idx, k);
             }
             left -= n as u64;
         }
@@ -275,10 +275,10 @@ impl Simulation {
         (col - pad, row - pad)
     }
 
-    /// The Metropolis step on pair (site at storage index `idx`, copy neighbour `k`). Returns
-    /// whether the site changed.
+    /// The Metropolis step on pair (site at storage index `idx`, copy neighbour `k`) at the
+    /// acceptor's temperature. Returns whether the site changed.
     #[inline(always)]
-    fn try_copy(&mut self, idx: usize, k: usize, temperature: f64) -> bool {
+    fn try_copy(&mut self, idx: usize, k: usize) -> bool {
         let old = self.grid.at(idx);
         let new = self.grid.at((idx as isize + self.copy_offsets[k]) as usize);
         if new == old || new == self.cells.wall_id() {
@@ -293,21 +293,15 @@ impl Simulation {
         let dh = self
             .hamiltonian
             .delta_h(&self.grid, &self.cells, idx, old, new);
-        let accept = if dh <= 0.0 {
-            true
-        } else if temperature > 0.0 {
-            self.rng.random::<f64>() < self.acceptor.probability(dh)
-        } else {
-            false
-        };
-        if accept {
-            let (x, y) = self.coordinates(idx);
-            self.grid.set(x, y, new);
-            self.cells.transfer(old, new);
-            self.energy += dh;
-            self.stats.accepted += 1;
+        if !self.acceptor.accepts(dh, &mut self.rng) {
+            return false;
         }
-        accept
+        let (x, y) = self.coordinates(idx);
+        self.grid.set(x, y, new);
+        self.cells.transfer(old, new);
+        self.energy += dh;
+        self.stats.accepted += 1;
+        true
     }
 
     /// `attempts` naive-equivalent attempts with the skip sampler.
@@ -316,7 +310,7 @@ impl Simulation {
     /// phantom pair, a no-op like a stale one. With C fixed between resizes, the number of
     /// skipped attempts per draw is geometric with the constant p = C / (sites · K), sampled
     /// from a precomputed table.
-    fn run_skipping(&mut self, attempts: u64, temperature: f64) {
+    fn run_skipping(&mut self, attempts: u64) {
         let wall = self.cells.wall_id();
         let mut pairs = match self.pairs.take() {
             Some(p) => p,
@@ -345,7 +339,7 @@ impl Simulation {
             let stale = if i < len {
                 let (idx, k) = pairs.get(i as usize);
                 let before = self.stats.evaluated;
-                if self.try_copy(idx, k, temperature) {
+                if self.try_copy(idx, k) {
                     self.refresh_pairs_around(&mut pairs, idx);
                 }
                 self.stats.evaluated == before

@@ -71,8 +71,8 @@ struct StripeTally {
 }
 
 impl Simulation {
-    /// One MCS of the stripe sampler on `threads` threads.
-    pub(super) fn stripe_mcs(&mut self, temperature: f64, pool: &rayon::ThreadPool) {
+    /// One MCS of the stripe sampler on the threads of `pool`.
+    pub(super) fn stripe_mcs(&mut self, pool: &rayon::ThreadPool) {
         let (w, h) = (self.grid.width(), self.grid.height());
         let reach = self
             .hamiltonian
@@ -108,7 +108,7 @@ impl Simulation {
                         let rows = (i + 1) * h / stripes - i * h / stripes;
                         let mut rng =
                             Xoshiro256PlusPlus::seed_from_u64(derive_seed(base, i as u64));
-                        this.stripe_sweep(ids, areas, first, rows, w * rows, temperature, &mut rng)
+                        this.stripe_sweep(ids, areas, first, rows, w * rows, &mut rng)
                     })
                     .collect()
             });
@@ -126,7 +126,6 @@ impl Simulation {
     }
 
     /// `attempts` attempts on the stripe of `rows` rows starting at row `first` (mod height).
-    #[allow(clippy::too_many_arguments)]
     fn stripe_sweep(
         &self,
         ids: SharedIds,
@@ -134,7 +133,6 @@ impl Simulation {
         first: usize,
         rows: usize,
         attempts: usize,
-        temperature: f64,
         rng: &mut Xoshiro256PlusPlus,
     ) -> StripeTally {
         let (w, h) = (self.grid.width(), self.grid.height());
@@ -174,14 +172,7 @@ impl Simulation {
                     .hamiltonian
                     .area
                     .delta_h_with_areas(&self.cells, old, a_old, new, a_new);
-            let accept = if dh <= 0.0 {
-                true
-            } else if temperature > 0.0 {
-                rng.random::<f64>() < self.acceptor.probability(dh)
-            } else {
-                false
-            };
-            if accept {
+            if self.acceptor.accepts(dh, rng) {
                 let (copies, n) = self.grid.copies(x, y);
                 for &c in &copies[..n] {
                     // SAFETY: `c` is a copy of a site of this stripe (module docs).

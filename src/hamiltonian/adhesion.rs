@@ -214,10 +214,7 @@ unsafe fn count_square5_sse2(
         let t = row.add(4).read();
         tail += (t == old) as i32 - (t == new) as i32;
     }
-    let hi = _mm_shuffle_epi32(acc, 0b01_00_11_10);
-    let s2 = _mm_add_epi32(acc, hi);
-    let s1 = _mm_add_epi32(s2, _mm_shuffle_epi32(s2, 0b10_11_00_01));
-    _mm_cvtsi128_si32(s1) + tail - 1
+    horizontal_sum(acc) + tail - 1
 }
 
 /// The same over the 3×3 square: one 4-wide compare per row, the fourth lane masked off.
@@ -244,8 +241,18 @@ unsafe fn count_square3_sse2(
         let d = _mm_sub_epi32(_mm_cmpeq_epi32(v, vn), _mm_cmpeq_epi32(v, vo));
         acc = _mm_add_epi32(acc, _mm_and_si128(d, keep));
     }
-    let hi = _mm_shuffle_epi32(acc, 0b01_00_11_10);
-    let s2 = _mm_add_epi32(acc, hi);
+    horizontal_sum(acc) - 1
+}
+
+/// Sum of the four 32-bit lanes.
+///
+/// # Safety
+/// Needs SSE2, which every x86_64 processor has.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn horizontal_sum(acc: std::arch::x86_64::__m128i) -> i32 {
+    use std::arch::x86_64::*;
+    let s2 = _mm_add_epi32(acc, _mm_shuffle_epi32(acc, 0b01_00_11_10));
     let s1 = _mm_add_epi32(s2, _mm_shuffle_epi32(s2, 0b10_11_00_01));
-    _mm_cvtsi128_si32(s1) - 1
+    _mm_cvtsi128_si32(s1)
 }

@@ -232,32 +232,11 @@ pub fn render(groups: &[Group], s: &Scale, base: &Config, seconds: f64, command:
             .map(|(r, (ra, ta))| format!("ratio {r}: rate {}, τ_c {} MCS", sci(*ra), pm(*ta, 0)))
             .collect();
         let _ = writeln!(o, "| 5a | smaller cavities round faster (Figs. 4, 5) | {}; z(ratio {} vs {}) = {}; the same comparison of τ_c over the runs that have one (a selection: runs whose e did not decay drop out) gives z = {} (rule, on rates: the smallest cavity with two replicates or more faster than the largest by > {Z_DIFFERENT} SE, and no cavity significantly faster than the next smaller one) | {} |", cells.join("; "), s.ratios[first], s.ratios[3], zz.map_or("—".into(), |v| format!("{v:.1}")), z_tau.map_or("—".into(), |v| format!("{v:.1}")), record(&mut verdicts, "5a", ok));
-        let sat: Vec<String> = s
-            .ratios
-            .iter()
-            .map(|&r| {
-                let g = size(r);
-                let (n, k) = g.map_or((0, 0), |g| {
-                    (
-                        g.runs.len(),
-                        g.runs
-                            .iter()
-                            .filter(|x| {
-                                matches!(
-                                    x.summary.analysis.relaxation_half_cycle.ended_by,
-                                    Some(crate::fit::EndRule::Saturation)
-                                        | Some(crate::fit::EndRule::NoiseFloor)
-                                )
-                            })
-                            .count(),
-                    )
-                });
-                format!("ratio {r}: {k}/{n}")
-            })
-            .collect();
-        let frac = |r: f64| {
+        // (runs, runs whose fit window was closed by saturation or the noise floor) per ratio.
+        let saturated = |r: f64| {
             size(r).map(|g| {
-                g.runs
+                let k = g
+                    .runs
                     .iter()
                     .filter(|x| {
                         matches!(
@@ -266,10 +245,19 @@ pub fn render(groups: &[Group], s: &Scale, base: &Config, seconds: f64, command:
                                 | Some(crate::fit::EndRule::NoiseFloor)
                         )
                     })
-                    .count() as f64
-                    / g.runs.len().max(1) as f64
+                    .count();
+                (g.runs.len(), k)
             })
         };
+        let sat: Vec<String> = s
+            .ratios
+            .iter()
+            .map(|&r| {
+                let (n, k) = saturated(r).unwrap_or((0, 0));
+                format!("ratio {r}: {k}/{n}")
+            })
+            .collect();
+        let frac = |r: f64| saturated(r).map(|(n, k)| k as f64 / n.max(1) as f64);
         let ok = match (frac(s.ratios[0]), frac(s.ratios[3])) {
             (Some(x), Some(y)) => Some(x >= 0.5 && x > y),
             _ => None,

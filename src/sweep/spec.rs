@@ -74,16 +74,7 @@ impl SweepSpec {
             path: path.to_path_buf(),
             message: format!("cannot read sweep file: {e}"),
         })?;
-        let dir = path
-            .parent()
-            .map(|p| {
-                if p.as_os_str().is_empty() {
-                    Path::new(".")
-                } else {
-                    p
-                }
-            })
-            .and_then(|p| std::fs::canonicalize(p).ok());
+        let dir = crate::config::containing_dir(path);
         Self::from_toml_str(&text, &path.display().to_string(), dir.as_deref())
     }
 
