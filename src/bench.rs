@@ -98,7 +98,7 @@ pub fn run_workload(
     peer_labels: &Path,
     engine: &EngineConfig,
 ) -> Result<BenchResult> {
-    match name {
+    let (sites, done, seconds) = match name {
         "peer-foam" => {
             let mut cfg = peer_config(peer_labels);
             cfg.engine = engine.clone();
@@ -106,13 +106,7 @@ pub fn run_workload(
             sim.run_mcs(1000, 1.0);
             let t = Instant::now();
             sim.run_mcs(mcs, 1.0);
-            Ok(result(
-                name,
-                engine,
-                sim.grid.sites(),
-                mcs,
-                t.elapsed().as_secs_f64(),
-            ))
+            (sim.grid.sites(), mcs, t.elapsed().as_secs_f64())
         }
         "study-63" | "study-99" => {
             let mut cfg = Config {
@@ -128,13 +122,7 @@ pub fn run_workload(
                 exp.step();
             }
             let done = exp.sim.mcs;
-            Ok(result(
-                name,
-                engine,
-                exp.sim.grid.sites(),
-                done,
-                t.elapsed().as_secs_f64(),
-            ))
+            (exp.sim.grid.sites(), done, t.elapsed().as_secs_f64())
         }
         "large" => {
             let mut cfg = Config {
@@ -150,21 +138,18 @@ pub fn run_workload(
             let mut sim = init::prepare(&cfg)?;
             let t = Instant::now();
             sim.run_mcs(mcs, cfg.protocol.temperature);
-            Ok(result(
-                name,
-                engine,
-                sim.grid.sites(),
-                mcs,
-                t.elapsed().as_secs_f64(),
+            (sim.grid.sites(), mcs, t.elapsed().as_secs_f64())
+        }
+        other => {
+            return Err(crate::error::FrothError::config(
+                "command line",
+                "--workload",
+                format!(
+                    "unknown workload `{other}`; allowed: {}",
+                    WORKLOADS.join(", ")
+                ),
             ))
         }
-        other => Err(crate::error::FrothError::config(
-            "command line",
-            "--workload",
-            format!(
-                "unknown workload `{other}`; allowed: {}",
-                WORKLOADS.join(", ")
-            ),
-        )),
-    }
+    };
+    Ok(result(name, engine, sites, done, seconds))
 }
