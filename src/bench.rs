@@ -91,6 +91,26 @@ fn result(
     }
 }
 
+/// Checks a workload name before anything runs.
+pub fn check_workload(name: &str) -> Result<()> {
+    if WORKLOADS.contains(&name) {
+        Ok(())
+    } else {
+        Err(unknown_workload(name))
+    }
+}
+
+fn unknown_workload(name: &str) -> crate::error::FrothError {
+    crate::error::FrothError::config(
+        "command line",
+        "--workload",
+        format!(
+            "unknown workload `{name}`; allowed: {}",
+            WORKLOADS.join(", ")
+        ),
+    )
+}
+
 /// Runs one workload for `mcs` timed MCS (after its warm-up) with the given engine.
 pub fn run_workload(
     name: &str,
@@ -140,16 +160,7 @@ pub fn run_workload(
             sim.run_mcs(mcs, cfg.protocol.temperature);
             (sim.grid.sites(), mcs, t.elapsed().as_secs_f64())
         }
-        other => {
-            return Err(crate::error::FrothError::config(
-                "command line",
-                "--workload",
-                format!(
-                    "unknown workload `{other}`; allowed: {}",
-                    WORKLOADS.join(", ")
-                ),
-            ))
-        }
+        other => return Err(unknown_workload(other)),
     };
     Ok(result(name, engine, sites, done, seconds))
 }

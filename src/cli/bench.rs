@@ -20,6 +20,9 @@ pub(super) fn bench(
     } else {
         workloads
     };
+    for name in &names {
+        froth::bench::check_workload(name)?;
+    }
     let labels = peer_labels.unwrap_or_else(froth::bench::default_peer_labels);
     if !json {
         println!(
