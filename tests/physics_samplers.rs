@@ -29,7 +29,7 @@ fn assert_agree(name: &str, a: &[f64], b: &[f64]) {
 }
 
 #[test]
-fn candidate_pairs_stay_complete_through_the_dynamics() {
+fn candidate_pairs_stay_exact_through_the_dynamics() {
     for (order, boundary) in [(1, "walls"), (2, "periodic"), (3, "walls")] {
         let text = format!(
             "[model]\ncopy_order = {order}\nboundary_y = \"{boundary}\"\n[foam]\nbubbles_x = 8\nbubbles_y = 8\nbubble_area = 40\n[cavity]\narea_ratio = 4.0\n[engine]\nsampler = \"skip\""
@@ -39,7 +39,7 @@ fn candidate_pairs_stay_complete_through_the_dynamics() {
         for t in [6.0, 0.0, 3.0] {
             sim.run_mcs(15, t);
             assert!(
-                sim.candidate_pairs_are_complete(),
+                sim.candidate_pairs_are_exact(),
                 "copy order {order}, {boundary}, T = {t}"
             );
         }

@@ -140,9 +140,9 @@ impl Simulation {
         }
     }
 
-    /// Checks the skip sampler's invariant: its candidates hold every unlike copy pair, each
-    /// once. For tests; builds the set if it does not exist.
-    pub fn candidate_pairs_are_complete(&mut self) -> bool {
+    /// Checks the skip sampler's invariant: its candidates are exactly the unlike, non-wall
+    /// copy pairs, each once. For tests; builds the set if it does not exist.
+    pub fn candidate_pairs_are_exact(&mut self) -> bool {
         let wall = self.cells.wall_id();
         let pairs = self
             .pairs
@@ -154,21 +154,21 @@ impl Simulation {
         if listed.len() != n {
             return false;
         }
+        let mut unlike = 0;
         for y in 0..self.grid.height() {
             for x in 0..self.grid.width() {
                 let idx = self.grid.index(x, y);
                 for (k, &off) in self.copy_offsets.iter().enumerate() {
                     let nb = self.grid.at((idx as isize + off) as usize);
-                    if nb != self.grid.at(idx)
-                        && nb != wall
-                        && listed.binary_search(&(idx, k)).is_err()
-                    {
+                    let is_unlike = nb != self.grid.at(idx) && nb != wall;
+                    if is_unlike != pairs.contains(idx, k) {
                         return false;
                     }
+                    unlike += is_unlike as usize;
                 }
             }
         }
-        true
+        unlike == n
     }
 
     pub fn copy_neighborhood(&self) -> &Neighborhood {
@@ -276,40 +276,41 @@ impl Simulation {
     }
 
     /// The Metropolis step on pair (site at storage index `idx`, copy neighbour `k`) at the
-    /// acceptor's temperature. Returns whether the site changed.
+    /// acceptor's temperature. Returns the site's former id if it changed.
     #[inline(always)]
-    fn try_copy(&mut self, idx: usize, k: usize) -> bool {
+    fn try_copy(&mut self, idx: usize, k: usize) -> Option<u32> {
         let old = self.grid.at(idx);
         let new = self.grid.at((idx as isize + self.copy_offsets[k]) as usize);
         if new == old || new == self.cells.wall_id() {
-            return false;
+            return None;
         }
         if self.freeze_cavity
             && (self.cells.kind(old) == kind::CAVITY || self.cells.kind(new) == kind::CAVITY)
         {
-            return false;
+            return None;
         }
         self.stats.evaluated += 1;
         let dh = self
             .hamiltonian
             .delta_h(&self.grid, &self.cells, idx, old, new);
         if !self.acceptor.accepts(dh, &mut self.rng) {
-            return false;
+            return None;
         }
         let (x, y) = self.coordinates(idx);
         self.grid.set(x, y, new);
         self.cells.transfer(old, new);
         self.energy += dh;
         self.stats.accepted += 1;
-        true
+        Some(old)
     }
 
     /// `attempts` naive-equivalent attempts with the skip sampler.
     ///
-    /// Candidates are drawn from a fixed capacity `C ≥ |pairs|`: an index past the end is a
-    /// phantom pair, a no-op like a stale one. With C fixed between resizes, the number of
-    /// skipped attempts per draw is geometric with the constant p = C / (sites · K), sampled
-    /// from a precomputed table.
+    /// Candidates are drawn from a capacity `C ≥ |pairs|`: an index past the end is a
+    /// phantom pair, a no-op. With C fixed between resizes, the number of skipped attempts per
+    /// draw is geometric with the constant p = C / (sites · K), sampled from a precomputed
+    /// table; C follows the set size with a little slack either way, so that resizes are rare
+    /// and phantom draws few.
     fn run_skipping(&mut self, attempts: u64) {
         let wall = self.cells.wall_id();
         let mut pairs = match self.pairs.take() {
@@ -325,8 +326,8 @@ impl Simulation {
             if len == 0 {
                 break;
             }
-            if len > capacity {
-                capacity = (len + len / 4 + 1).min(total_pairs);
+            if len > capacity || len + len / 8 < capacity {
+                capacity = (len + len / 16 + 16).min(total_pairs);
                 skip = Geometric::new(capacity as f64 / total_pairs as f64);
             }
             // Memoryless, so cutting the wait at the end of the budget is exact.
@@ -336,29 +337,23 @@ impl Simulation {
             }
             remaining -= skipped + 1;
             let i = self.rng.random_range(0..capacity);
-            let stale = if i < len {
+            if i < len {
                 let (idx, k) = pairs.get(i as usize);
-                let before = self.stats.evaluated;
-                if self.try_copy(idx, k) {
-                    self.refresh_pairs_around(&mut pairs, idx);
+                if let Some(old) = self.try_copy(idx, k) {
+                    self.update_pairs_after_copy(&mut pairs, idx, old);
                 }
-                self.stats.evaluated == before
-            } else {
-                false
-            };
-            if pairs.note_draw(stale) {
-                pairs.compact(&self.grid, &self.copy_offsets);
-                capacity = 0;
             }
         }
         self.stats.attempts += attempts;
         self.pairs = Some(pairs);
     }
 
-    /// After site `idx` took id `new`, a pair between it and copy neighbour k, in either
-    /// direction, is unlike exactly when that neighbour's id differs from `new`.
+    /// After site `idx` went from `old` to its new id, a pair between it and copy neighbour k,
+    /// in either direction, was unlike exactly when the neighbour's id differed from `old` and
+    /// is now exactly when it differs from the new id: only neighbours holding one of the two
+    /// ids change membership.
     #[inline(always)]
-    fn refresh_pairs_around(&self, pairs: &mut PairSet, idx: usize) {
+    fn update_pairs_after_copy(&self, pairs: &mut PairSet, idx: usize, old: u32) {
         let wall = self.cells.wall_id();
         let new = self.grid.at(idx);
         let (x, y) = self.coordinates(idx);
@@ -368,10 +363,10 @@ impl Simulation {
         for (k, &off) in self.copy_offsets.iter().enumerate() {
             let nb_idx = (idx as isize + off) as usize;
             let nb = self.grid.at(nb_idx);
-            if nb == new || nb == wall {
+            let joins = nb == old;
+            if !(joins || nb == new) || nb == wall {
                 continue;
             }
-            pairs.insert(idx, k);
             let canonical = if inner {
                 nb_idx
             } else {
@@ -381,7 +376,14 @@ impl Simulation {
                 let ny = (y as isize + dy as isize).rem_euclid(h as isize) as usize;
                 self.grid.index(nx, ny)
             };
-            pairs.insert(canonical, self.copy_opposite[k]);
+            let back = self.copy_opposite[k];
+            if joins {
+                pairs.insert(idx, k);
+                pairs.insert(canonical, back);
+            } else {
+                pairs.remove(idx, k);
+                pairs.remove(canonical, back);
+            }
         }
     }
 

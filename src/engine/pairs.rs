@@ -1,22 +1,22 @@
-//! The candidate set of the no-op-skipping sampler: copy pairs (site, neighbour k) that may
-//! have unlike ids.
+//! The candidate set of the no-op-skipping sampler: exactly the unlike, non-wall copy pairs
+//! (site, neighbour k).
 //!
-//! It always contains every unlike pair (and never a duplicate); it may also hold pairs that
-//! became like since they were added (removal is lazy). Drawing uniformly from any such
-//! superset and treating a like pair as a no-op is exactly the naive sampler restricted to it,
-//! so the Markov chain is unchanged. The set is compacted when stale pairs pile up.
+//! A list with a position index gives O(1) insertion, removal and uniform draws. The set is
+//! kept exact after every accepted copy (only pairs touching the copied site change), so no
+//! draw is wasted on a pair that became like.
 
 use crate::lattice::Grid;
 
+/// Marks a pair id that is not in the list.
+const ABSENT: u32 = u32::MAX;
+
 #[derive(Debug, Clone)]
 pub struct PairSet {
-    /// Pair ids `storage_index << shift | k`.
+    /// Pair ids `storage_index << shift | k`, in no particular order.
     list: Vec<u32>,
-    /// Membership bit per pair id.
-    member: Vec<u64>,
+    /// Position in `list` of each pair id, `ABSENT` when it is not a member.
+    position: Vec<u32>,
     shift: u32,
-    /// Draws that found a like pair since the last compaction.
-    stale_draws: u64,
 }
 
 impl PairSet {
@@ -24,16 +24,21 @@ impl PairSet {
     pub fn build(grid: &Grid, copy_offsets: &[isize], wall: u32) -> Self {
         let shift = copy_offsets.len().next_power_of_two().trailing_zeros();
         let ids = grid.raw();
-        let words = (ids.len() << shift).div_ceil(64);
         let mut set = Self {
             list: Vec::new(),
-            member: vec![0; words],
+            position: vec![ABSENT; ids.len() << shift],
             shift,
-            stale_draws: 0,
         };
         for y in 0..grid.height() {
             for x in 0..grid.width() {
-                set.add_site(grid, grid.index(x, y), copy_offsets, wall);
+                let site = grid.index(x, y);
+                let own = grid.at(site);
+                for (k, &off) in copy_offsets.iter().enumerate() {
+                    let nb = grid.at((site as isize + off) as usize);
+                    if nb != own && nb != wall {
+                        set.insert(site, k);
+                    }
+                }
             }
         }
         set
@@ -48,11 +53,6 @@ impl PairSet {
         self.list.is_empty()
     }
 
-    #[inline(always)]
-    pub fn shift(&self) -> u32 {
-        self.shift
-    }
-
     /// The pair at position `i` of the list, as (storage index, k).
     #[inline(always)]
     pub fn get(&self, i: usize) -> (usize, usize) {
@@ -63,55 +63,44 @@ impl PairSet {
         )
     }
 
-    /// Adds every unlike pair of the site at storage index `site` that is not yet a member.
-    pub fn add_site(&mut self, grid: &Grid, site: usize, copy_offsets: &[isize], wall: u32) {
-        let own = grid.at(site);
-        for (k, &off) in copy_offsets.iter().enumerate() {
-            let nb = grid.at((site as isize + off) as usize);
-            if nb != own && nb != wall {
-                self.insert(site, k);
-            }
-        }
+    /// Whether pair (storage index `site`, neighbour `k`) is a member.
+    pub fn contains(&self, site: usize, k: usize) -> bool {
+        self.position[self.id(site, k)] != ABSENT
+    }
+
+    #[inline(always)]
+    fn id(&self, site: usize, k: usize) -> usize {
+        (site << self.shift) | k
     }
 
     /// Adds pair (interior site at storage index `site`, neighbour `k`) unless it is a member.
     #[inline(always)]
     pub fn insert(&mut self, site: usize, k: usize) {
-        let q = ((site as u32) << self.shift) | k as u32;
-        let (w, b) = ((q >> 6) as usize, q & 63);
-        if self.member[w] & (1 << b) == 0 {
-            self.member[w] |= 1 << b;
-            self.list.push(q);
+        let q = self.id(site, k);
+        if self.position[q] == ABSENT {
+            self.position[q] = self.list.len() as u32;
+            self.list.push(q as u32);
         }
     }
 
-    /// Records the outcome of a draw; true when a compaction is due: when the draws wasted on
-    /// stale pairs since the last one have cost about what a compaction (one pass over the
-    /// list) costs.
+    /// Removes the pair if it is a member; the last pair of the list takes its place.
     #[inline(always)]
-    pub fn note_draw(&mut self, stale: bool) -> bool {
-        self.stale_draws += stale as u64;
-        self.stale_draws * 3 > self.list.len() as u64
-    }
-
-    /// Drops the pairs that are now like.
-    pub fn compact(&mut self, grid: &Grid, copy_offsets: &[isize]) {
-        let (shift, member) = (self.shift, &mut self.member);
-        let mask = (1u32 << shift) - 1;
-        self.list.retain(|&q| {
-            let site = (q >> shift) as usize;
-            let k = (q & mask) as usize;
-            let keep = grid.at(site) != grid.at((site as isize + copy_offsets[k]) as usize);
-            if !keep {
-                member[(q >> 6) as usize] &= !(1 << (q & 63));
-            }
-            keep
-        });
-        self.stale_draws = 0;
+    pub fn remove(&mut self, site: usize, k: usize) {
+        let q = self.id(site, k);
+        let at = self.position[q];
+        if at == ABSENT {
+            return;
+        }
+        self.position[q] = ABSENT;
+        let last = self.list.pop().expect("a member implies a non-empty list");
+        if last as usize != q {
+            self.list[at as usize] = last;
+            self.position[last as usize] = at;
+        }
     }
 
     /// Heap bytes held.
     pub fn bytes(&self) -> usize {
-        self.list.capacity() * 4 + self.member.capacity() * 8
+        self.list.capacity() * 4 + self.position.capacity() * 4
     }
 }
