@@ -29,3 +29,24 @@ pub fn derive_seed(base: u64, index: u64) -> u64 {
 pub fn stream_rng(base: u64, index: u64) -> Xoshiro256PlusPlus {
     Xoshiro256PlusPlus::seed_from_u64(derive_seed(base, index))
 }
+
+/// A uniform integer in `0..n` (n > 0) from the uniform word `first` drawn ahead, by Lemire's
+/// multiply-and-reject: exact, and a word is rejected (a fresh one drawn from `rng`) only with
+/// probability below n / 2⁶⁴.
+#[inline(always)]
+pub fn below_from<R: rand::Rng>(first: u64, n: u64, rng: &mut R) -> u64 {
+    let mut m = first as u128 * n as u128;
+    if (m as u64) < n {
+        let threshold = n.wrapping_neg() % n;
+        while (m as u64) < threshold {
+            m = rng.next_u64() as u128 * n as u128;
+        }
+    }
+    (m >> 64) as u64
+}
+
+/// The index `below_from` gives for `word` when it is not rejected: for prefetch hints.
+#[inline(always)]
+pub fn below_hint(word: u64, n: u64) -> u64 {
+    ((word as u128 * n as u128) >> 64) as u64
+}

@@ -10,6 +10,8 @@ const TABLE_LEN: usize = 4096;
 pub struct Acceptor {
     temperature: f64,
     table: Vec<f64>,
+    /// ⌊table[i]·2⁶⁴⌋: a uniform 64-bit word below it has the table's probability.
+    thresholds: Vec<u64>,
 }
 
 impl Acceptor {
@@ -22,6 +24,20 @@ impl Acceptor {
         self.table = (0..TABLE_LEN)
             .map(|i| boltzmann(i as f64, temperature))
             .collect();
+        self.thresholds = self.table.iter().map(|&p| word_threshold(p)).collect();
+    }
+
+    /// The same decision from a uniform 64-bit word drawn ahead, whether or not the move is
+    /// uphill: accepted when ΔH ≤ 0 or the word lies below ⌊exp(−ΔH/T)·2⁶⁴⌋. Always consuming
+    /// the word lets both tests be combined without a branch on the sign of ΔH.
+    #[inline(always)]
+    pub fn accepts_word(&self, dh: f64, word: u64) -> bool {
+        let i = dh as i64;
+        if i as f64 == dh && i < TABLE_LEN as i64 {
+            (dh <= 0.0) | (word < self.thresholds[i.max(0) as usize])
+        } else {
+            dh <= 0.0 || word < word_threshold(boltzmann(dh, self.temperature))
+        }
     }
 
     /// The Metropolis decision for a move of energy change `dh` at the prepared temperature:
@@ -48,6 +64,11 @@ impl Acceptor {
             boltzmann(dh, self.temperature)
         }
     }
+}
+
+/// ⌊p·2⁶⁴⌋ for a probability p, saturating at 2⁶⁴ − 1.
+fn word_threshold(p: f64) -> u64 {
+    (p * 18_446_744_073_709_551_616.0) as u64
 }
 
 #[inline(always)]

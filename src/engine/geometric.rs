@@ -58,9 +58,17 @@ impl Geometric {
 
     #[inline(always)]
     pub fn sample<R: Rng>(&self, rng: &mut R) -> u64 {
+        let first = rng.next_u64();
+        self.sample_from(first, rng)
+    }
+
+    /// A variate whose first uniform word, `first`, was drawn ahead (any uniform word drawn
+    /// independently of what it decides will do); further words, rarely needed, come from `rng`.
+    #[inline(always)]
+    pub fn sample_from<R: Rng>(&self, first: u64, rng: &mut R) -> u64 {
         let mut total = 0u64;
+        let mut r = first;
         loop {
-            let r = rng.next_u64();
             let fast = self.by_top_byte[(r >> 56) as usize];
             if fast != AMBIGUOUS {
                 return total + fast as u64;
@@ -70,6 +78,7 @@ impl Geometric {
             if g < self.thresholds.len() {
                 return total;
             }
+            r = rng.next_u64();
         }
     }
 }

@@ -243,7 +243,7 @@ impl Simulation {
                 *slot = self.draw_pair();
             }
             for &(idx, k) in &block[..n] {
-                self.try_copy(idx, k);
+                self.try_copy(idx, k, None);
             }
             left -= n as u64;
         }
@@ -276,9 +276,10 @@ impl Simulation {
     }
 
     /// The Metropolis step on pair (site at storage index `idx`, copy neighbour `k`) at the
-    /// acceptor's temperature. Returns the site's former id if it changed.
+    /// acceptor's temperature. Returns the site's former id if it changed. The uphill decision
+    /// uses `accept_word` when one was drawn ahead, else a uniform drawn only when needed.
     #[inline(always)]
-    fn try_copy(&mut self, idx: usize, k: usize) -> Option<u32> {
+    fn try_copy(&mut self, idx: usize, k: usize, accept_word: Option<u64>) -> Option<u32> {
         let old = self.grid.at(idx);
         let new = self.grid.at((idx as isize + self.copy_offsets[k]) as usize);
         if new == old || new == self.cells.wall_id() {
@@ -293,7 +294,11 @@ impl Simulation {
         let dh = self
             .hamiltonian
             .delta_h(&self.grid, &self.cells, idx, old, new);
-        if !self.acceptor.accepts(dh, &mut self.rng) {
+        let accepted = match accept_word {
+            Some(word) => self.acceptor.accepts_word(dh, word),
+            None => self.acceptor.accepts(dh, &mut self.rng),
+        };
+        if !accepted {
             return None;
         }
         let (x, y) = self.coordinates(idx);
@@ -311,7 +316,13 @@ impl Simulation {
     /// draw is geometric with the constant p = C / (sites · K), sampled from a precomputed
     /// table; C follows the set size with a little slack either way, so that resizes are rare
     /// and phantom draws few.
+    ///
+    /// The three uniform words of each draw (wait, index, acceptance) are drawn `AHEAD` draws
+    /// early: they
+    /// do not depend on the state, so this is the same chain, and knowing the coming indices
+    /// lets their candidate and lattice lines be prefetched while the current draw is decided.
     fn run_skipping(&mut self, attempts: u64) {
+        const AHEAD: usize = 8;
         let wall = self.cells.wall_id();
         let mut pairs = match self.pairs.take() {
             Some(p) => p,
@@ -321,6 +332,11 @@ impl Simulation {
         let mut remaining = attempts;
         let mut capacity = 0u64;
         let mut skip = Geometric::default();
+        let mut ahead = [[0u64; 3]; AHEAD];
+        for slot in &mut ahead {
+            *slot = self.rng.random();
+        }
+        let mut head = 0;
         loop {
             let len = pairs.len() as u64;
             if len == 0 {
@@ -330,16 +346,22 @@ impl Simulation {
                 capacity = (len + len / 16 + 16).min(total_pairs);
                 skip = Geometric::new(capacity as f64 / total_pairs as f64);
             }
+            let [wait_word, index_word, accept_word] = ahead[head];
+            ahead[head] = self.rng.random();
+            self.prefetch_draw(&pairs, ahead[head][1], capacity, false);
+            let half = ahead[(head + AHEAD / 2) % AHEAD][1];
+            self.prefetch_draw(&pairs, half, capacity, true);
+            head = (head + 1) % AHEAD;
             // Memoryless, so cutting the wait at the end of the budget is exact.
-            let skipped = skip.sample(&mut self.rng);
+            let skipped = skip.sample_from(wait_word, &mut self.rng);
             if skipped >= remaining {
                 break;
             }
             remaining -= skipped + 1;
-            let i = self.rng.random_range(0..capacity);
+            let i = crate::rng::below_from(index_word, capacity, &mut self.rng);
             if i < len {
                 let (idx, k) = pairs.get(i as usize);
-                if let Some(old) = self.try_copy(idx, k) {
+                if let Some(old) = self.try_copy(idx, k, Some(accept_word)) {
                     self.update_pairs_after_copy(&mut pairs, idx, old);
                 }
             }
@@ -348,42 +370,66 @@ impl Simulation {
         self.pairs = Some(pairs);
     }
 
+    /// Prefetch hints for a coming draw with index word `word`: its candidate's slot in the
+    /// list, or (`lattice`, a later stage, when that slot is likely in cache) the lattice rows
+    /// around its site.
+    #[inline(always)]
+    fn prefetch_draw(&self, pairs: &PairSet, word: u64, capacity: u64, lattice: bool) {
+        let i = crate::rng::below_hint(word, capacity) as usize;
+        if i >= pairs.len() {
+            return;
+        }
+        if !lattice {
+            prefetch(pairs.slot_ptr(i));
+            return;
+        }
+        let (idx, _) = pairs.get(i);
+        let ids = self.grid.raw().as_ptr();
+        let stride = self.grid.stride();
+        for row in [idx.wrapping_sub(stride), idx, idx + stride] {
+            prefetch(ids.wrapping_add(row.wrapping_sub(1)));
+        }
+    }
+
     /// After site `idx` went from `old` to its new id, a pair between it and copy neighbour k,
     /// in either direction, was unlike exactly when the neighbour's id differed from `old` and
     /// is now exactly when it differs from the new id: only neighbours holding one of the two
-    /// ids change membership.
+    /// ids change membership (neither is the wall's).
     #[inline(always)]
     fn update_pairs_after_copy(&self, pairs: &mut PairSet, idx: usize, old: u32) {
-        let wall = self.cells.wall_id();
         let new = self.grid.at(idx);
+        let (mut joins, mut leaves) = (0u64, 0u64);
+        for (k, &off) in self.copy_offsets.iter().enumerate() {
+            let nb = self.grid.at((idx as isize + off) as usize);
+            joins |= ((nb == old) as u64) << k;
+            leaves |= ((nb == new) as u64) << k;
+        }
         let (x, y) = self.coordinates(idx);
         let r = self.copy_reach;
         let (w, h) = (self.grid.width(), self.grid.height());
         let inner = x >= r && x + r < w && y >= r && y + r < h;
-        for (k, &off) in self.copy_offsets.iter().enumerate() {
-            let nb_idx = (idx as isize + off) as usize;
-            let nb = self.grid.at(nb_idx);
-            let joins = nb == old;
-            if !(joins || nb == new) || nb == wall {
-                continue;
-            }
-            let canonical = if inner {
-                nb_idx
+        let canonical = |k: usize| {
+            if inner {
+                (idx as isize + self.copy_offsets[k]) as usize
             } else {
                 // A ghost neighbour: key the pair by the interior site it mirrors.
                 let (dx, dy) = self.copy_neighborhood.offsets()[k];
                 let nx = (x as isize + dx as isize).rem_euclid(w as isize) as usize;
                 let ny = (y as isize + dy as isize).rem_euclid(h as isize) as usize;
                 self.grid.index(nx, ny)
-            };
-            let back = self.copy_opposite[k];
-            if joins {
-                pairs.insert(idx, k);
-                pairs.insert(canonical, back);
-            } else {
-                pairs.remove(idx, k);
-                pairs.remove(canonical, back);
             }
+        };
+        while joins != 0 {
+            let k = joins.trailing_zeros() as usize;
+            joins &= joins - 1;
+            pairs.insert(idx, k);
+            pairs.insert(canonical(k), self.copy_opposite[k]);
+        }
+        while leaves != 0 {
+            let k = leaves.trailing_zeros() as usize;
+            leaves &= leaves - 1;
+            pairs.remove(idx, k);
+            pairs.remove(canonical(k), self.copy_opposite[k]);
         }
     }
 
@@ -402,4 +448,17 @@ impl Simulation {
         self.energy += dh;
         self.pairs = None;
     }
+}
+
+/// A hint to bring the cache line holding `p` closer; any address will do.
+#[inline(always)]
+fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch is only a hint: it never faults and changes no state, whatever the
+    // address (the pointer is never dereferenced).
+    unsafe {
+        std::arch::x86_64::_mm_prefetch(p as *const i8, std::arch::x86_64::_MM_HINT_T0);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
 }

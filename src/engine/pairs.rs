@@ -63,6 +63,12 @@ impl PairSet {
         )
     }
 
+    /// Address of list slot `i`, for prefetch hints.
+    #[inline(always)]
+    pub fn slot_ptr(&self, i: usize) -> *const u32 {
+        self.list.as_ptr().wrapping_add(i)
+    }
+
     /// Whether pair (storage index `site`, neighbour `k`) is a member.
     pub fn contains(&self, site: usize, k: usize) -> bool {
         self.position[self.id(site, k)] != ABSENT
