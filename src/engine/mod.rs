@@ -342,8 +342,8 @@ impl Simulation {
             if len == 0 {
                 break;
             }
-            if len > capacity || len + len / 8 < capacity {
-                capacity = (len + len / 16 + 16).min(total_pairs);
+            if len > capacity || len + len / 32 < capacity {
+                capacity = (len + len / 64 + 16).min(total_pairs);
                 skip = Geometric::new(capacity as f64 / total_pairs as f64);
             }
             let [wait_word, index_word, accept_word] = ahead[head];
