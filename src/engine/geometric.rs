@@ -10,12 +10,14 @@ use rand::Rng;
 #[derive(Debug, Clone)]
 pub struct Geometric {
     thresholds: Vec<u64>,
-    /// G for every word whose top byte is the index, when the whole byte range gives the same
-    /// G; `AMBIGUOUS` where a threshold falls inside it. Most draws end with this one lookup.
-    by_top_byte: [u8; 256],
+    /// G for every word whose top `TOP_BITS` bits are the index, when the whole range they
+    /// leave gives the same G; `AMBIGUOUS` where a threshold falls inside it. Almost every draw
+    /// ends with this one lookup (the table is 4 KiB, so it stays in the first-level cache).
+    by_top_bits: Vec<u8>,
 }
 
 const AMBIGUOUS: u8 = u8::MAX;
+const TOP_BITS: u32 = 12;
 
 impl Default for Geometric {
     fn default() -> Self {
@@ -40,19 +42,39 @@ impl Geometric {
                 v as u64
             });
         }
-        let count = |r: u64| thresholds.partition_point(|&t| r < t);
+        // Thresholds decrease with g, so the number above a word falls as the word grows: one
+        // sweep each over the ranges' lowest and highest words.
+        let low = 64 - TOP_BITS;
+        let counts = |last_word: bool| {
+            let mut g = thresholds.len();
+            (0..1u64 << TOP_BITS)
+                .map(|b| {
+                    let r = (b << low) | if last_word { (1 << low) - 1 } else { 0 };
+                    while g > 0 && thresholds[g - 1] <= r {
+                        g -= 1;
+                    }
+                    g
+                })
+                .collect::<Vec<_>>()
+        };
+        let (first, last) = (counts(false), counts(true));
         // p = 1 (no threshold): every draw is G = 0.
-        let mut by_top_byte = [if thresholds.is_empty() { 0 } else { AMBIGUOUS }; 256];
-        for (b, slot) in by_top_byte.iter_mut().enumerate() {
-            let lo = (b as u64) << 56;
-            let g = count(lo);
-            if g == count(lo | ((1 << 56) - 1)) && g < thresholds.len() && g < AMBIGUOUS as usize {
-                *slot = g as u8;
-            }
-        }
+        let by_top_bits = first
+            .iter()
+            .zip(&last)
+            .map(|(&g, &g_last)| {
+                if thresholds.is_empty() {
+                    0
+                } else if g == g_last && g < thresholds.len() && g < AMBIGUOUS as usize {
+                    g as u8
+                } else {
+                    AMBIGUOUS
+                }
+            })
+            .collect();
         Self {
             thresholds,
-            by_top_byte,
+            by_top_bits,
         }
     }
 
@@ -69,7 +91,7 @@ impl Geometric {
         let mut total = 0u64;
         let mut r = first;
         loop {
-            let fast = self.by_top_byte[(r >> 56) as usize];
+            let fast = self.by_top_bits[(r >> (64 - TOP_BITS)) as usize];
             if fast != AMBIGUOUS {
                 return total + fast as u64;
             }

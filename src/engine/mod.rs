@@ -51,6 +51,15 @@ pub enum Sampler {
     Stripes,
 }
 
+/// What the skip sampler keeps between calls: its candidates, the capacity C ≥ |pairs| it
+/// draws over and the law of the waits for that capacity.
+#[derive(Debug, Clone)]
+struct SkipState {
+    pairs: PairSet,
+    capacity: u64,
+    waits: Geometric,
+}
+
 /// A lattice, its cells, its energy and the random stream that drives it.
 #[derive(Debug, Clone)]
 pub struct Simulation {
@@ -79,8 +88,9 @@ pub struct Simulation {
     pub freeze_cavity: bool,
     pub sampler: Sampler,
     acceptor: Acceptor,
-    /// The skip sampler's candidates; `None` until needed or after the grid was edited.
-    pairs: Option<PairSet>,
+    /// The skip sampler's candidates and wait law; `None` until needed or after the grid was
+    /// edited.
+    skip_state: Option<SkipState>,
     /// Threads of the stripe sampler (0 = all cores).
     pub threads: usize,
     pool: Option<std::sync::Arc<rayon::ThreadPool>>,
@@ -134,7 +144,7 @@ impl Simulation {
             freeze_cavity: false,
             sampler: Sampler::default(),
             acceptor: Acceptor::default(),
-            pairs: None,
+            skip_state: None,
             threads: 1,
             pool: None,
         }
@@ -144,9 +154,8 @@ impl Simulation {
     /// copy pairs, each once. For tests; builds the set if it does not exist.
     pub fn candidate_pairs_are_exact(&mut self) -> bool {
         let wall = self.cells.wall_id();
-        let pairs = self
-            .pairs
-            .get_or_insert_with(|| PairSet::build(&self.grid, &self.copy_offsets, wall));
+        self.skip_state_or_build();
+        let pairs = &self.skip_state.as_ref().expect("built above").pairs;
         let mut listed: Vec<(usize, usize)> = (0..pairs.len()).map(|i| pairs.get(i)).collect();
         let n = listed.len();
         listed.sort_unstable();
@@ -171,6 +180,15 @@ impl Simulation {
         unlike == n
     }
 
+    fn skip_state_or_build(&mut self) -> &mut SkipState {
+        let wall = self.cells.wall_id();
+        self.skip_state.get_or_insert_with(|| SkipState {
+            pairs: PairSet::build(&self.grid, &self.copy_offsets, wall),
+            capacity: 0,
+            waits: Geometric::default(),
+        })
+    }
+
     pub fn copy_neighborhood(&self) -> &Neighborhood {
         &self.copy_neighborhood
     }
@@ -190,7 +208,7 @@ impl Simulation {
     /// Call this after any edit of `grid` outside the dynamics: it also drops the sampler's
     /// candidate pairs, which are rebuilt on the next MCS.
     pub fn resync_energy(&mut self) -> f64 {
-        self.pairs = None;
+        self.skip_state = None;
         self.cells.recount(self.grid.interior_iter());
         self.energy = self.recompute_energy();
         self.energy
@@ -314,8 +332,8 @@ impl Simulation {
     /// Candidates are drawn from a capacity `C ≥ |pairs|`: an index past the end is a
     /// phantom pair, a no-op. With C fixed between resizes, the number of skipped attempts per
     /// draw is geometric with the constant p = C / (sites · K), sampled from a precomputed
-    /// table; C follows the set size with a little slack either way, so that resizes are rare
-    /// and phantom draws few.
+    /// table; C follows the set size with a little slack either way (and is kept between
+    /// calls), so that rebuilding the table is rare and phantom draws few.
     ///
     /// The three uniform words of each draw (wait, index, acceptance) are drawn `AHEAD` draws
     /// early: they
@@ -323,15 +341,14 @@ impl Simulation {
     /// lets their candidate and lattice lines be prefetched while the current draw is decided.
     fn run_skipping(&mut self, attempts: u64) {
         const AHEAD: usize = 8;
-        let wall = self.cells.wall_id();
-        let mut pairs = match self.pairs.take() {
-            Some(p) => p,
-            None => PairSet::build(&self.grid, &self.copy_offsets, wall),
-        };
+        self.skip_state_or_build();
+        let SkipState {
+            mut pairs,
+            mut capacity,
+            mut waits,
+        } = self.skip_state.take().expect("built above");
         let total_pairs = (self.grid.sites() * self.copy_offsets.len()) as u64;
         let mut remaining = attempts;
-        let mut capacity = 0u64;
-        let mut skip = Geometric::default();
         let mut ahead = [[0u64; 3]; AHEAD];
         for slot in &mut ahead {
             *slot = self.rng.random();
@@ -342,9 +359,9 @@ impl Simulation {
             if len == 0 {
                 break;
             }
-            if len > capacity || len + len / 32 < capacity {
-                capacity = (len + len / 64 + 16).min(total_pairs);
-                skip = Geometric::new(capacity as f64 / total_pairs as f64);
+            if len > capacity || len + len / 16 < capacity {
+                capacity = (len + len / 32 + 16).min(total_pairs);
+                waits = Geometric::new(capacity as f64 / total_pairs as f64);
             }
             let [wait_word, index_word, accept_word] = ahead[head];
             ahead[head] = self.rng.random();
@@ -353,7 +370,7 @@ impl Simulation {
             self.prefetch_draw(&pairs, half, capacity, true);
             head = (head + 1) % AHEAD;
             // Memoryless, so cutting the wait at the end of the budget is exact.
-            let skipped = skip.sample_from(wait_word, &mut self.rng);
+            let skipped = waits.sample_from(wait_word, &mut self.rng);
             if skipped >= remaining {
                 break;
             }
@@ -367,7 +384,11 @@ impl Simulation {
             }
         }
         self.stats.attempts += attempts;
-        self.pairs = Some(pairs);
+        self.skip_state = Some(SkipState {
+            pairs,
+            capacity,
+            waits,
+        });
     }
 
     /// Prefetch hints for a coming draw with index word `word`: its candidate's slot in the
@@ -446,7 +467,7 @@ impl Simulation {
         self.grid.set(x, y, new);
         self.cells.transfer(old, new);
         self.energy += dh;
-        self.pairs = None;
+        self.skip_state = None;
     }
 }
 
