@@ -443,14 +443,14 @@ impl Simulation {
         while joins != 0 {
             let k = joins.trailing_zeros() as usize;
             joins &= joins - 1;
-            pairs.insert(idx, k);
-            pairs.insert(canonical(k), self.copy_opposite[k]);
+            pairs.insert_absent(idx, k);
+            pairs.insert_absent(canonical(k), self.copy_opposite[k]);
         }
         while leaves != 0 {
             let k = leaves.trailing_zeros() as usize;
             leaves &= leaves - 1;
-            pairs.remove(idx, k);
-            pairs.remove(canonical(k), self.copy_opposite[k]);
+            pairs.remove_present(idx, k);
+            pairs.remove_present(canonical(k), self.copy_opposite[k]);
         }
     }
 

@@ -36,7 +36,7 @@ impl PairSet {
                 for (k, &off) in copy_offsets.iter().enumerate() {
                     let nb = grid.at((site as isize + off) as usize);
                     if nb != own && nb != wall {
-                        set.insert(site, k);
+                        set.insert_absent(site, k);
                     }
                 }
             }
@@ -79,30 +79,29 @@ impl PairSet {
         (site << self.shift) | k
     }
 
-    /// Adds pair (interior site at storage index `site`, neighbour `k`) unless it is a member.
+    /// Adds a pair known not to be a member (after a copy, from the ids that changed).
     #[inline(always)]
-    pub fn insert(&mut self, site: usize, k: usize) {
+    pub fn insert_absent(&mut self, site: usize, k: usize) {
         let q = self.id(site, k);
-        if self.position[q] == ABSENT {
-            self.position[q] = self.list.len() as u32;
-            self.list.push(q as u32);
-        }
+        debug_assert_eq!(self.position[q], ABSENT);
+        self.position[q] = self.list.len() as u32;
+        self.list.push(q as u32);
     }
 
-    /// Removes the pair if it is a member; the last pair of the list takes its place.
+    /// Removes a pair known to be a member; the last pair of the list takes its place. No
+    /// branch: when the pair is the last one, it is first moved onto itself.
     #[inline(always)]
-    pub fn remove(&mut self, site: usize, k: usize) {
+    pub fn remove_present(&mut self, site: usize, k: usize) {
         let q = self.id(site, k);
         let at = self.position[q];
-        if at == ABSENT {
-            return;
-        }
-        self.position[q] = ABSENT;
+        debug_assert_ne!(at, ABSENT);
         let last = self.list.pop().expect("a member implies a non-empty list");
-        if last as usize != q {
-            self.list[at as usize] = last;
-            self.position[last as usize] = at;
+        // Harmless when `at` is the popped slot: it is past the end, within capacity.
+        if let Some(slot) = self.list.get_mut(at as usize) {
+            *slot = last;
         }
+        self.position[last as usize] = at;
+        self.position[q] = ABSENT;
     }
 
     /// Heap bytes held.
