@@ -207,17 +207,28 @@ fn stripes_equilibrium_agrees_with_the_reference() {
 }
 
 #[test]
-fn auto_is_naive_when_hot_and_skip_when_cold() {
+fn auto_is_skip_when_cold_or_few_pairs_are_unlike_and_naive_otherwise() {
+    // 20 MCS with the reference sampler at `t`, then 20 with `sampler`: auto decides from the
+    // lattice each call starts from.
     let run = |sampler: Sampler, t: f64| {
-        let mut cfg = small_config();
-        cfg.engine.sampler = sampler;
-        let mut sim = init::prepare(&cfg).unwrap();
+        let mut sim = init::prepare(&small_config()).unwrap();
+        sim.sampler = Sampler::Naive;
         sim.run_mcs(20, t);
-        sim.grid.interior()
+        let f = sim.unlike_fraction();
+        sim.sampler = sampler;
+        sim.run_mcs(20, t);
+        (sim.grid.interior(), f)
     };
-    assert_eq!(run(Sampler::Auto, 3.0), run(Sampler::Naive, 3.0));
-    assert_eq!(run(Sampler::Auto, 0.0), run(Sampler::Skip, 0.0));
-    assert_ne!(run(Sampler::Auto, 0.0), run(Sampler::Naive, 0.0));
+    // The small foam's 40-site bubbles have 18 % unlike pairs at T = 2 (under the 19 % limit)
+    // and 29 % once T = 30 has roughened every wall.
+    let (warm, f_warm) = run(Sampler::Auto, 2.0);
+    assert!(f_warm < froth::engine::AUTO_SKIP_MAX_UNLIKE, "{f_warm}");
+    assert_eq!(warm, run(Sampler::Skip, 2.0).0);
+    assert_ne!(warm, run(Sampler::Naive, 2.0).0);
+    let (hot, f_hot) = run(Sampler::Auto, 30.0);
+    assert!(f_hot > froth::engine::AUTO_SKIP_MAX_UNLIKE, "{f_hot}");
+    assert_eq!(hot, run(Sampler::Naive, 30.0).0);
+    assert_eq!(run(Sampler::Auto, 0.0).0, run(Sampler::Skip, 0.0).0);
 }
 
 #[test]

@@ -131,9 +131,9 @@ checkpoint_every = {ce}
 
 [engine]
 # How copy attempts are drawn: "naive" (every attempt draws a site and a copy neighbour; the
-# reference), "skip" (draws only candidate unlike pairs and skips the no-op attempts in
-# between: the same Markov chain, faster where few moves are accepted), "auto" (skip at T = 0,
-# naive above: the fastest of the two on the study's protocol) or "stripes"
+# reference), "skip" (draws only unlike pairs and skips the no-op attempts in between: the same
+# Markov chain, faster where few pairs are unlike), "auto" (skip at T = 0 and while at most 19 %
+# of the copy pairs are unlike, naive otherwise: the faster of the two) or "stripes"
 # (alternate horizontal stripes of ≥ 32 rows updated in parallel: the same equilibrium, a
 # different update order, identical results for any thread count; for large lattices).
 sampler = {sampler}

@@ -34,12 +34,19 @@ pub struct MoveStats {
     pub accepted: u64,
 }
 
+/// `auto` keeps the skip sampler at T > 0 up to this fraction of unlike copy pairs: measured
+/// on this project's machine, skip and naive cost the same near 0.2 (peer foam at T ≈ 3, the
+/// study's foam at T ≈ 12), and skip is 1.3–1.8× faster at the benchmarks' 0.14–0.17.
+pub const AUTO_SKIP_MAX_UNLIKE: f64 = 0.19;
+
 /// How copy attempts are drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Sampler {
-    /// `skip` at T = 0, where almost every evaluated move is rejected and skipping the no-op
-    /// attempts pays most; `naive` at T > 0. Both are the same chain, so mixing them is too.
+    /// `skip` at T = 0, and at T > 0 while at most [`AUTO_SKIP_MAX_UNLIKE`] of the copy pairs
+    /// are unlike (checked as each call starts); `naive` otherwise, where skipping saves too
+    /// few attempts to pay for the candidate set. Both are the same chain, so mixing them is
+    /// too.
     #[default]
     Auto,
     /// Every attempt draws a uniform site and copy neighbour (the reference).
@@ -180,6 +187,13 @@ impl Simulation {
         unlike == n
     }
 
+    /// Fraction of the copy pairs (site, neighbour k) that are unlike and not from the wall:
+    /// the fraction of naive attempts that evaluate a move. Builds the skip sampler's set.
+    pub fn unlike_fraction(&mut self) -> f64 {
+        let total = (self.grid.sites() * self.copy_offsets.len()) as f64;
+        self.skip_state_or_build().pairs.len() as f64 / total
+    }
+
     fn skip_state_or_build(&mut self) -> &mut SkipState {
         let wall = self.cells.wall_id();
         self.skip_state.get_or_insert_with(|| SkipState {
@@ -221,8 +235,14 @@ impl Simulation {
         match self.sampler {
             Sampler::Naive => self.run_naive(attempts),
             Sampler::Skip => self.run_skipping(attempts),
-            Sampler::Auto if temperature == 0.0 => self.run_skipping(attempts),
-            Sampler::Auto => self.run_naive(attempts),
+            Sampler::Auto => {
+                if temperature == 0.0 || self.unlike_fraction() <= AUTO_SKIP_MAX_UNLIKE {
+                    self.run_skipping(attempts)
+                } else {
+                    self.skip_state = None;
+                    self.run_naive(attempts)
+                }
+            }
             Sampler::Stripes => {
                 let pool = self.thread_pool();
                 for _ in 0..n {
