@@ -19,6 +19,52 @@ pub mod kind {
     }
 }
 
+/// Read access to the cell table: the table itself, or a view of its parts borrowed while the
+/// areas are being updated.
+pub trait CellRead {
+    fn kind(&self, id: u32) -> u8;
+    fn area(&self, id: u32) -> i64;
+    fn target(&self, id: u32) -> f64;
+}
+
+/// The table's columns, borrowed apart (see [`Cells::parts_mut`]).
+#[derive(Debug, Clone, Copy)]
+pub struct CellView<'a> {
+    pub kinds: &'a [u8],
+    pub areas: &'a [i64],
+    pub targets: &'a [f64],
+}
+
+impl CellRead for CellView<'_> {
+    #[inline(always)]
+    fn kind(&self, id: u32) -> u8 {
+        self.kinds[id as usize]
+    }
+    #[inline(always)]
+    fn area(&self, id: u32) -> i64 {
+        self.areas[id as usize]
+    }
+    #[inline(always)]
+    fn target(&self, id: u32) -> f64 {
+        self.targets[id as usize]
+    }
+}
+
+impl CellRead for Cells {
+    #[inline(always)]
+    fn kind(&self, id: u32) -> u8 {
+        Cells::kind(self, id)
+    }
+    #[inline(always)]
+    fn area(&self, id: u32) -> i64 {
+        Cells::area(self, id)
+    }
+    #[inline(always)]
+    fn target(&self, id: u32) -> f64 {
+        Cells::target(self, id)
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cells {
     kinds: Vec<u8>,
@@ -90,6 +136,12 @@ impl Cells {
         for &id in ids {
             self.areas[id as usize] += 1;
         }
+    }
+
+    /// Types and targets to read and every area counter (the wall's included) to update, borrowed
+    /// apart for the samplers' inner loops.
+    pub fn parts_mut(&mut self) -> (&[u8], &mut [i64], &[f64]) {
+        (&self.kinds, &mut self.areas, &self.targets)
     }
 
     /// Every area counter, the wall's included, for the parallel sampler.

@@ -1,6 +1,6 @@
 //! Boundary energy: Σ over unordered neighbour pairs of J(τᵢ, τⱼ)·(1 − δ(σᵢ, σⱼ)).
 
-use crate::cells::{kind, Cells};
+use crate::cells::{kind, CellRead, Cells};
 use crate::lattice::{Grid, Neighborhood, SiteRead};
 
 #[derive(Debug, Clone)]
@@ -83,10 +83,10 @@ impl Adhesion {
 
     /// [`Adhesion::delta_h`] over any storage view laid out like the grid it was built for.
     #[inline(always)]
-    pub fn delta_h_in<R: SiteRead + ?Sized>(
+    pub fn delta_h_in<R: SiteRead + ?Sized, C: CellRead>(
         &self,
         ids: &R,
-        cells: &Cells,
+        cells: &C,
         site: usize,
         old: u32,
         new: u32,
@@ -132,10 +132,10 @@ impl Adhesion {
     }
 
     #[inline(always)]
-    fn delta_h_general<R: SiteRead + ?Sized>(
+    fn delta_h_general<R: SiteRead + ?Sized, C: CellRead>(
         &self,
         ids: &R,
-        cells: &Cells,
+        cells: &C,
         site: usize,
         old: u32,
         new: u32,

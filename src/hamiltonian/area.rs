@@ -1,6 +1,6 @@
 //! Area constraint: Σ over cells of λ(τ)·(A − A_target)².
 
-use crate::cells::{kind, Cells};
+use crate::cells::{kind, CellRead, Cells};
 
 #[derive(Debug, Clone)]
 pub struct AreaConstraint {
@@ -19,16 +19,16 @@ impl AreaConstraint {
 
     /// Change of the constraint energy when one site passes from cell `old` to cell `new`.
     #[inline(always)]
-    pub fn delta_h(&self, cells: &Cells, old: u32, new: u32) -> f64 {
+    pub fn delta_h<C: CellRead>(&self, cells: &C, old: u32, new: u32) -> f64 {
         self.delta_h_with_areas(cells, old, cells.area(old), new, cells.area(new))
     }
 
     /// The same, with the two cells' current areas given (the parallel sampler reads them from
     /// shared counters).
     #[inline(always)]
-    pub fn delta_h_with_areas(
+    pub fn delta_h_with_areas<C: CellRead>(
         &self,
-        cells: &Cells,
+        cells: &C,
         old: u32,
         a_old: i64,
         new: u32,

@@ -43,6 +43,75 @@ impl SiteRead for [u32] {
     }
 }
 
+/// Where the interior sites and their ghost copies lie in the storage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Geometry {
+    pub width: usize,
+    pub height: usize,
+    pub pad: usize,
+    pub stride: usize,
+    pub periodic_y: bool,
+}
+
+impl Geometry {
+    /// Storage index of interior site `(x, y)`.
+    #[inline(always)]
+    pub fn index(&self, x: usize, y: usize) -> usize {
+        (y + self.pad) * self.stride + x + self.pad
+    }
+
+    /// Whether interior site `(x, y)` lies at least `reach` sites from every edge: its stencil
+    /// then holds no ghost and it has no ghost copy when `reach ≥ pad`.
+    #[inline(always)]
+    pub fn is_inner(&self, x: usize, y: usize, reach: usize) -> bool {
+        x >= reach && x + reach < self.width && y >= reach && y + reach < self.height
+    }
+
+    /// Storage indices of interior site `(x, y)` and of its ghost copies (at most 4).
+    #[inline(always)]
+    pub fn copies(&self, x: usize, y: usize) -> ([usize; 4], usize) {
+        let (w, h, p) = (self.width, self.height, self.pad);
+        let mut cols = [x + p; 2];
+        let mut ncols = 1;
+        if x < p {
+            cols[1] = x + p + w;
+            ncols = 2;
+        } else if x >= w - p {
+            cols[1] = x + p - w;
+            ncols = 2;
+        }
+        let mut rows = [y + p; 2];
+        let mut nrows = 1;
+        if self.periodic_y {
+            if y < p {
+                rows[1] = y + p + h;
+                nrows = 2;
+            } else if y >= h - p {
+                rows[1] = y + p - h;
+                nrows = 2;
+            }
+        }
+        let mut out = [0usize; 4];
+        let mut n = 0;
+        for &r in &rows[..nrows] {
+            for &c in &cols[..ncols] {
+                out[n] = r * self.stride + c;
+                n += 1;
+            }
+        }
+        (out, n)
+    }
+
+    /// Storage index of the interior site at `(x + dx, y + dy)` taken periodically (for
+    /// neighbours that are ghosts; not for walls).
+    #[inline(always)]
+    pub fn wrapped_index(&self, x: usize, y: usize, dx: i32, dy: i32) -> usize {
+        let nx = (x as isize + dx as isize).rem_euclid(self.width as isize) as usize;
+        let ny = (y as isize + dy as isize).rem_euclid(self.height as isize) as usize;
+        self.index(nx, ny)
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Grid {
     width: usize,
@@ -148,36 +217,19 @@ impl Grid {
     /// Storage indices of interior site `(x, y)` and of its ghost copies (at most 4).
     #[inline(always)]
     pub fn copies(&self, x: usize, y: usize) -> ([usize; 4], usize) {
-        let (w, h, p) = (self.width, self.height, self.pad);
-        let mut cols = [x + p; 2];
-        let mut ncols = 1;
-        if x < p {
-            cols[1] = x + p + w;
-            ncols = 2;
-        } else if x >= w - p {
-            cols[1] = x + p - w;
-            ncols = 2;
+        self.geometry().copies(x, y)
+    }
+
+    /// The shape of the storage, apart from the ids (for loops that borrow the ids mutably).
+    #[inline(always)]
+    pub fn geometry(&self) -> Geometry {
+        Geometry {
+            width: self.width,
+            height: self.height,
+            pad: self.pad,
+            stride: self.stride,
+            periodic_y: self.boundary_y == BoundaryY::Periodic,
         }
-        let mut rows = [y + p; 2];
-        let mut nrows = 1;
-        if self.boundary_y == BoundaryY::Periodic {
-            if y < p {
-                rows[1] = y + p + h;
-                nrows = 2;
-            } else if y >= h - p {
-                rows[1] = y + p - h;
-                nrows = 2;
-            }
-        }
-        let mut out = [0usize; 4];
-        let mut n = 0;
-        for &r in &rows[..nrows] {
-            for &c in &cols[..ncols] {
-                out[n] = r * self.stride + c;
-                n += 1;
-            }
-        }
-        (out, n)
     }
 
     /// Raw storage for the parallel sampler, which writes disjoint stripes from several threads.

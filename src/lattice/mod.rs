@@ -5,5 +5,5 @@ mod grid;
 mod neighborhood;
 
 pub use fastdiv::FastDiv;
-pub use grid::{BoundaryY, Grid, SiteRead};
+pub use grid::{BoundaryY, Geometry, Grid, SiteRead};
 pub use neighborhood::{Neighborhood, MAX_ORDER};

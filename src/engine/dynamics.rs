@@ -1,0 +1,137 @@
+//! One Metropolis copy attempt over the simulation's parts, borrowed apart for the samplers'
+//! inner loops. With the lattice storage, the areas, the random stream and the counters held
+//! as locals, a store into the lattice cannot oblige the loop to reload lengths and pointers
+//! through the simulation, and the random state stays in registers.
+
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use super::{Acceptor, MoveStats, Simulation};
+use crate::cells::{kind, CellView};
+use crate::hamiltonian::Hamiltonian;
+use crate::lattice::{FastDiv, Geometry};
+
+pub(super) struct Dynamics<'a> {
+    pub ids: &'a mut [u32],
+    pub geometry: Geometry,
+    stride_div: FastDiv,
+    kinds: &'a [u8],
+    areas: &'a mut [i64],
+    targets: &'a [f64],
+    hamiltonian: &'a Hamiltonian,
+    acceptor: &'a Acceptor,
+    /// Storage offsets of the copy stencil, its (dx, dy) vectors, the index of each one's
+    /// opposite and its reach.
+    pub copy_offsets: &'a [isize],
+    pub copy_vectors: &'a [(i32, i32)],
+    pub copy_opposite: &'a [usize],
+    pub copy_reach: usize,
+    wall: u32,
+    freeze_cavity: bool,
+    pub rng: Xoshiro256PlusPlus,
+    pub stats: MoveStats,
+    energy: f64,
+}
+
+/// An accepted copy: the site's former id and its interior coordinates.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Copied {
+    pub old: u32,
+    pub x: usize,
+    pub y: usize,
+}
+
+impl Simulation {
+    /// The parts the samplers' loops work on; hand them back with [`Simulation::settle`].
+    pub(super) fn dynamics(&mut self) -> Dynamics<'_> {
+        let geometry = self.grid.geometry();
+        let wall = self.cells.wall_id();
+        let (kinds, areas, targets) = self.cells.parts_mut();
+        Dynamics {
+            ids: self.grid.raw_mut(),
+            geometry,
+            stride_div: self.stride_div,
+            kinds,
+            areas,
+            targets,
+            hamiltonian: &self.hamiltonian,
+            acceptor: &self.acceptor,
+            copy_offsets: &self.copy_offsets,
+            copy_vectors: self.copy_neighborhood.offsets(),
+            copy_opposite: &self.copy_opposite,
+            copy_reach: self.copy_reach,
+            wall,
+            freeze_cavity: self.freeze_cavity,
+            rng: self.rng.clone(),
+            stats: self.stats,
+            energy: self.energy,
+        }
+    }
+
+    /// Takes back the random stream and counters a loop advanced.
+    pub(super) fn settle(&mut self, outcome: (Xoshiro256PlusPlus, MoveStats, f64)) {
+        (self.rng, self.stats, self.energy) = outcome;
+    }
+}
+
+impl Dynamics<'_> {
+    /// The random stream and counters, for [`Simulation::settle`].
+    pub fn finish(self) -> (Xoshiro256PlusPlus, MoveStats, f64) {
+        (self.rng, self.stats, self.energy)
+    }
+
+    /// The Metropolis step on pair (site at storage index `idx`, copy neighbour `k`) at the
+    /// acceptor's temperature; see [`Dynamics::try_copy_id`].
+    #[inline(always)]
+    pub fn try_copy(&mut self, idx: usize, k: usize, accept_word: Option<u64>) -> Option<Copied> {
+        let new = self.ids[(idx as isize + self.copy_offsets[k]) as usize];
+        self.try_copy_id(idx, new, accept_word)
+    }
+
+    /// The Metropolis step copying id `new` into the site at storage index `idx`. Returns the
+    /// site's former id and coordinates if it changed. The uphill decision uses `accept_word`
+    /// when one was drawn ahead, else a uniform drawn only when needed.
+    #[inline(always)]
+    pub fn try_copy_id(&mut self, idx: usize, new: u32, accept_word: Option<u64>) -> Option<Copied> {
+        let old = self.ids[idx];
+        if new == old || new == self.wall {
+            return None;
+        }
+        if self.freeze_cavity
+            && (self.kinds[old as usize] == kind::CAVITY || self.kinds[new as usize] == kind::CAVITY)
+        {
+            return None;
+        }
+        self.stats.evaluated += 1;
+        let cells = CellView {
+            kinds: self.kinds,
+            areas: self.areas,
+            targets: self.targets,
+        };
+        let dh = self.hamiltonian.delta_h_in(&*self.ids, &cells, idx, old, new);
+        let accepted = match accept_word {
+            Some(word) => self.acceptor.accepts_word(dh, word),
+            None => self.acceptor.accepts(dh, &mut self.rng),
+        };
+        if !accepted {
+            return None;
+        }
+        let (x, y) = self.coordinates(idx);
+        let (copies, n) = self.geometry.copies(x, y);
+        for &c in &copies[..n] {
+            self.ids[c] = new;
+        }
+        self.areas[old as usize] -= 1;
+        self.areas[new as usize] += 1;
+        self.energy += dh;
+        self.stats.accepted += 1;
+        Some(Copied { old, x, y })
+    }
+
+    /// Interior (x, y) of a storage index.
+    #[inline(always)]
+    pub fn coordinates(&self, idx: usize) -> (usize, usize) {
+        let pad = self.geometry.pad;
+        let (row, col) = self.stride_div.div_rem(idx);
+        (col - pad, row - pad)
+    }
+}

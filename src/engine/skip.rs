@@ -1,0 +1,209 @@
+//! The no-op-skipping sampler: draws only unlike copy pairs and advances the attempt clock by
+//! the geometric number of no-op attempts the naive sampler would have made in between, so
+//! the Markov chain and the MCS clock are the naive sampler's.
+
+use rand::RngExt;
+
+use super::dynamics::{Copied, Dynamics};
+use super::{Geometric, PairSet, Simulation};
+
+/// What the skip sampler keeps between calls: its candidates, the capacity C ≥ |pairs| it
+/// draws over and the law of the waits for that capacity.
+#[derive(Debug, Clone)]
+pub(super) struct SkipState {
+    pairs: PairSet,
+    capacity: u64,
+    waits: Geometric,
+}
+
+/// Draws whose random words are drawn ahead (see [`Simulation::run_skipping`]).
+const AHEAD: usize = 8;
+
+impl Simulation {
+    /// Checks the skip sampler's invariant: its candidates are exactly the unlike, non-wall
+    /// copy pairs, each once. For tests; builds the set if it does not exist.
+    pub fn candidate_pairs_are_exact(&mut self) -> bool {
+        let wall = self.cells.wall_id();
+        let pairs = &self.skip_state_or_build().pairs;
+        let mut listed: Vec<(usize, usize)> = (0..pairs.len()).map(|i| pairs.get(i)).collect();
+        let n = listed.len();
+        listed.sort_unstable();
+        listed.dedup();
+        if listed.len() != n {
+            return false;
+        }
+        let pairs = &self.skip_state.as_ref().expect("built above").pairs;
+        let mut unlike = 0;
+        for y in 0..self.grid.height() {
+            for x in 0..self.grid.width() {
+                let idx = self.grid.index(x, y);
+                for (k, &off) in self.copy_offsets.iter().enumerate() {
+                    let nb = self.grid.at((idx as isize + off) as usize);
+                    let is_unlike = nb != self.grid.at(idx) && nb != wall;
+                    if is_unlike != pairs.contains(idx, k) {
+                        return false;
+                    }
+                    unlike += is_unlike as usize;
+                }
+            }
+        }
+        unlike == n
+    }
+
+    /// Fraction of the copy pairs (site, neighbour k) that are unlike and not from the wall:
+    /// the fraction of naive attempts that evaluate a move. Builds the skip sampler's set.
+    pub fn unlike_fraction(&mut self) -> f64 {
+        let total = (self.grid.sites() * self.copy_offsets.len()) as f64;
+        self.skip_state_or_build().pairs.len() as f64 / total
+    }
+
+    fn skip_state_or_build(&mut self) -> &mut SkipState {
+        let wall = self.cells.wall_id();
+        self.skip_state.get_or_insert_with(|| SkipState {
+            pairs: PairSet::build(&self.grid, &self.copy_offsets, wall),
+            capacity: 0,
+            waits: Geometric::default(),
+        })
+    }
+
+    /// `attempts` naive-equivalent attempts with the skip sampler.
+    ///
+    /// Candidates are drawn from a capacity `C ≥ |pairs|`: an index past the end is a
+    /// phantom pair, a no-op. With C fixed between resizes, the number of skipped attempts per
+    /// draw is geometric with the constant p = C / (sites · K), sampled from a precomputed
+    /// table; C follows the set size with a little slack either way (and is kept between
+    /// calls), so that rebuilding the table is rare and phantom draws few.
+    ///
+    /// The three uniform words of each draw (wait, index, acceptance) are drawn `AHEAD` draws
+    /// early: they do not depend on the state, so this is the same chain, and knowing the
+    /// coming indices lets their candidate and lattice lines be prefetched while the current
+    /// draw is decided.
+    pub(super) fn run_skipping(&mut self, attempts: u64) {
+        self.skip_state_or_build();
+        let SkipState {
+            mut pairs,
+            mut capacity,
+            mut waits,
+        } = self.skip_state.take().expect("built above");
+        let total_pairs = (self.grid.sites() * self.copy_offsets.len()) as u64;
+        let mut d = self.dynamics();
+        let mut remaining = attempts;
+        let mut ahead = [[0u64; 3]; AHEAD];
+        for slot in &mut ahead {
+            *slot = d.rng.random();
+        }
+        let mut head = 0;
+        loop {
+            let len = pairs.len() as u64;
+            if len == 0 {
+                break;
+            }
+            if len > capacity || len + len / 16 < capacity {
+                capacity = (len + len / 32 + 16).min(total_pairs);
+                waits = Geometric::new(capacity as f64 / total_pairs as f64);
+            }
+            let [wait_word, index_word, accept_word] = ahead[head];
+            ahead[head] = d.rng.random();
+            prefetch_candidate(&pairs, ahead[head][1], capacity);
+            prefetch_neighbourhood(&d, &pairs, ahead[(head + AHEAD / 2) % AHEAD][1], capacity);
+            head = (head + 1) % AHEAD;
+            // Memoryless, so cutting the wait at the end of the budget is exact.
+            let skipped = waits.sample_from(wait_word, &mut d.rng);
+            if skipped >= remaining {
+                break;
+            }
+            remaining -= skipped + 1;
+            let i = crate::rng::below_from(index_word, capacity, &mut d.rng);
+            if i < len {
+                let (idx, k) = pairs.get(i as usize);
+                if let Some(copied) = d.try_copy(idx, k, Some(accept_word)) {
+                    update_pairs_after_copy(&d, &mut pairs, idx, copied);
+                }
+            }
+        }
+        d.stats.attempts += attempts;
+        let outcome = d.finish();
+        self.settle(outcome);
+        self.skip_state = Some(SkipState {
+            pairs,
+            capacity,
+            waits,
+        });
+    }
+}
+
+/// After site `idx` went from `old` to its new id, a pair between it and copy neighbour k, in
+/// either direction, was unlike exactly when the neighbour's id differed from `old` and is now
+/// exactly when it differs from the new id: only neighbours holding one of the two ids change
+/// membership (neither is the wall's), and the set knows which way.
+#[inline(always)]
+fn update_pairs_after_copy(d: &Dynamics, pairs: &mut PairSet, idx: usize, copied: Copied) {
+    let Copied { old, x, y } = copied;
+    let new = d.ids[idx];
+    let (mut joins, mut leaves) = (0u64, 0u64);
+    for (k, &off) in d.copy_offsets.iter().enumerate() {
+        let nb = d.ids[(idx as isize + off) as usize];
+        joins |= ((nb == old) as u64) << k;
+        leaves |= ((nb == new) as u64) << k;
+    }
+    let inner = d.geometry.is_inner(x, y, d.copy_reach);
+    let canonical = |k: usize| {
+        if inner {
+            (idx as isize + d.copy_offsets[k]) as usize
+        } else {
+            // A ghost neighbour: key the pair by the interior site it mirrors.
+            let (dx, dy) = d.copy_vectors[k];
+            d.geometry.wrapped_index(x, y, dx, dy)
+        }
+    };
+    while joins != 0 {
+        let k = joins.trailing_zeros() as usize;
+        joins &= joins - 1;
+        pairs.insert_absent(idx, k);
+        pairs.insert_absent(canonical(k), d.copy_opposite[k]);
+    }
+    while leaves != 0 {
+        let k = leaves.trailing_zeros() as usize;
+        leaves &= leaves - 1;
+        pairs.remove_present(idx, k);
+        pairs.remove_present(canonical(k), d.copy_opposite[k]);
+    }
+}
+
+/// Prefetch hint for the list slot a coming draw with index word `word` will read.
+#[inline(always)]
+fn prefetch_candidate(pairs: &PairSet, word: u64, capacity: u64) {
+    let i = crate::rng::below_hint(word, capacity) as usize;
+    if i < pairs.len() {
+        prefetch(pairs.slot_ptr(i));
+    }
+}
+
+/// Prefetch hints for the lattice rows around the site of a coming draw (a later stage than
+/// [`prefetch_candidate`], when its list slot is likely in cache).
+#[inline(always)]
+fn prefetch_neighbourhood(d: &Dynamics, pairs: &PairSet, word: u64, capacity: u64) {
+    let i = crate::rng::below_hint(word, capacity) as usize;
+    if i >= pairs.len() {
+        return;
+    }
+    let (idx, _) = pairs.get(i);
+    let ids = d.ids.as_ptr();
+    let stride = d.geometry.stride;
+    for row in [idx.wrapping_sub(stride), idx, idx + stride] {
+        prefetch(ids.wrapping_add(row.wrapping_sub(1)));
+    }
+}
+
+/// A hint to bring the cache line holding `p` closer; any address will do.
+#[inline(always)]
+fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch is only a hint: it never faults and changes no state, whatever the
+    // address (the pointer is never dereferenced).
+    unsafe {
+        std::arch::x86_64::_mm_prefetch(p as *const i8, std::arch::x86_64::_MM_HINT_T0);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
