@@ -4,6 +4,7 @@ mod common;
 
 use common::{cells, grid_from, hamiltonian};
 use froth::cells::kind;
+use froth::hamiltonian::IntegerEnergy;
 use froth::lattice::BoundaryY;
 use proptest::prelude::*;
 
@@ -58,6 +59,56 @@ proptest! {
             prop_assert_eq!(ham.adhesion.uniform_j().is_some(), uniform || (j[0] == j[1] && j[1] == j[2] && j[2] == j[3]));
             prop_assert!((after - before - if old == new { 0.0 } else { dh }).abs() < 1e-9 * (1.0 + before.abs()),
                 "order {order} {by:?}: ΔH {dh} vs H after−before {}", after - before);
+        }
+    }
+
+    /// With one integer J and integer λ and targets, the integer form gives the same ΔH as the
+    /// floating-point Hamiltonian, move after move; with a fractional parameter it declines.
+    #[test]
+    fn integer_delta_h_equals_the_floating_point_one(
+        order in 1usize..=froth::lattice::MAX_ORDER,
+        by in boundary(),
+        w in 9usize..14,
+        h in 9usize..14,
+        n in 2usize..7,
+        seed_labels in proptest::collection::vec(0u32..1000, 13 * 13),
+        j in 0i32..5,
+        lambda in proptest::collection::vec(0i32..4, 2),
+        target in 1i32..40,
+        moves in proptest::collection::vec((0usize..169, 0u32..1000), 1..20),
+        fractional in 0usize..4,
+    ) {
+        let labels: Vec<u32> = (0..w * h).map(|i| seed_labels[i % seed_labels.len()] % n as u32).collect();
+        let pad = froth::lattice::Neighborhood::new(order).unwrap().reach();
+        let mut c = cells(n, target as f64);
+        let mut grid = grid_from(&labels, w, h, pad, by, c.wall_id());
+        let mut jm = [[j as f64; kind::COUNT]; kind::COUNT];
+        let mut lam = [lambda[0] as f64, lambda[1] as f64, 0.0];
+        match fractional {
+            1 => jm = [[j as f64 + 0.5; kind::COUNT]; kind::COUNT],
+            2 => lam[1] += 0.25,
+            3 => c.set_target(1, target as f64 + 0.5),
+            _ => {}
+        }
+        let ham = hamiltonian(order, jm, lam, &grid);
+        c.recount(grid.interior().iter());
+        let integer = IntegerEnergy::new(&ham, &c);
+        prop_assert_eq!(integer.is_some(), fractional == 0);
+        let Some(mut integer) = integer else { return Ok(()) };
+        for (site, new) in moves {
+            let site = site % (w * h);
+            let (x, y) = (site % w, site / w);
+            let new = new % n as u32;
+            let idx = grid.index(x, y);
+            let old = grid.at(idx);
+            if old == new {
+                continue;
+            }
+            let dh = ham.delta_h(&grid, &c, idx, old, new);
+            prop_assert_eq!(integer.delta_h(&ham, grid.raw(), idx, old, new) as f64, dh);
+            grid.set(x, y, new);
+            c.transfer(old, new);
+            integer.transfer(old, new);
         }
     }
 }

@@ -54,6 +54,28 @@ impl Acceptor {
         }
     }
 
+    /// [`Acceptor::accepts_word`] for an integer ΔH: the same decision, with no conversion.
+    #[inline(always)]
+    pub fn accepts_word_integer(&self, dh: i64, word: u64) -> bool {
+        if dh < TABLE_LEN as i64 {
+            (dh <= 0) | (word < self.thresholds[dh.max(0) as usize])
+        } else {
+            word < word_threshold(boltzmann(dh as f64, self.temperature))
+        }
+    }
+
+    /// [`Acceptor::accepts`] for an integer ΔH.
+    #[inline(always)]
+    pub fn accepts_integer<R: Rng>(&self, dh: i64, rng: &mut R) -> bool {
+        if dh <= 0 {
+            true
+        } else if self.temperature > 0.0 {
+            rng.random::<f64>() < self.probability(dh as f64)
+        } else {
+            false
+        }
+    }
+
     /// Probability of accepting an uphill move `dh > 0`.
     #[inline(always)]
     pub fn probability(&self, dh: f64) -> f64 {

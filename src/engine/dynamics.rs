@@ -7,7 +7,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::{Acceptor, MoveStats, Simulation};
 use crate::cells::{kind, CellView};
-use crate::hamiltonian::Hamiltonian;
+use crate::hamiltonian::{Hamiltonian, IntegerEnergy};
 use crate::lattice::{FastDiv, Geometry};
 
 pub(super) struct Dynamics<'a> {
@@ -18,6 +18,8 @@ pub(super) struct Dynamics<'a> {
     areas: &'a mut [i64],
     targets: &'a [f64],
     hamiltonian: &'a Hamiltonian,
+    /// The same energy in integers, when it has that form (kept in step with the areas).
+    integer: Option<IntegerEnergy>,
     acceptor: &'a Acceptor,
     /// Storage offsets of the copy stencil, its (dx, dy) vectors, the index of each one's
     /// opposite and its reach.
@@ -45,6 +47,7 @@ impl Simulation {
     pub(super) fn dynamics(&mut self) -> Dynamics<'_> {
         let geometry = self.grid.geometry();
         let wall = self.cells.wall_id();
+        let integer = IntegerEnergy::new(&self.hamiltonian, &self.cells);
         let (kinds, areas, targets) = self.cells.parts_mut();
         Dynamics {
             ids: self.grid.raw_mut(),
@@ -54,6 +57,7 @@ impl Simulation {
             areas,
             targets,
             hamiltonian: &self.hamiltonian,
+            integer,
             acceptor: &self.acceptor,
             copy_offsets: &self.copy_offsets,
             copy_vectors: self.copy_neighborhood.offsets(),
@@ -91,29 +95,50 @@ impl Dynamics<'_> {
     /// site's former id and coordinates if it changed. The uphill decision uses `accept_word`
     /// when one was drawn ahead, else a uniform drawn only when needed.
     #[inline(always)]
-    pub fn try_copy_id(&mut self, idx: usize, new: u32, accept_word: Option<u64>) -> Option<Copied> {
+    pub fn try_copy_id(
+        &mut self,
+        idx: usize,
+        new: u32,
+        accept_word: Option<u64>,
+    ) -> Option<Copied> {
         let old = self.ids[idx];
         if new == old || new == self.wall {
             return None;
         }
         if self.freeze_cavity
-            && (self.kinds[old as usize] == kind::CAVITY || self.kinds[new as usize] == kind::CAVITY)
+            && (self.kinds[old as usize] == kind::CAVITY
+                || self.kinds[new as usize] == kind::CAVITY)
         {
             return None;
         }
         self.stats.evaluated += 1;
-        let cells = CellView {
-            kinds: self.kinds,
-            areas: self.areas,
-            targets: self.targets,
-        };
-        let dh = self.hamiltonian.delta_h_in(&*self.ids, &cells, idx, old, new);
-        let accepted = match accept_word {
-            Some(word) => self.acceptor.accepts_word(dh, word),
-            None => self.acceptor.accepts(dh, &mut self.rng),
+        let (dh, accepted) = if let Some(integer) = &self.integer {
+            let dh = integer.delta_h(self.hamiltonian, &*self.ids, idx, old, new);
+            let accepted = match accept_word {
+                Some(word) => self.acceptor.accepts_word_integer(dh, word),
+                None => self.acceptor.accepts_integer(dh, &mut self.rng),
+            };
+            (dh as f64, accepted)
+        } else {
+            let cells = CellView {
+                kinds: self.kinds,
+                areas: self.areas,
+                targets: self.targets,
+            };
+            let dh = self
+                .hamiltonian
+                .delta_h_in(&*self.ids, &cells, idx, old, new);
+            let accepted = match accept_word {
+                Some(word) => self.acceptor.accepts_word(dh, word),
+                None => self.acceptor.accepts(dh, &mut self.rng),
+            };
+            (dh, accepted)
         };
         if !accepted {
             return None;
+        }
+        if let Some(integer) = &mut self.integer {
+            integer.transfer(old, new);
         }
         let (x, y) = self.coordinates(idx);
         let (copies, n) = self.geometry.copies(x, y);

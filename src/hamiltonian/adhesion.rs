@@ -107,18 +107,29 @@ impl Adhesion {
         new: u32,
         j: f64,
     ) -> f64 {
+        j * self.count_difference(ids, site, old, new) as f64
+    }
+
+    /// #neighbours of id `old` − #neighbours of id `new` over the stencil around the site at
+    /// storage index `site` (which holds `old`).
+    #[inline(always)]
+    pub fn count_difference<R: SiteRead + ?Sized>(
+        &self,
+        ids: &R,
+        site: usize,
+        old: u32,
+        new: u32,
+    ) -> i32 {
         #[cfg(target_arch = "x86_64")]
         match self.square {
             // SAFETY: orders 2 and 5 are the 3×3 and 5×5 squares less the centre, the padding
             // is at least as deep (asserted in `new`), and the storage has spare ids after its
             // last row for the fourth lane of the 3-wide rows, so every load is inside it.
             Some(5) => {
-                let d = unsafe { count_square5_sse2(ids.base_ptr(), site, self.stride, old, new) };
-                return j * d as f64;
+                return unsafe { count_square5_sse2(ids.base_ptr(), site, self.stride, old, new) };
             }
             Some(3) => {
-                let d = unsafe { count_square3_sse2(ids.base_ptr(), site, self.stride, old, new) };
-                return j * d as f64;
+                return unsafe { count_square3_sse2(ids.base_ptr(), site, self.stride, old, new) };
             }
             _ => {}
         }
@@ -128,7 +139,7 @@ impl Adhesion {
             n_old += (n == old) as i32;
             n_new += (n == new) as i32;
         }
-        j * (n_old - n_new) as f64
+        n_old - n_new
     }
 
     #[inline(always)]

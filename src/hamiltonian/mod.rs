@@ -2,9 +2,11 @@
 
 mod adhesion;
 mod area;
+mod integer;
 
 pub use adhesion::Adhesion;
 pub use area::AreaConstraint;
+pub use integer::IntegerEnergy;
 
 use crate::cells::{CellRead, Cells};
 use crate::lattice::{Grid, SiteRead};

@@ -1,0 +1,59 @@
+//! The Hamiltonian in integer arithmetic, for the common case where J is the same for every
+//! pair and every J, λ and target area is an integer: ΔH is then an exact integer, computed
+//! from one neighbour count and one packed (λ, A − A_target) record per cell, with no type
+//! lookups and no floating point. It equals the floating-point ΔH exactly (every term is an
+//! integer far below 2⁵³), so the dynamics are the same bit for bit.
+
+use super::Hamiltonian;
+use crate::cells::Cells;
+use crate::lattice::SiteRead;
+
+#[derive(Debug, Clone)]
+pub struct IntegerEnergy {
+    j: i64,
+    /// Per cell id (the wall included): λ of its type and its area minus its target.
+    cells: Vec<[i32; 2]>,
+}
+
+impl IntegerEnergy {
+    /// The integer form of `hamiltonian` for the current `cells`, if it has one.
+    pub fn new(hamiltonian: &Hamiltonian, cells: &Cells) -> Option<Self> {
+        let as_int = |v: f64| (v.fract() == 0.0 && v.abs() < 1e6).then_some(v as i32);
+        let j = as_int(hamiltonian.adhesion.uniform_j()?)?;
+        let records = (0..=cells.len() as u32)
+            .map(|id| {
+                let lambda = as_int(hamiltonian.area.lambda(cells.kind(id)))?;
+                let target = as_int(cells.target(id))?;
+                Some([lambda, i32::try_from(cells.area(id)).ok()? - target])
+            })
+            .collect::<Option<Vec<_>>>()?;
+        Some(Self {
+            j: j as i64,
+            cells: records,
+        })
+    }
+
+    /// ΔH of copying `new` into the site at storage index `site`, currently `old`.
+    #[inline(always)]
+    pub fn delta_h<R: SiteRead + ?Sized>(
+        &self,
+        hamiltonian: &Hamiltonian,
+        ids: &R,
+        site: usize,
+        old: u32,
+        new: u32,
+    ) -> i64 {
+        let d = hamiltonian.adhesion.count_difference(ids, site, old, new) as i64;
+        let [lo, eo] = self.cells[old as usize];
+        let [ln, en] = self.cells[new as usize];
+        // (e−1)² − e² = 1 − 2e ; (e+1)² − e² = 1 + 2e
+        self.j * d + lo as i64 * (1 - 2 * eo as i64) + ln as i64 * (1 + 2 * en as i64)
+    }
+
+    /// Records that one site passed from cell `old` to cell `new`.
+    #[inline(always)]
+    pub fn transfer(&mut self, old: u32, new: u32) {
+        self.cells[old as usize][1] -= 1;
+        self.cells[new as usize][1] += 1;
+    }
+}
