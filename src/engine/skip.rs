@@ -76,8 +76,7 @@ impl Simulation {
     ///
     /// The three uniform words of each draw (wait, index, acceptance) are drawn `AHEAD` draws
     /// early: they do not depend on the state, so this is the same chain, and knowing the
-    /// coming indices lets their candidate and lattice lines be prefetched while the current
-    /// draw is decided.
+    /// coming indices lets their list slots be prefetched while the current draw is decided.
     pub(super) fn run_skipping(&mut self, attempts: u64) {
         self.skip_state_or_build();
         let SkipState {
@@ -105,7 +104,6 @@ impl Simulation {
             let [wait_word, index_word, accept_word] = ahead[head];
             ahead[head] = d.rng.random();
             prefetch_candidate(&pairs, ahead[head][1], capacity);
-            prefetch_neighbourhood(&d, &pairs, ahead[(head + AHEAD / 2) % AHEAD][1], capacity);
             head = (head + 1) % AHEAD;
             // Memoryless, so cutting the wait at the end of the budget is exact.
             let skipped = waits.sample_from(wait_word, &mut d.rng);
@@ -176,22 +174,6 @@ fn prefetch_candidate(pairs: &PairSet, word: u64, capacity: u64) {
     let i = crate::rng::below_hint(word, capacity) as usize;
     if i < pairs.len() {
         prefetch(pairs.slot_ptr(i));
-    }
-}
-
-/// Prefetch hints for the lattice rows around the site of a coming draw (a later stage than
-/// [`prefetch_candidate`], when its list slot is likely in cache).
-#[inline(always)]
-fn prefetch_neighbourhood(d: &Dynamics, pairs: &PairSet, word: u64, capacity: u64) {
-    let i = crate::rng::below_hint(word, capacity) as usize;
-    if i >= pairs.len() {
-        return;
-    }
-    let (idx, _) = pairs.get(i);
-    let ids = d.ids.as_ptr();
-    let stride = d.geometry.stride;
-    for row in [idx.wrapping_sub(stride), idx, idx + stride] {
-        prefetch(ids.wrapping_add(row.wrapping_sub(1)));
     }
 }
 
