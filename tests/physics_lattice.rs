@@ -99,3 +99,25 @@ fn fast_division_is_exact_at_the_edges() {
         }
     }
 }
+
+#[test]
+fn ghost_copies_exist_exactly_where_the_geometry_says() {
+    for by in [BoundaryY::Walls, BoundaryY::Periodic] {
+        for pad in 1..=3 {
+            let grid = Grid::new(11, 9, pad, by, 99, 0);
+            let geometry = grid.geometry();
+            for y in 0..9 {
+                for x in 0..11 {
+                    let (copies, n) = geometry.copies(x, y);
+                    assert_eq!(copies[0], geometry.index(x, y));
+                    assert_eq!(geometry.index(x, y), grid.index(x, y));
+                    assert_eq!(
+                        geometry.has_ghost_copies(x, y),
+                        n > 1,
+                        "{by:?} pad {pad} at ({x}, {y})"
+                    );
+                }
+            }
+        }
+    }
+}

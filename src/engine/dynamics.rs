@@ -141,9 +141,13 @@ impl Dynamics<'_> {
             integer.transfer(old, new);
         }
         let (x, y) = self.coordinates(idx);
-        let (copies, n) = self.geometry.copies(x, y);
-        for &c in &copies[..n] {
-            self.ids[c] = new;
+        if self.geometry.has_ghost_copies(x, y) {
+            let (copies, n) = self.geometry.copies(x, y);
+            for &c in &copies[..n] {
+                self.ids[c] = new;
+            }
+        } else {
+            self.ids[idx] = new;
         }
         self.areas[old as usize] -= 1;
         self.areas[new as usize] += 1;

@@ -67,6 +67,14 @@ impl Geometry {
         x >= reach && x + reach < self.width && y >= reach && y + reach < self.height
     }
 
+    /// Whether interior site `(x, y)` is mirrored by ghost sites (it lies within `pad` of an
+    /// edge that has ghosts).
+    #[inline(always)]
+    pub fn has_ghost_copies(&self, x: usize, y: usize) -> bool {
+        let p = self.pad;
+        x < p || x + p >= self.width || (self.periodic_y && (y < p || y + p >= self.height))
+    }
+
     /// Storage indices of interior site `(x, y)` and of its ghost copies (at most 4).
     #[inline(always)]
     pub fn copies(&self, x: usize, y: usize) -> ([usize; 4], usize) {
