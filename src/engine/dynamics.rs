@@ -21,11 +21,9 @@ pub(super) struct Dynamics<'a> {
     /// The same energy in integers, when it has that form (kept in step with the areas).
     integer: Option<IntegerEnergy>,
     acceptor: &'a Acceptor,
-    /// Storage offsets of the copy stencil, its (dx, dy) vectors, the index of each one's
-    /// opposite and its reach.
+    /// Storage offsets of the copy stencil, its (dx, dy) vectors and its reach.
     pub copy_offsets: &'a [isize],
     pub copy_vectors: &'a [(i32, i32)],
-    pub copy_opposite: &'a [usize],
     pub copy_reach: usize,
     wall: u32,
     freeze_cavity: bool,
@@ -61,7 +59,6 @@ impl Simulation {
             acceptor: &self.acceptor,
             copy_offsets: &self.copy_offsets,
             copy_vectors: self.copy_neighborhood.offsets(),
-            copy_opposite: &self.copy_opposite,
             copy_reach: self.copy_reach,
             wall,
             freeze_cavity: self.freeze_cavity,

@@ -70,8 +70,6 @@ pub struct Simulation {
     pub hamiltonian: Hamiltonian,
     copy_neighborhood: Neighborhood,
     copy_offsets: Vec<isize>,
-    /// `copy_opposite[k]` is the index of the offset −offset(k).
-    copy_opposite: Vec<usize>,
     /// Reach of the copy stencil: sites this close to an edge have ghost neighbours.
     copy_reach: usize,
     /// log2 of the copy stencil size rounded up to a power of two: one draw below
@@ -112,17 +110,6 @@ impl Simulation {
             .iter()
             .map(|&(dx, dy)| grid.offset(dx, dy))
             .collect();
-        let copy_opposite = copy_neighborhood
-            .offsets()
-            .iter()
-            .map(|&(dx, dy)| {
-                copy_neighborhood
-                    .offsets()
-                    .iter()
-                    .position(|&o| o == (-dx, -dy))
-                    .expect("stencils are symmetric")
-            })
-            .collect();
         let copy_reach = copy_neighborhood.reach();
         let copy_shift = copy_neighborhood.len().next_power_of_two().trailing_zeros();
         let width_div = FastDiv::new(grid.width());
@@ -134,7 +121,6 @@ impl Simulation {
             hamiltonian,
             copy_neighborhood,
             copy_offsets,
-            copy_opposite,
             copy_reach,
             copy_shift,
             width_div,

@@ -1,42 +1,76 @@
-//! The candidate set of the no-op-skipping sampler: exactly the unlike, non-wall copy pairs
-//! (site, neighbour k).
+//! The candidate set of the no-op-skipping sampler: exactly the unlike copy pairs between
+//! interior sites, stored once per unordered pair (an edge).
 //!
-//! A list with a position index gives O(1) insertion, removal and uniform draws. The set is
-//! kept exact after every accepted copy (only pairs touching the copied site change), so no
-//! draw is wasted on a pair that became like.
+//! Both directions of an edge are unlike together, and neither copies from the wall (wall
+//! sites are never interior), so a uniform edge and a uniform direction give a uniform unlike
+//! copy pair (site, neighbour k). A list with a position index gives O(1) insertion, removal
+//! and uniform draws; the set is kept exact after every accepted copy (only edges touching the
+//! copied site change), so no draw is wasted on a pair that became like, and an accepted copy
+//! touches each changed edge once rather than once per direction.
 
-use crate::lattice::Grid;
+use crate::lattice::{Grid, Neighborhood};
 
-/// Marks a pair id that is not in the list.
+/// Marks an edge key that is not in the list.
 const ABSENT: u32 = u32::MAX;
 
 #[derive(Debug, Clone)]
 pub struct PairSet {
-    /// Pair ids `storage_index << shift | k`, in no particular order.
-    list: Vec<u32>,
-    /// Position in `list` of each pair id, `ABSENT` when it is not a member.
+    /// Edges as `key << 32 | to`: `key = from << shift | slot` names the edge by the endpoint
+    /// `from` whence it points along the forward half of the stencil (dy > 0, or dy = 0 and
+    /// dx > 0), `slot` being that forward offset's rank; `to` is the storage index of the
+    /// interior site at the other end.
+    list: Vec<u64>,
+    /// Position in `list` of each key, `ABSENT` when the edge is not a member.
     position: Vec<u32>,
     shift: u32,
+    /// Bit k set when stencil offset k is in the forward half.
+    forward: u64,
+    /// Per stencil offset: the rank among the forward offsets of it or of its opposite.
+    slot: Vec<u32>,
 }
 
 impl PairSet {
-    /// All unlike, non-wall copy pairs of `grid`.
-    pub fn build(grid: &Grid, copy_offsets: &[isize], wall: u32) -> Self {
-        let shift = copy_offsets.len().next_power_of_two().trailing_zeros();
-        let ids = grid.raw();
+    /// All unlike edges between interior sites of `grid` under the copy stencil.
+    pub fn build(grid: &Grid, stencil: &Neighborhood, wall: u32) -> Self {
+        let vectors = stencil.offsets();
+        let is_forward = |&(dx, dy): &(i32, i32)| dy > 0 || (dy == 0 && dx > 0);
+        let halves: Vec<(i32, i32)> = vectors.iter().copied().filter(is_forward).collect();
+        let slot = vectors
+            .iter()
+            .map(|v| {
+                let f = if is_forward(v) { *v } else { (-v.0, -v.1) };
+                halves
+                    .iter()
+                    .position(|&h| h == f)
+                    .expect("stencils are symmetric") as u32
+            })
+            .collect();
+        let forward = vectors
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| is_forward(v))
+            .fold(0u64, |m, (k, _)| m | 1 << k);
+        let shift = halves.len().next_power_of_two().trailing_zeros();
+        assert!(
+            (grid.raw().len() as u64) << shift <= u32::MAX as u64,
+            "lattice too large for the skip sampler's 32-bit edge keys"
+        );
         let mut set = Self {
             list: Vec::new(),
-            position: vec![ABSENT; ids.len() << shift],
+            position: vec![ABSENT; grid.raw().len() << shift],
             shift,
+            forward,
+            slot,
         };
+        let geometry = grid.geometry();
         for y in 0..grid.height() {
             for x in 0..grid.width() {
                 let site = grid.index(x, y);
                 let own = grid.at(site);
-                for (k, &off) in copy_offsets.iter().enumerate() {
-                    let nb = grid.at((site as isize + off) as usize);
-                    if nb != own && nb != wall {
-                        set.insert_absent(site, k);
+                for (k, &(dx, dy)) in vectors.iter().enumerate() {
+                    let nb = grid.at((site as isize + grid.offset(dx, dy)) as usize);
+                    if forward & 1 << k != 0 && nb != own && nb != wall {
+                        set.insert_absent(site, k, geometry.wrapped_index(x, y, dx, dy));
                     }
                 }
             }
@@ -44,6 +78,7 @@ impl PairSet {
         set
     }
 
+    /// Number of edges; the unlike copy pairs are twice as many.
     #[inline(always)]
     pub fn len(&self) -> usize {
         self.list.len()
@@ -53,59 +88,66 @@ impl PairSet {
         self.list.is_empty()
     }
 
-    /// The pair at position `i` of the list, as (storage index, k).
+    /// The edge at position `i` of the list, as the storage indices of its two sites.
     #[inline(always)]
     pub fn get(&self, i: usize) -> (usize, usize) {
-        let q = self.list[i];
-        (
-            (q >> self.shift) as usize,
-            (q & ((1 << self.shift) - 1)) as usize,
-        )
+        let e = self.list[i];
+        (((e >> 32) >> self.shift) as usize, e as u32 as usize)
     }
 
     /// Address of list slot `i`, for prefetch hints.
     #[inline(always)]
-    pub fn slot_ptr(&self, i: usize) -> *const u32 {
+    pub fn slot_ptr(&self, i: usize) -> *const u64 {
         self.list.as_ptr().wrapping_add(i)
     }
 
-    /// Whether pair (storage index `site`, neighbour `k`) is a member.
-    pub fn contains(&self, site: usize, k: usize) -> bool {
-        self.position[self.id(site, k)] != ABSENT
+    /// Key and list entry of the edge from interior site `site` along stencil offset k to the
+    /// interior site `other`.
+    #[inline(always)]
+    fn entry(&self, site: usize, k: usize, other: usize) -> (usize, u64) {
+        let (from, to) = if self.forward & 1 << k != 0 {
+            (site, other)
+        } else {
+            (other, site)
+        };
+        let key = (from << self.shift) | self.slot[k] as usize;
+        (key, (key as u64) << 32 | to as u64)
     }
 
-    #[inline(always)]
-    fn id(&self, site: usize, k: usize) -> usize {
-        (site << self.shift) | k
+    /// Whether the edge from `site` along offset k to `other` is a member.
+    pub fn contains(&self, site: usize, k: usize, other: usize) -> bool {
+        let (key, e) = self.entry(site, k, other);
+        let at = self.position[key];
+        at != ABSENT && self.list[at as usize] == e
     }
 
-    /// Adds a pair known not to be a member (after a copy, from the ids that changed).
+    /// Adds an edge known not to be a member (after a copy, from the ids that changed).
     #[inline(always)]
-    pub fn insert_absent(&mut self, site: usize, k: usize) {
-        let q = self.id(site, k);
-        debug_assert_eq!(self.position[q], ABSENT);
-        self.position[q] = self.list.len() as u32;
-        self.list.push(q as u32);
+    pub fn insert_absent(&mut self, site: usize, k: usize, other: usize) {
+        let (key, e) = self.entry(site, k, other);
+        debug_assert_eq!(self.position[key], ABSENT);
+        self.position[key] = self.list.len() as u32;
+        self.list.push(e);
     }
 
-    /// Removes a pair known to be a member; the last pair of the list takes its place. No
-    /// branch: when the pair is the last one, it is first moved onto itself.
+    /// Removes an edge known to be a member; the last edge of the list takes its place. No
+    /// branch: when the edge is the last one, it is first moved onto itself.
     #[inline(always)]
-    pub fn remove_present(&mut self, site: usize, k: usize) {
-        let q = self.id(site, k);
-        let at = self.position[q];
+    pub fn remove_present(&mut self, site: usize, k: usize, other: usize) {
+        let (key, _) = self.entry(site, k, other);
+        let at = self.position[key];
         debug_assert_ne!(at, ABSENT);
         let last = self.list.pop().expect("a member implies a non-empty list");
         // Harmless when `at` is the popped slot: it is past the end, within capacity.
         if let Some(slot) = self.list.get_mut(at as usize) {
             *slot = last;
         }
-        self.position[last as usize] = at;
-        self.position[q] = ABSENT;
+        self.position[(last >> 32) as usize] = at;
+        self.position[key] = ABSENT;
     }
 
     /// Heap bytes held.
     pub fn bytes(&self) -> usize {
-        self.list.capacity() * 4 + self.position.capacity() * 4
+        self.list.capacity() * 8 + self.position.capacity() * 4
     }
 }

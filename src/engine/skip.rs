@@ -20,47 +20,46 @@ pub(super) struct SkipState {
 const AHEAD: usize = 8;
 
 impl Simulation {
-    /// Checks the skip sampler's invariant: its candidates are exactly the unlike, non-wall
-    /// copy pairs, each once. For tests; builds the set if it does not exist.
+    /// Checks the skip sampler's invariant: its edges are exactly the unlike copy pairs between
+    /// interior sites, each unordered pair once. For tests; builds the set if it does not
+    /// exist.
     pub fn candidate_pairs_are_exact(&mut self) -> bool {
         let wall = self.cells.wall_id();
-        let pairs = &self.skip_state_or_build().pairs;
-        let mut listed: Vec<(usize, usize)> = (0..pairs.len()).map(|i| pairs.get(i)).collect();
-        let n = listed.len();
-        listed.sort_unstable();
-        listed.dedup();
-        if listed.len() != n {
-            return false;
-        }
+        let geometry = self.grid.geometry();
+        self.skip_state_or_build();
         let pairs = &self.skip_state.as_ref().expect("built above").pairs;
         let mut unlike = 0;
         for y in 0..self.grid.height() {
             for x in 0..self.grid.width() {
                 let idx = self.grid.index(x, y);
-                for (k, &off) in self.copy_offsets.iter().enumerate() {
-                    let nb = self.grid.at((idx as isize + off) as usize);
-                    let is_unlike = nb != self.grid.at(idx) && nb != wall;
-                    if is_unlike != pairs.contains(idx, k) {
+                for (k, &(dx, dy)) in self.copy_neighborhood.offsets().iter().enumerate() {
+                    let nb = self.grid.at((idx as isize + self.copy_offsets[k]) as usize);
+                    if nb == wall {
+                        continue;
+                    }
+                    let is_unlike = nb != self.grid.at(idx);
+                    let other = geometry.wrapped_index(x, y, dx, dy);
+                    if is_unlike != pairs.contains(idx, k, other) {
                         return false;
                     }
                     unlike += is_unlike as usize;
                 }
             }
         }
-        unlike == n
+        unlike == 2 * pairs.len()
     }
 
     /// Fraction of the copy pairs (site, neighbour k) that are unlike and not from the wall:
     /// the fraction of naive attempts that evaluate a move. Builds the skip sampler's set.
     pub fn unlike_fraction(&mut self) -> f64 {
         let total = (self.grid.sites() * self.copy_offsets.len()) as f64;
-        self.skip_state_or_build().pairs.len() as f64 / total
+        2.0 * self.skip_state_or_build().pairs.len() as f64 / total
     }
 
     fn skip_state_or_build(&mut self) -> &mut SkipState {
         let wall = self.cells.wall_id();
         self.skip_state.get_or_insert_with(|| SkipState {
-            pairs: PairSet::build(&self.grid, &self.copy_offsets, wall),
+            pairs: PairSet::build(&self.grid, &self.copy_neighborhood, wall),
             capacity: 0,
             waits: Geometric::default(),
         })
@@ -98,8 +97,8 @@ impl Simulation {
                 break;
             }
             if len > capacity || len + len / 16 < capacity {
-                capacity = (len + len / 32 + 16).min(total_pairs);
-                waits = Geometric::new(capacity as f64 / total_pairs as f64);
+                capacity = (len + len / 32 + 16).min(total_pairs / 2);
+                waits = Geometric::new(2.0 * capacity as f64 / total_pairs as f64);
             }
             let [wait_word, index_word, accept_word] = ahead[head];
             ahead[head] = d.rng.random();
@@ -111,10 +110,13 @@ impl Simulation {
                 break;
             }
             remaining -= skipped + 1;
-            let i = crate::rng::below_from(index_word, capacity, &mut d.rng);
-            if i < len {
-                let (idx, k) = pairs.get(i as usize);
-                if let Some(copied) = d.try_copy(idx, k, Some(accept_word)) {
+            // An edge and a direction: together uniform over 2C directed pairs.
+            let i = crate::rng::below_from(index_word, 2 * capacity, &mut d.rng);
+            if i / 2 < len {
+                let (a, b) = pairs.get((i / 2) as usize);
+                let (idx, from) = if i % 2 == 0 { (a, b) } else { (b, a) };
+                let new = d.ids[from];
+                if let Some(copied) = d.try_copy_id(idx, new, Some(accept_word)) {
                     update_pairs_after_copy(&d, &mut pairs, idx, copied);
                 }
             }
@@ -157,21 +159,19 @@ fn update_pairs_after_copy(d: &Dynamics, pairs: &mut PairSet, idx: usize, copied
     while joins != 0 {
         let k = joins.trailing_zeros() as usize;
         joins &= joins - 1;
-        pairs.insert_absent(idx, k);
-        pairs.insert_absent(canonical(k), d.copy_opposite[k]);
+        pairs.insert_absent(idx, k, canonical(k));
     }
     while leaves != 0 {
         let k = leaves.trailing_zeros() as usize;
         leaves &= leaves - 1;
-        pairs.remove_present(idx, k);
-        pairs.remove_present(canonical(k), d.copy_opposite[k]);
+        pairs.remove_present(idx, k, canonical(k));
     }
 }
 
 /// Prefetch hint for the list slot a coming draw with index word `word` will read.
 #[inline(always)]
 fn prefetch_candidate(pairs: &PairSet, word: u64, capacity: u64) {
-    let i = crate::rng::below_hint(word, capacity) as usize;
+    let i = crate::rng::below_hint(word, 2 * capacity) as usize / 2;
     if i < pairs.len() {
         prefetch(pairs.slot_ptr(i));
     }
