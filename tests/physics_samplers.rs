@@ -9,7 +9,7 @@ use froth::engine::{Geometric, Sampler};
 use froth::experiment::Experiment;
 use froth::fit::relaxation_fit;
 use froth::init;
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 fn mean_se(v: &[f64]) -> (f64, f64) {
@@ -70,6 +70,40 @@ fn geometric_waits_have_the_geometric_law() {
         let zeros = draws.iter().filter(|&&d| d == 0.0).count() as f64 / n as f64;
         let se0 = (p * (1.0 - p) / n as f64).sqrt();
         assert!((zeros - p).abs() < 4.0 * se0, "p = {p}: P(0) = {zeros}");
+    }
+}
+
+#[test]
+fn the_spare_word_of_a_wait_is_uniform_and_independent_of_it() {
+    // The acceptance test of the skip sampler uses the bits of the wait's word that the wait
+    // did not need: their mean must be 1/2 whatever the wait, within 4 standard errors.
+    for p in [0.9, 0.3, 0.05] {
+        let g = Geometric::new(p);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+        let (mut zero, mut more) = (Vec::new(), Vec::new());
+        for _ in 0..200_000 {
+            let first = rng.next_u64();
+            let (wait, spare) = g.sample_with_spare(first, &mut rng);
+            let u = spare as f64 / 2f64.powi(64);
+            if wait == 0 {
+                zero.push(u)
+            } else {
+                more.push(u)
+            }
+        }
+        for (name, v) in [("wait 0", &zero), ("wait > 0", &more)] {
+            let (m, se) = mean_se(v);
+            assert!(
+                (m - 0.5).abs() < 4.0 * se,
+                "p = {p}, {name}: mean {m} ± {se}"
+            );
+            let low = v.iter().filter(|&&u| u < 0.1).count() as f64 / v.len() as f64;
+            let se_low = (0.1 * 0.9 / v.len() as f64).sqrt();
+            assert!(
+                (low - 0.1).abs() < 4.0 * se_low,
+                "p = {p}, {name}: P(u < 0.1) = {low}"
+            );
+        }
     }
 }
 

@@ -84,6 +84,21 @@ impl Geometric {
         self.sample_from(first, rng)
     }
 
+    /// A variate and a uniform word independent of it, both from the uniform word `first`:
+    /// when its top bits alone decide the variate (almost every draw), the word is the other
+    /// bits, shifted up (uniform to 2^(TOP_BITS − 64)); otherwise the variate takes `first`
+    /// (and maybe more words) and the word is drawn afresh.
+    #[inline(always)]
+    pub fn sample_with_spare<R: Rng>(&self, first: u64, rng: &mut R) -> (u64, u64) {
+        let fast = self.by_top_bits[(first >> (64 - TOP_BITS)) as usize];
+        if fast != AMBIGUOUS {
+            (fast as u64, first << TOP_BITS)
+        } else {
+            let g = self.sample_from(first, rng);
+            (g, rng.next_u64())
+        }
+    }
+
     /// A variate whose first uniform word, `first`, was drawn ahead (any uniform word drawn
     /// independently of what it decides will do); further words, rarely needed, come from `rng`.
     #[inline(always)]

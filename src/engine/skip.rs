@@ -73,8 +73,8 @@ impl Simulation {
     /// table; C follows the set size with a little slack either way (and is kept between
     /// calls), so that rebuilding the table is rare and phantom draws few.
     ///
-    /// The three uniform words of each draw (wait, index, acceptance) are drawn `AHEAD` draws
-    /// early: they do not depend on the state, so this is the same chain, and knowing the
+    /// The two uniform words of each draw (the wait, whose unused low bits serve the acceptance
+    /// test, and the index) are drawn `AHEAD` draws early: they do not depend on the state, so this is the same chain, and knowing the
     /// coming indices lets their list slots be prefetched while the current draw is decided.
     pub(super) fn run_skipping(&mut self, attempts: u64) {
         self.skip_state_or_build();
@@ -86,7 +86,7 @@ impl Simulation {
         let total_pairs = (self.grid.sites() * self.copy_offsets.len()) as u64;
         let mut d = self.dynamics();
         let mut remaining = attempts;
-        let mut ahead = [[0u64; 3]; AHEAD];
+        let mut ahead = [[0u64; 2]; AHEAD];
         for slot in &mut ahead {
             *slot = d.rng.random();
         }
@@ -100,12 +100,12 @@ impl Simulation {
                 capacity = (len + len / 32 + 16).min(total_pairs / 2);
                 waits = Geometric::new(2.0 * capacity as f64 / total_pairs as f64);
             }
-            let [wait_word, index_word, accept_word] = ahead[head];
+            let [wait_word, index_word] = ahead[head];
             ahead[head] = d.rng.random();
             prefetch_candidate(&pairs, ahead[head][1], capacity);
             head = (head + 1) % AHEAD;
             // Memoryless, so cutting the wait at the end of the budget is exact.
-            let skipped = waits.sample_from(wait_word, &mut d.rng);
+            let (skipped, accept_word) = waits.sample_with_spare(wait_word, &mut d.rng);
             if skipped >= remaining {
                 break;
             }
