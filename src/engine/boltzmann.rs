@@ -6,12 +6,22 @@ use rand::{Rng, RngExt};
 
 const TABLE_LEN: usize = 4096;
 
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct Acceptor {
     temperature: f64,
     table: Vec<f64>,
     /// ⌊table[i]·2⁶⁴⌋: a uniform 64-bit word below it has the table's probability.
-    thresholds: Vec<u64>,
+    thresholds: Box<[u64; TABLE_LEN]>,
+}
+
+impl Default for Acceptor {
+    fn default() -> Self {
+        Self {
+            temperature: 0.0,
+            table: Vec::new(),
+            thresholds: Box::new([0; TABLE_LEN]),
+        }
+    }
 }
 
 impl Acceptor {
@@ -24,7 +34,9 @@ impl Acceptor {
         self.table = (0..TABLE_LEN)
             .map(|i| boltzmann(i as f64, temperature))
             .collect();
-        self.thresholds = self.table.iter().map(|&p| word_threshold(p)).collect();
+        for (t, &p) in self.thresholds.iter_mut().zip(&self.table) {
+            *t = word_threshold(p);
+        }
     }
 
     /// The same decision from a uniform 64-bit word drawn ahead, whether or not the move is

@@ -13,7 +13,7 @@ pub struct Geometric {
     /// G for every word whose top `TOP_BITS` bits are the index, when the whole range they
     /// leave gives the same G; `AMBIGUOUS` where a threshold falls inside it. Almost every draw
     /// ends with this one lookup (the table is 4 KiB, so it stays in the first-level cache).
-    by_top_bits: Vec<u8>,
+    by_top_bits: Box<[u8; 1 << TOP_BITS]>,
 }
 
 const AMBIGUOUS: u8 = u8::MAX;
@@ -59,19 +59,14 @@ impl Geometric {
         };
         let (first, last) = (counts(false), counts(true));
         // p = 1 (no threshold): every draw is G = 0.
-        let by_top_bits = first
-            .iter()
-            .zip(&last)
-            .map(|(&g, &g_last)| {
-                if thresholds.is_empty() {
-                    0
-                } else if g == g_last && g < thresholds.len() && g < AMBIGUOUS as usize {
-                    g as u8
-                } else {
-                    AMBIGUOUS
-                }
-            })
-            .collect();
+        let mut by_top_bits = Box::new([AMBIGUOUS; 1 << TOP_BITS]);
+        for (slot, (&g, &g_last)) in by_top_bits.iter_mut().zip(first.iter().zip(&last)) {
+            if thresholds.is_empty() {
+                *slot = 0;
+            } else if g == g_last && g < thresholds.len() && g < AMBIGUOUS as usize {
+                *slot = g as u8;
+            }
+        }
         Self {
             thresholds,
             by_top_bits,
