@@ -18,8 +18,10 @@ pub struct PairSet {
     /// Edges as `key << 32 | to`: `key = from << shift | slot` names the edge by the endpoint
     /// `from` whence it points along the forward half of the stencil (dy > 0, or dy = 0 and
     /// dx > 0), `slot` being that forward offset's rank; `to` is the storage index of the
-    /// interior site at the other end.
-    list: Vec<u64>,
+    /// interior site at the other end. Only `list[..len]` is the set; the slice has room for
+    /// every possible edge (its untouched pages cost no memory), so adding never reallocates.
+    list: Box<[u64]>,
+    len: usize,
     /// Position in `list` of each key, `ABSENT` when the edge is not a member.
     position: Vec<u32>,
     shift: u32,
@@ -56,7 +58,8 @@ impl PairSet {
             "lattice too large for the skip sampler's 32-bit edge keys"
         );
         let mut set = Self {
-            list: Vec::new(),
+            list: vec![0; grid.raw().len() << shift].into_boxed_slice(),
+            len: 0,
             position: vec![ABSENT; grid.raw().len() << shift],
             shift,
             forward,
@@ -81,11 +84,11 @@ impl PairSet {
     /// Number of edges; the unlike copy pairs are twice as many.
     #[inline(always)]
     pub fn len(&self) -> usize {
-        self.list.len()
+        self.len
     }
 
     pub fn is_empty(&self) -> bool {
-        self.list.is_empty()
+        self.len == 0
     }
 
     /// The edge at position `i` of the list, as the storage indices of its two sites.
@@ -126,8 +129,9 @@ impl PairSet {
     pub fn insert_absent(&mut self, site: usize, k: usize, other: usize) {
         let (key, e) = self.entry(site, k, other);
         debug_assert_eq!(self.position[key], ABSENT);
-        self.position[key] = self.list.len() as u32;
-        self.list.push(e);
+        self.position[key] = self.len as u32;
+        self.list[self.len] = e;
+        self.len += 1;
     }
 
     /// Removes an edge known to be a member; the last edge of the list takes its place. No
@@ -137,17 +141,16 @@ impl PairSet {
         let (key, _) = self.entry(site, k, other);
         let at = self.position[key];
         debug_assert_ne!(at, ABSENT);
-        let last = self.list.pop().expect("a member implies a non-empty list");
-        // Harmless when `at` is the popped slot: it is past the end, within capacity.
-        if let Some(slot) = self.list.get_mut(at as usize) {
-            *slot = last;
-        }
+        self.len -= 1;
+        let last = self.list[self.len];
+        // Harmless when `at` is the last slot: it is moved onto itself.
+        self.list[at as usize] = last;
         self.position[(last >> 32) as usize] = at;
         self.position[key] = ABSENT;
     }
 
     /// Heap bytes held.
     pub fn bytes(&self) -> usize {
-        self.list.capacity() * 8 + self.position.capacity() * 4
+        self.len * 8 + self.position.len() * 4
     }
 }
