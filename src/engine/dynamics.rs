@@ -32,6 +32,23 @@ pub(super) struct Dynamics<'a> {
     energy: f64,
 }
 
+/// ΔH of a move: an exact integer when the energy has the integer form.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Delta {
+    Integer(i64),
+    Real(f64),
+}
+
+impl Delta {
+    #[inline(always)]
+    pub fn value(self) -> f64 {
+        match self {
+            Delta::Integer(dh) => dh as f64,
+            Delta::Real(dh) => dh,
+        }
+    }
+}
+
 /// An accepted copy: the site's former id and its interior coordinates.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Copied {
@@ -98,6 +115,24 @@ impl Dynamics<'_> {
         new: u32,
         accept_word: Option<u64>,
     ) -> Option<Copied> {
+        let old = self.mover(idx, new)?;
+        self.stats.evaluated += 1;
+        let delta = self.delta_h(idx, old, new);
+        let accepted = match accept_word {
+            Some(word) => self.accepts_word(delta, word),
+            None => match delta {
+                Delta::Integer(dh) => self.acceptor.accepts_integer(dh, &mut self.rng),
+                Delta::Real(dh) => self.acceptor.accepts(dh, &mut self.rng),
+            },
+        };
+        accepted.then(|| self.apply(idx, old, new, delta))
+    }
+
+    /// The current id of the site at storage index `idx`, if copying `new` into it is a move
+    /// to evaluate: not a copy of its own id, not from the wall, not into or out of a frozen
+    /// cavity.
+    #[inline(always)]
+    pub fn mover(&self, idx: usize, new: u32) -> Option<u32> {
         let old = self.ids[idx];
         if new == old || new == self.wall {
             return None;
@@ -108,32 +143,40 @@ impl Dynamics<'_> {
         {
             return None;
         }
-        self.stats.evaluated += 1;
-        let (dh, accepted) = if let Some(integer) = &self.integer {
-            let dh = integer.delta_h(self.hamiltonian, &*self.ids, idx, old, new);
-            let accepted = match accept_word {
-                Some(word) => self.acceptor.accepts_word_integer(dh, word),
-                None => self.acceptor.accepts_integer(dh, &mut self.rng),
-            };
-            (dh as f64, accepted)
+        Some(old)
+    }
+
+    /// ΔH of copying `new` into the site at `idx`, currently `old`; changes nothing.
+    #[inline(always)]
+    pub fn delta_h(&self, idx: usize, old: u32, new: u32) -> Delta {
+        if let Some(integer) = &self.integer {
+            Delta::Integer(integer.delta_h(self.hamiltonian, &*self.ids, idx, old, new))
         } else {
             let cells = CellView {
                 kinds: self.kinds,
                 areas: self.areas,
                 targets: self.targets,
             };
-            let dh = self
-                .hamiltonian
-                .delta_h_in(&*self.ids, &cells, idx, old, new);
-            let accepted = match accept_word {
-                Some(word) => self.acceptor.accepts_word(dh, word),
-                None => self.acceptor.accepts(dh, &mut self.rng),
-            };
-            (dh, accepted)
-        };
-        if !accepted {
-            return None;
+            Delta::Real(
+                self.hamiltonian
+                    .delta_h_in(&*self.ids, &cells, idx, old, new),
+            )
         }
+    }
+
+    /// The Metropolis decision from a uniform word drawn ahead.
+    #[inline(always)]
+    pub fn accepts_word(&self, delta: Delta, word: u64) -> bool {
+        match delta {
+            Delta::Integer(dh) => self.acceptor.accepts_word_integer(dh, word),
+            Delta::Real(dh) => self.acceptor.accepts_word(dh, word),
+        }
+    }
+
+    /// Copies `new` into the site at `idx` (formerly `old`), keeping ghosts, areas, energy and
+    /// counters in step.
+    #[inline(always)]
+    pub fn apply(&mut self, idx: usize, old: u32, new: u32, delta: Delta) -> Copied {
         if let Some(integer) = &mut self.integer {
             integer.transfer(old, new);
         }
@@ -148,9 +191,9 @@ impl Dynamics<'_> {
         }
         self.areas[old as usize] -= 1;
         self.areas[new as usize] += 1;
-        self.energy += dh;
+        self.energy += delta.value();
         self.stats.accepted += 1;
-        Some(Copied { old, x, y })
+        Copied { old, x, y }
     }
 
     /// Interior (x, y) of a storage index.
