@@ -125,6 +125,32 @@ fn the_same_seed_gives_byte_identical_timeseries() {
 }
 
 #[test]
+fn every_instruction_set_level_gives_the_same_trajectory() {
+    // The inner loops are compiled for newer x86-64 levels and chosen at run time; the
+    // baseline build must give the same bytes, or results would depend on the processor.
+    let tmp = tempfile::tempdir().unwrap();
+    let small = std::fs::read_to_string(write_small_config(tmp.path())).unwrap();
+    for sampler in ["naive", "skip", "auto"] {
+        let cfg = tmp.path().join(format!("{sampler}.toml"));
+        std::fs::write(&cfg, format!("{small}[engine]\nsampler = \"{sampler}\"\n")).unwrap();
+        let mut outputs = Vec::new();
+        for baseline in [false, true] {
+            let out = tmp.path().join(format!("{sampler}-{baseline}"));
+            let mut cmd = froth();
+            cmd.arg("run").arg(&cfg).arg("--out").arg(&out);
+            if baseline {
+                cmd.env("FROTH_BASELINE_CPU", "1");
+            } else {
+                cmd.env_remove("FROTH_BASELINE_CPU");
+            }
+            assert!(cmd.status().unwrap().success());
+            outputs.push(std::fs::read(out.join("timeseries.csv")).unwrap());
+        }
+        assert_eq!(outputs[0], outputs[1], "{sampler}");
+    }
+}
+
+#[test]
 fn bad_input_exits_2_with_one_line_and_leaves_nothing() {
     let tmp = tempfile::tempdir().unwrap();
     let bad = tmp.path().join("bad.toml");

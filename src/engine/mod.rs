@@ -6,6 +6,7 @@
 //! would have made in between, so the MCS clock keeps its meaning.
 
 mod boltzmann;
+pub mod cpu;
 mod dynamics;
 mod geometric;
 mod pairs;
@@ -203,10 +204,16 @@ impl Simulation {
             .clone()
     }
 
+    cpu::by_cpu_level! {
+        /// `attempts` naive attempts (see `naive_loop`), compiled for the processor's level.
+        fn run_naive => naive_loop
+    }
+
     /// `attempts` naive attempts, drawn in blocks: a block's (site, neighbour) choices are drawn
     /// first, then tried in order. The choices do not depend on the state, so this is the same
     /// chain; having the block's addresses ahead lets the memory loads overlap.
-    fn run_naive(&mut self, attempts: u64) {
+    #[inline(always)]
+    fn naive_loop(&mut self, attempts: u64) {
         const BLOCK: usize = 64;
         let (width_div, shift) = (self.width_div, self.copy_shift);
         // One uniform draw over (site, padded neighbour slot); slots past the stencil are

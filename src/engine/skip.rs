@@ -65,6 +65,12 @@ impl Simulation {
         })
     }
 
+    super::cpu::by_cpu_level! {
+        /// `attempts` naive-equivalent attempts with the skip sampler (see `skip_loop`),
+        /// compiled for the processor's level.
+        pub(super) fn run_skipping => skip_loop
+    }
+
     /// `attempts` naive-equivalent attempts with the skip sampler.
     ///
     /// Candidates are drawn from a capacity `C ≥ |pairs|`: an index past the end is a
@@ -76,7 +82,8 @@ impl Simulation {
     /// The two uniform words of each draw (the wait, whose unused low bits serve the acceptance
     /// test, and the index) are drawn `AHEAD` draws early: they do not depend on the state, so this is the same chain, and knowing the
     /// coming indices lets their list slots be prefetched while the current draw is decided.
-    pub(super) fn run_skipping(&mut self, attempts: u64) {
+    #[inline(always)]
+    fn skip_loop(&mut self, attempts: u64) {
         self.skip_state_or_build();
         let SkipState {
             mut pairs,
