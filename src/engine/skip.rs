@@ -103,8 +103,8 @@ impl Simulation {
             if len == 0 {
                 break;
             }
-            if len > capacity || len + len / 16 < capacity {
-                capacity = (len + len / 32 + 16).min(total_pairs / 2);
+            if len > capacity || len + len / 32 < capacity {
+                capacity = (len + len / 64 + 16).min(total_pairs / 2);
                 waits = Geometric::new(2.0 * capacity as f64 / total_pairs as f64);
             }
             let [wait_word, index_word] = ahead[head];
