@@ -132,8 +132,9 @@ checkpoint_every = {ce}
 [engine]
 # How copy attempts are drawn: "naive" (every attempt draws a site and a copy neighbour; the
 # reference), "skip" (draws only unlike pairs and skips the no-op attempts in between: the same
-# Markov chain, faster where few pairs are unlike), "auto" (skip at T = 0 and while at most 19 %
-# of the copy pairs are unlike, naive otherwise: the faster of the two) or "stripes"
+# Markov chain, faster where few pairs are unlike), "auto" (skip on lattices of up to 2^20
+# sites at T = 0 and while at most 19 % of the copy pairs are unlike, naive otherwise: the
+# faster of the two) or "stripes"
 # (alternate horizontal stripes of ≥ 32 rows updated in parallel: the same equilibrium, a
 # different update order, identical results for any thread count; for large lattices).
 sampler = {sampler}
