@@ -1,9 +1,11 @@
 //! Metropolis dynamics of the Cellular Potts Model.
 //!
 //! Two samplers drive the same Markov chain. `Naive` is the reference: every attempt draws a
-//! site and a copy neighbour. `Skip` draws only among candidate unlike pairs ([`PairSet`]) and
-//! advances the attempt clock by the geometric number of no-op attempts the naive sampler
-//! would have made in between, so the MCS clock keeps its meaning.
+//! site and a copy neighbour. `Skip` draws only among the unlike pairs ([`PairSet`], kept
+//! exact) and advances the attempt clock by the geometric number of no-op attempts the naive
+//! sampler would have made in between, so the MCS clock keeps its meaning. `Auto` picks one of
+//! the two per call; `Stripes` updates stripes in parallel (the same equilibrium, another
+//! update order).
 
 mod boltzmann;
 pub mod cpu;
@@ -62,7 +64,7 @@ pub enum Sampler {
     Auto,
     /// Every attempt draws a uniform site and copy neighbour (the reference).
     Naive,
-    /// Draws only candidate unlike pairs and skips the no-op attempts in between, exactly.
+    /// Draws only unlike pairs and skips the no-op attempts in between, exactly.
     Skip,
     /// Updates alternate horizontal stripes in parallel (the same equilibrium, a different
     /// update order; identical results for any thread count).

@@ -16,7 +16,7 @@ pub(super) struct SkipState {
     waits: Geometric,
 }
 
-/// Draws whose random words are drawn ahead (see [`Simulation::run_skipping`]).
+/// Draws whose random words are drawn ahead (see `skip_loop`).
 const AHEAD: usize = 8;
 
 impl Simulation {
@@ -73,15 +73,16 @@ impl Simulation {
 
     /// `attempts` naive-equivalent attempts with the skip sampler.
     ///
-    /// Candidates are drawn from a capacity `C ≥ |pairs|`: an index past the end is a
-    /// phantom pair, a no-op. With C fixed between resizes, the number of skipped attempts per
-    /// draw is geometric with the constant p = C / (sites · K), sampled from a precomputed
-    /// table; C follows the set size with a little slack either way (and is kept between
-    /// calls), so that rebuilding the table is rare and phantom draws few.
+    /// An edge and a direction are drawn from a capacity of `C ≥ |edges|` edges: an index past
+    /// the end is a phantom pair, a no-op. With C fixed between resizes, the number of skipped
+    /// attempts per draw is geometric with the constant p = 2C / (sites · K), sampled from a
+    /// precomputed table; C follows the set size with a little slack either way (and is kept
+    /// between calls), so that rebuilding the table is rare and phantom draws few.
     ///
     /// The two uniform words of each draw (the wait, whose unused low bits serve the acceptance
-    /// test, and the index) are drawn `AHEAD` draws early: they do not depend on the state, so this is the same chain, and knowing the
-    /// coming indices lets their list slots be prefetched while the current draw is decided.
+    /// test, and the index) are drawn `AHEAD` draws early: they do not depend on the state, so
+    /// this is the same chain, and knowing the coming indices lets their list slots be
+    /// prefetched while the current draw is decided.
     #[inline(always)]
     fn skip_loop(&mut self, attempts: u64) {
         self.skip_state_or_build();
