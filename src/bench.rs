@@ -28,6 +28,8 @@ pub struct BenchResult {
     pub attempts_per_second: f64,
     /// Peak resident memory of the process so far, bytes (Linux; 0 elsewhere).
     pub peak_rss_bytes: u64,
+    /// Instruction-set level the inner loops ran at.
+    pub cpu_level: &'static str,
 }
 
 /// The peers' work: the shared 168×168 periodic start state, J = 1, λ = 1, T = 1, Moore
@@ -88,6 +90,7 @@ fn result(
         mcs_per_second: mcs as f64 / s,
         attempts_per_second: mcs as f64 * sites as f64 / s,
         peak_rss_bytes: peak_rss_bytes(),
+        cpu_level: crate::engine::cpu::level().name(),
     }
 }
 

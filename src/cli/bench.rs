@@ -26,6 +26,10 @@ pub(super) fn bench(
     let labels = peer_labels.unwrap_or_else(froth::bench::default_peer_labels);
     if !json {
         println!(
+            "# inner loops: {} (every level gives the same trajectory)",
+            froth::engine::cpu::level().name()
+        );
+        println!(
             "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10} {:>12} {:>10}",
             "workload", "sampler", "sites", "threads", "MCS", "MCS/s", "attempts/s", "peak MiB"
         );

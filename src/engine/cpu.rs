@@ -16,6 +16,17 @@ pub enum Level {
     V4,
 }
 
+impl Level {
+    /// The level's usual name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Level::Baseline => "baseline",
+            Level::V3 => "x86-64-v3",
+            Level::V4 => "x86-64-v4",
+        }
+    }
+}
+
 /// The best level this processor runs, detected once.
 pub fn level() -> Level {
     static LEVEL: OnceLock<Level> = OnceLock::new();

@@ -220,6 +220,8 @@ pub struct Meta {
     pub cells: usize,
     pub neighbor_order: usize,
     pub threads: usize,
+    /// Instruction-set level of the inner loops that ran (the trajectory is the same on all).
+    pub cpu_level: &'static str,
     pub mcs: u64,
     /// Wall-clock seconds of the protocol loop, summed over every session of a resumed run.
     pub wall_seconds: f64,
@@ -244,6 +246,7 @@ impl Meta {
             cells: exp.sim.cells.len(),
             neighbor_order: config.model.neighbor_order,
             threads: 1,
+            cpu_level: crate::engine::cpu::level().name(),
             mcs: exp.sim.mcs,
             wall_seconds,
             attempts,
