@@ -50,3 +50,9 @@ pub fn below_from<R: rand::Rng>(first: u64, n: u64, rng: &mut R) -> u64 {
 pub fn below_hint(word: u64, n: u64) -> u64 {
     ((word as u128 * n as u128) >> 64) as u64
 }
+
+/// ⌊p·2⁶⁴⌋ for a probability p (saturating at 2⁶⁴ − 1): a uniform 64-bit word lies below it
+/// with probability p.
+pub fn word_threshold(p: f64) -> u64 {
+    (p * 18_446_744_073_709_551_616.0) as u64
+}

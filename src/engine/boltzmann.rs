@@ -4,6 +4,8 @@
 
 use rand::{Rng, RngExt};
 
+use crate::rng::word_threshold;
+
 const TABLE_LEN: usize = 4096;
 
 #[derive(Debug, Clone)]
@@ -76,18 +78,6 @@ impl Acceptor {
         }
     }
 
-    /// [`Acceptor::accepts`] for an integer ΔH.
-    #[inline(always)]
-    pub fn accepts_integer<R: Rng>(&self, dh: i64, rng: &mut R) -> bool {
-        if dh <= 0 {
-            true
-        } else if self.temperature > 0.0 {
-            rng.random::<f64>() < self.probability(dh as f64)
-        } else {
-            false
-        }
-    }
-
     /// Probability of accepting an uphill move `dh > 0`.
     #[inline(always)]
     pub fn probability(&self, dh: f64) -> f64 {
@@ -98,11 +88,6 @@ impl Acceptor {
             boltzmann(dh, self.temperature)
         }
     }
-}
-
-/// ⌊p·2⁶⁴⌋ for a probability p, saturating at 2⁶⁴ − 1.
-fn word_threshold(p: f64) -> u64 {
-    (p * 18_446_744_073_709_551_616.0) as u64
 }
 
 #[inline(always)]

@@ -120,10 +120,7 @@ impl Dynamics<'_> {
         let delta = self.delta_h(idx, old, new);
         let accepted = match accept_word {
             Some(word) => self.accepts_word(delta, word),
-            None => match delta {
-                Delta::Integer(dh) => self.acceptor.accepts_integer(dh, &mut self.rng),
-                Delta::Real(dh) => self.acceptor.accepts(dh, &mut self.rng),
-            },
+            None => self.acceptor.accepts(delta.value(), &mut self.rng),
         };
         accepted.then(|| self.apply(idx, old, new, delta))
     }

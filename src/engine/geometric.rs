@@ -32,15 +32,11 @@ impl Geometric {
         let mut t = 1.0f64;
         while thresholds.len() < 256 {
             t *= q;
-            let v = t * 18_446_744_073_709_551_616.0; // 2^64
-            if v < 1.0 {
+            let v = crate::rng::word_threshold(t);
+            if v == 0 {
                 break;
             }
-            thresholds.push(if v >= u64::MAX as f64 {
-                u64::MAX
-            } else {
-                v as u64
-            });
+            thresholds.push(v);
         }
         // Thresholds decrease with g, so the number above a word falls as the word grows: one
         // sweep each over the ranges' lowest and highest words.

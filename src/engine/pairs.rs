@@ -148,9 +148,4 @@ impl PairSet {
         self.position[(last >> 32) as usize] = at;
         self.position[key] = ABSENT;
     }
-
-    /// Heap bytes held.
-    pub fn bytes(&self) -> usize {
-        self.len * 8 + self.position.len() * 4
-    }
 }

@@ -75,13 +75,8 @@ impl Adhesion {
         self.j[a as usize][b as usize]
     }
 
-    /// Change of boundary energy when the site at storage index `site` goes from `old` to `new`.
-    #[inline(always)]
-    pub fn delta_h(&self, grid: &Grid, cells: &Cells, site: usize, old: u32, new: u32) -> f64 {
-        self.delta_h_in(grid.raw(), cells, site, old, new)
-    }
-
-    /// [`Adhesion::delta_h`] over any storage view laid out like the grid it was built for.
+    /// Change of boundary energy when the site at storage index `site` goes from `old` to
+    /// `new`, over any storage view laid out like the grid this term was built for.
     #[inline(always)]
     pub fn delta_h_in<R: SiteRead + ?Sized, C: CellRead>(
         &self,

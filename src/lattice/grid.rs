@@ -187,7 +187,7 @@ impl Grid {
     /// Storage index of interior site `(x, y)`.
     #[inline(always)]
     pub fn index(&self, x: usize, y: usize) -> usize {
-        (y + self.pad) * self.stride + x + self.pad
+        self.geometry().index(x, y)
     }
 
     /// Storage offset of the stencil vector `(dx, dy)`.
