@@ -31,11 +31,38 @@ pub struct PairSet {
     slot: Vec<u32>,
 }
 
+/// Whether stencil offset (dx, dy) is in the forward half, whence edges are keyed.
+fn is_forward(&(dx, dy): &(i32, i32)) -> bool {
+    dy > 0 || (dy == 0 && dx > 0)
+}
+
+/// Calls `f(site, k, other)` for every unlike edge between interior sites, once each: from
+/// storage index `site` along forward stencil offset k to the interior site `other`.
+fn for_each_unlike_edge(
+    grid: &Grid,
+    stencil: &Neighborhood,
+    wall: u32,
+    mut f: impl FnMut(usize, usize, usize),
+) {
+    let geometry = grid.geometry();
+    for y in 0..grid.height() {
+        for x in 0..grid.width() {
+            let site = grid.index(x, y);
+            let own = grid.at(site);
+            for (k, v) in stencil.offsets().iter().enumerate() {
+                let nb = grid.at((site as isize + grid.offset(v.0, v.1)) as usize);
+                if is_forward(v) && nb != own && nb != wall {
+                    f(site, k, geometry.wrapped_index(x, y, v.0, v.1));
+                }
+            }
+        }
+    }
+}
+
 impl PairSet {
     /// All unlike edges between interior sites of `grid` under the copy stencil.
     pub fn build(grid: &Grid, stencil: &Neighborhood, wall: u32) -> Self {
         let vectors = stencil.offsets();
-        let is_forward = |&(dx, dy): &(i32, i32)| dy > 0 || (dy == 0 && dx > 0);
         let halves: Vec<(i32, i32)> = vectors.iter().copied().filter(is_forward).collect();
         let slot = vectors
             .iter()
@@ -65,20 +92,17 @@ impl PairSet {
             forward,
             slot,
         };
-        let geometry = grid.geometry();
-        for y in 0..grid.height() {
-            for x in 0..grid.width() {
-                let site = grid.index(x, y);
-                let own = grid.at(site);
-                for (k, &(dx, dy)) in vectors.iter().enumerate() {
-                    let nb = grid.at((site as isize + grid.offset(dx, dy)) as usize);
-                    if forward & 1 << k != 0 && nb != own && nb != wall {
-                        set.insert_absent(site, k, geometry.wrapped_index(x, y, dx, dy));
-                    }
-                }
-            }
-        }
+        for_each_unlike_edge(grid, stencil, wall, |site, k, other| {
+            set.insert_absent(site, k, other)
+        });
         set
+    }
+
+    /// The number of edges [`PairSet::build`] would hold, without building the set.
+    pub fn count(grid: &Grid, stencil: &Neighborhood, wall: u32) -> usize {
+        let mut n = 0;
+        for_each_unlike_edge(grid, stencil, wall, |_, _, _| n += 1);
+        n
     }
 
     /// Number of edges; the unlike copy pairs are twice as many.

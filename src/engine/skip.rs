@@ -50,10 +50,15 @@ impl Simulation {
     }
 
     /// Fraction of the copy pairs (site, neighbour k) that are unlike and not from the wall:
-    /// the fraction of naive attempts that evaluate a move. Builds the skip sampler's set.
-    pub fn unlike_fraction(&mut self) -> f64 {
+    /// the fraction of naive attempts that evaluate a move. Read off the skip sampler's set if
+    /// it exists, else counted without building it.
+    pub fn unlike_fraction(&self) -> f64 {
+        let edges = match &self.skip_state {
+            Some(state) => state.pairs.len(),
+            None => PairSet::count(&self.grid, &self.copy_neighborhood, self.cells.wall_id()),
+        };
         let total = (self.grid.sites() * self.copy_offsets.len()) as f64;
-        2.0 * self.skip_state_or_build().pairs.len() as f64 / total
+        2.0 * edges as f64 / total
     }
 
     fn skip_state_or_build(&mut self) -> &mut SkipState {
