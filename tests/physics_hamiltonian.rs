@@ -4,12 +4,45 @@ mod common;
 
 use common::{cells, grid_from, hamiltonian};
 use froth::cells::kind;
+use froth::cells::Cells;
 use froth::hamiltonian::IntegerEnergy;
-use froth::lattice::BoundaryY;
+use froth::lattice::{BoundaryY, Grid};
 use proptest::prelude::*;
 
 fn boundary() -> impl Strategy<Value = BoundaryY> {
     prop_oneof![Just(BoundaryY::Walls), Just(BoundaryY::Periodic)]
+}
+
+/// A `w`×`h` lattice of `n` cells labelled from proptest's seeds, padded for neighbour order
+/// `order`, and its cell table with the areas counted.
+fn random_lattice(
+    order: usize,
+    by: BoundaryY,
+    (w, h, n): (usize, usize, usize),
+    seed_labels: &[u32],
+    target: f64,
+) -> (Grid, Cells) {
+    let labels: Vec<u32> = (0..w * h)
+        .map(|i| seed_labels[i % seed_labels.len()] % n as u32)
+        .collect();
+    let pad = froth::lattice::Neighborhood::new(order).unwrap().reach();
+    let mut c = cells(n, target);
+    let grid = grid_from(&labels, w, h, pad, by, c.wall_id());
+    c.recount(grid.interior().iter());
+    (grid, c)
+}
+
+/// A move drawn as (site, new id) placed on the lattice: (x, y, storage index, old id, new id).
+fn decode_move(
+    grid: &Grid,
+    n: usize,
+    (site, new): (usize, u32),
+) -> (usize, usize, usize, u32, u32) {
+    let (w, h) = (grid.width(), grid.height());
+    let site = site % (w * h);
+    let (x, y) = (site % w, site / w);
+    let idx = grid.index(x, y);
+    (x, y, idx, grid.at(idx), new % n as u32)
 }
 
 proptest! {
@@ -29,10 +62,7 @@ proptest! {
         moves in proptest::collection::vec((0usize..169, 0u32..1000), 1..20),
         uniform in proptest::bool::ANY,
     ) {
-        let labels: Vec<u32> = (0..w * h).map(|i| seed_labels[i % seed_labels.len()] % n as u32).collect();
-        let pad = froth::lattice::Neighborhood::new(order).unwrap().reach();
-        let mut c = cells(n, target);
-        let mut grid = grid_from(&labels, w, h, pad, by, c.wall_id());
+        let (mut grid, mut c) = random_lattice(order, by, (w, h, n), &seed_labels, target);
         let (cv, bb, wl) = (kind::CAVITY as usize, kind::BUBBLE as usize, kind::WALL as usize);
         // Half the cases have one J for every pair: the counting (and vector) kernels.
         let j: Vec<f64> = if uniform { vec![j[0]; 4] } else { j };
@@ -42,13 +72,8 @@ proptest! {
         jm[cv][wl] = j[2]; jm[wl][cv] = j[2];
         jm[bb][wl] = j[3]; jm[wl][bb] = j[3];
         let ham = hamiltonian(order, jm, [lambda[0], lambda[1], 0.0], &grid);
-        c.recount(grid.interior().iter());
-        for (site, new) in moves {
-            let site = site % (w * h);
-            let (x, y) = (site % w, site / w);
-            let new = new % n as u32;
-            let idx = grid.index(x, y);
-            let old = grid.at(idx);
+        for m in moves {
+            let (x, y, idx, old, new) = decode_move(&grid, n, m);
             let before = ham.total(&grid, &c);
             let dh = ham.delta_h(&grid, &c, idx, old, new);
             if old != new {
@@ -78,10 +103,7 @@ proptest! {
         moves in proptest::collection::vec((0usize..169, 0u32..1000), 1..20),
         fractional in 0usize..4,
     ) {
-        let labels: Vec<u32> = (0..w * h).map(|i| seed_labels[i % seed_labels.len()] % n as u32).collect();
-        let pad = froth::lattice::Neighborhood::new(order).unwrap().reach();
-        let mut c = cells(n, target as f64);
-        let mut grid = grid_from(&labels, w, h, pad, by, c.wall_id());
+        let (mut grid, mut c) = random_lattice(order, by, (w, h, n), &seed_labels, target as f64);
         let mut jm = [[j as f64; kind::COUNT]; kind::COUNT];
         let mut lam = [lambda[0] as f64, lambda[1] as f64, 0.0];
         match fractional {
@@ -91,16 +113,11 @@ proptest! {
             _ => {}
         }
         let ham = hamiltonian(order, jm, lam, &grid);
-        c.recount(grid.interior().iter());
         let integer = IntegerEnergy::new(&ham, &c);
         prop_assert_eq!(integer.is_some(), fractional == 0);
         let Some(mut integer) = integer else { return Ok(()) };
-        for (site, new) in moves {
-            let site = site % (w * h);
-            let (x, y) = (site % w, site / w);
-            let new = new % n as u32;
-            let idx = grid.index(x, y);
-            let old = grid.at(idx);
+        for m in moves {
+            let (x, y, idx, old, new) = decode_move(&grid, n, m);
             if old == new {
                 continue;
             }
