@@ -68,32 +68,56 @@ fn detect() -> Level {
 }
 
 /// Defines the method `$name(&mut self, attempts: u64)` of `Simulation` that runs the
-/// `#[inline(always)]` method `$body` compiled for the processor's level.
+/// `#[inline(always)]` method `$body::<F>(attempts, integer)` compiled for the processor's level and for the
+/// simulation's ΔH form `F` (see [`form`](super::dynamics::form)), with the energy's integer
+/// form when it has one: one function per pair, so each holds a single loop.
 macro_rules! by_cpu_level {
     ($(#[$doc:meta])* $vis:vis fn $name:ident => $body:ident) => {
         $(#[$doc])*
         $vis fn $name(&mut self, attempts: u64) {
+            use $crate::hamiltonian::IntegerEnergy;
+            let integer = IntegerEnergy::new(&self.hamiltonian, &self.cells);
+            let form = $crate::engine::dynamics::form::of(&integer, &self.hamiltonian);
             #[cfg(target_arch = "x86_64")]
             {
                 #[target_feature(
                     enable = "avx2,bmi1,bmi2,lzcnt,popcnt,fma,avx512f,avx512bw,avx512cd,avx512dq,avx512vl"
                 )]
-                unsafe fn v4(sim: &mut Simulation, attempts: u64) {
-                    sim.$body(attempts)
+                unsafe fn v4<const F: u8>(
+                    sim: &mut Simulation,
+                    attempts: u64,
+                    integer: Option<IntegerEnergy>,
+                ) {
+                    sim.$body::<F>(attempts, integer)
                 }
                 #[target_feature(enable = "avx2,bmi1,bmi2,lzcnt,popcnt,fma")]
-                unsafe fn v3(sim: &mut Simulation, attempts: u64) {
-                    sim.$body(attempts)
+                unsafe fn v3<const F: u8>(
+                    sim: &mut Simulation,
+                    attempts: u64,
+                    integer: Option<IntegerEnergy>,
+                ) {
+                    sim.$body::<F>(attempts, integer)
                 }
                 match $crate::engine::cpu::level() {
                     // SAFETY: `level` found every feature the variant is compiled for.
-                    $crate::engine::cpu::Level::V4 => return unsafe { v4(self, attempts) },
+                    $crate::engine::cpu::Level::V4 => {
+                        return unsafe { $crate::engine::dynamics::by_form!(form, v4(self, attempts, integer)) };
+                    }
                     // SAFETY: as above.
-                    $crate::engine::cpu::Level::V3 => return unsafe { v3(self, attempts) },
+                    $crate::engine::cpu::Level::V3 => {
+                        return unsafe { $crate::engine::dynamics::by_form!(form, v3(self, attempts, integer)) };
+                    }
                     $crate::engine::cpu::Level::Baseline => {}
                 }
             }
-            self.$body(attempts)
+            fn baseline<const F: u8>(
+                sim: &mut Simulation,
+                attempts: u64,
+                integer: Option<IntegerEnergy>,
+            ) {
+                sim.$body::<F>(attempts, integer)
+            }
+            $crate::engine::dynamics::by_form!(form, baseline(self, attempts, integer))
         }
     };
 }

@@ -18,8 +18,11 @@ pub(super) struct Dynamics<'a> {
     areas: &'a mut [i64],
     targets: &'a [f64],
     hamiltonian: &'a Hamiltonian,
-    /// The same energy in integers, when it has that form (kept in step with the areas).
-    integer: Option<IntegerEnergy>,
+    /// How ΔH is computed, one of [`form`]'s constants (the loops are compiled for one).
+    form: u8,
+    /// The energy in integers, kept in step with the areas, when `form` is an integer one
+    /// (empty otherwise).
+    integer: IntegerEnergy,
     acceptor: &'a Acceptor,
     /// Storage offsets of the copy stencil, its (dx, dy) vectors and its reach.
     pub copy_offsets: &'a [isize],
@@ -31,6 +34,49 @@ pub(super) struct Dynamics<'a> {
     pub stats: MoveStats,
     energy: f64,
 }
+
+/// The forms of ΔH a sampler's loop is compiled for. A loop is monomorphised on one (a const
+/// parameter), chosen once per call, so that its moves test nothing about the energy.
+pub(super) mod form {
+    /// Floating point: any J, λ and targets.
+    pub const REAL: u8 = 0;
+    /// Integer ([`IntegerEnergy`](crate::hamiltonian::IntegerEnergy)) over any stencil.
+    pub const INTEGER: u8 = 1;
+    /// Integer over the 3×3 square (order 2).
+    pub const SQUARE3: u8 = 2;
+    /// Integer over the 5×5 square (order 5).
+    pub const SQUARE5: u8 = 3;
+
+    use crate::hamiltonian::{Hamiltonian, IntegerEnergy};
+
+    /// The form of `hamiltonian`, `integer` being its integer form if it has one.
+    pub fn of(integer: &Option<IntegerEnergy>, hamiltonian: &Hamiltonian) -> u8 {
+        match (integer, hamiltonian.adhesion.square()) {
+            (None, _) => REAL,
+            (Some(_), Some(3)) => SQUARE3,
+            (Some(_), _) => INTEGER,
+        }
+    }
+}
+
+/// Calls `$body::<F>($args)` with the const `F` equal to the run-time form `$form`.
+macro_rules! by_form {
+    ($form:expr, $body:ident($($arg:expr),* $(,)?)) => {
+        match $form {
+            $crate::engine::dynamics::form::SQUARE3 => {
+                $body::<{ $crate::engine::dynamics::form::SQUARE3 }>($($arg),*)
+            }
+            $crate::engine::dynamics::form::SQUARE5 => {
+                $body::<{ $crate::engine::dynamics::form::SQUARE5 }>($($arg),*)
+            }
+            $crate::engine::dynamics::form::INTEGER => {
+                $body::<{ $crate::engine::dynamics::form::INTEGER }>($($arg),*)
+            }
+            _ => $body::<{ $crate::engine::dynamics::form::REAL }>($($arg),*),
+        }
+    };
+}
+pub(super) use by_form;
 
 /// ΔH of a move: an exact integer when the energy has the integer form.
 #[derive(Debug, Clone, Copy)]
@@ -58,11 +104,13 @@ pub(super) struct Copied {
 }
 
 impl Simulation {
-    /// The parts the samplers' loops work on; hand them back with [`Simulation::settle`].
-    pub(super) fn dynamics(&mut self) -> Dynamics<'_> {
+    /// The parts the samplers' loops work on, with the energy's integer form if it has one
+    /// (`IntegerEnergy::new` of the current cells); hand them back with
+    /// [`Simulation::settle`].
+    pub(super) fn dynamics(&mut self, integer: Option<IntegerEnergy>) -> Dynamics<'_> {
         let geometry = self.grid.geometry();
         let wall = self.cells.wall_id();
-        let integer = IntegerEnergy::new(&self.hamiltonian, &self.cells);
+        let form = form::of(&integer, &self.hamiltonian);
         let (kinds, areas, targets) = self.cells.parts_mut();
         Dynamics {
             ids: self.grid.raw_mut(),
@@ -72,7 +120,8 @@ impl Simulation {
             areas,
             targets,
             hamiltonian: &self.hamiltonian,
-            integer,
+            form,
+            integer: integer.unwrap_or_default(),
             acceptor: &self.acceptor,
             copy_offsets: &self.copy_offsets,
             copy_vectors: self.copy_neighborhood.offsets(),
@@ -100,16 +149,22 @@ impl Dynamics<'_> {
     /// The Metropolis step on pair (site at storage index `idx`, copy neighbour `k`) at the
     /// acceptor's temperature; see [`Dynamics::try_copy_id`].
     #[inline(always)]
-    pub fn try_copy(&mut self, idx: usize, k: usize, accept_word: Option<u64>) -> Option<Copied> {
+    pub fn try_copy<const F: u8>(
+        &mut self,
+        idx: usize,
+        k: usize,
+        accept_word: Option<u64>,
+    ) -> Option<Copied> {
         let new = self.ids[(idx as isize + self.copy_offsets[k]) as usize];
-        self.try_copy_id(idx, new, accept_word)
+        self.try_copy_id::<F>(idx, new, accept_word)
     }
 
     /// The Metropolis step copying id `new` into the site at storage index `idx`. Returns the
     /// site's former id and coordinates if it changed. The uphill decision uses `accept_word`
-    /// when one was drawn ahead, else a uniform drawn only when needed.
+    /// when one was drawn ahead, else a uniform drawn only when needed. `F` must be
+    /// `self.form`.
     #[inline(always)]
-    pub fn try_copy_id(
+    pub fn try_copy_id<const F: u8>(
         &mut self,
         idx: usize,
         new: u32,
@@ -117,12 +172,12 @@ impl Dynamics<'_> {
     ) -> Option<Copied> {
         let old = self.mover(idx, new)?;
         self.stats.evaluated += 1;
-        let delta = self.delta_h(idx, old, new);
+        let delta = self.delta_h::<F>(idx, old, new);
         let accepted = match accept_word {
             Some(word) => self.accepts_word(delta, word),
             None => self.acceptor.accepts(delta.value(), &mut self.rng),
         };
-        accepted.then(|| self.apply(idx, old, new, delta))
+        accepted.then(|| self.apply::<F>(idx, old, new, delta))
     }
 
     /// The current id of the site at storage index `idx`, if copying `new` into it is a move
@@ -143,22 +198,29 @@ impl Dynamics<'_> {
         Some(old)
     }
 
-    /// ΔH of copying `new` into the site at `idx`, currently `old`; changes nothing.
+    /// ΔH of copying `new` into the site at `idx`, currently `old`, in form `F` (which must
+    /// be `self.form`); changes nothing.
     #[inline(always)]
-    pub fn delta_h(&self, idx: usize, old: u32, new: u32) -> Delta {
-        if let Some(integer) = &self.integer {
-            Delta::Integer(integer.delta_h(self.hamiltonian, &*self.ids, idx, old, new))
-        } else {
-            let cells = CellView {
-                kinds: self.kinds,
-                areas: self.areas,
-                targets: self.targets,
-            };
-            Delta::Real(
-                self.hamiltonian
-                    .delta_h_in(&*self.ids, &cells, idx, old, new),
-            )
-        }
+    pub fn delta_h<const F: u8>(&self, idx: usize, old: u32, new: u32) -> Delta {
+        debug_assert_eq!(F, self.form);
+        let adhesion = &self.hamiltonian.adhesion;
+        let ids = &*self.ids;
+        let count = match F {
+            form::REAL => {
+                let cells = CellView {
+                    kinds: self.kinds,
+                    areas: self.areas,
+                    targets: self.targets,
+                };
+                return Delta::Real(self.hamiltonian.delta_h_in(ids, &cells, idx, old, new));
+            }
+            // SAFETY: these forms are chosen only for the stencil of that side.
+            form::SQUARE3 => unsafe { adhesion.count_difference_square::<3, _>(ids, idx, old, new) },
+            // SAFETY: as above.
+            form::SQUARE5 => unsafe { adhesion.count_difference_square::<5, _>(ids, idx, old, new) },
+            _ => adhesion.count_difference(ids, idx, old, new),
+        };
+        Delta::Integer(self.integer.delta_from_count(count, old, new))
     }
 
     /// The Metropolis decision from a uniform word drawn ahead.
@@ -173,9 +235,9 @@ impl Dynamics<'_> {
     /// Copies `new` into the site at `idx` (formerly `old`), keeping ghosts, areas, energy and
     /// counters in step.
     #[inline(always)]
-    pub fn apply(&mut self, idx: usize, old: u32, new: u32, delta: Delta) -> Copied {
-        if let Some(integer) = &mut self.integer {
-            integer.transfer(old, new);
+    pub fn apply<const F: u8>(&mut self, idx: usize, old: u32, new: u32, delta: Delta) -> Copied {
+        if F != form::REAL {
+            self.integer.transfer(old, new);
         }
         let (x, y) = self.coordinates(idx);
         if self.geometry.has_ghost_copies(x, y) {

@@ -27,7 +27,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::cells::Cells;
-use crate::hamiltonian::Hamiltonian;
+use crate::hamiltonian::{Hamiltonian, IntegerEnergy};
 use crate::lattice::{FastDiv, Grid, Neighborhood};
 
 /// Counters of the dynamics since the simulation was built.
@@ -214,7 +214,8 @@ impl Simulation {
     }
 
     cpu::by_cpu_level! {
-        /// `attempts` naive attempts (see `naive_loop`), compiled for the processor's level.
+        /// `attempts` naive attempts (see `naive_loop`), compiled for the processor's level
+        /// and the energy's form.
         fn run_naive => naive_loop
     }
 
@@ -222,34 +223,10 @@ impl Simulation {
     /// first, then tried in order. The choices do not depend on the state, so this is the same
     /// chain; having the block's addresses ahead lets the memory loads overlap.
     #[inline(always)]
-    fn naive_loop(&mut self, attempts: u64) {
-        const BLOCK: usize = 64;
+    fn naive_loop<const F: u8>(&mut self, attempts: u64, integer: Option<IntegerEnergy>) {
         let (width_div, shift) = (self.width_div, self.copy_shift);
-        // One uniform draw over (site, padded neighbour slot); slots past the stencil are
-        // drawn again, so (site, k) is uniform over sites × stencil.
-        let draws = (self.grid.sites() as u64) << shift;
-        let mask = (1u64 << shift) - 1;
-        let mut d = self.dynamics();
-        let stencil = d.copy_offsets.len();
-        let mut block = [(0usize, 0usize); BLOCK];
-        let mut left = attempts;
-        while left > 0 {
-            let n = (left as usize).min(BLOCK);
-            for slot in &mut block[..n] {
-                let pair = loop {
-                    let r = d.rng.random_range(0..draws);
-                    if ((r & mask) as usize) < stencil {
-                        break r;
-                    }
-                };
-                let (y, x) = width_div.div_rem((pair >> shift) as usize);
-                *slot = (d.geometry.index(x, y), (pair & mask) as usize);
-            }
-            for &(idx, k) in &block[..n] {
-                d.try_copy(idx, k, None);
-            }
-            left -= n as u64;
-        }
+        let mut d = self.dynamics(integer);
+        naive_attempts::<F>(&mut d, attempts, width_div, shift);
         d.stats.attempts += attempts;
         let outcome = d.finish();
         self.settle(outcome);
@@ -269,5 +246,40 @@ impl Simulation {
         self.cells.transfer(old, new);
         self.energy += dh;
         self.skip_state = None;
+    }
+}
+
+/// The attempts of [`Simulation::naive_loop`] for ΔH form `F` (`d.form`).
+#[inline(always)]
+fn naive_attempts<const F: u8>(
+    d: &mut dynamics::Dynamics,
+    attempts: u64,
+    width_div: FastDiv,
+    shift: u32,
+) {
+    const BLOCK: usize = 64;
+    // One uniform draw over (site, padded neighbour slot); slots past the stencil are
+    // drawn again, so (site, k) is uniform over sites × stencil.
+    let draws = ((d.geometry.width * d.geometry.height) as u64) << shift;
+    let mask = (1u64 << shift) - 1;
+    let stencil = d.copy_offsets.len();
+    let mut block = [(0usize, 0usize); BLOCK];
+    let mut left = attempts;
+    while left > 0 {
+        let n = (left as usize).min(BLOCK);
+        for slot in &mut block[..n] {
+            let pair = loop {
+                let r = d.rng.random_range(0..draws);
+                if ((r & mask) as usize) < stencil {
+                    break r;
+                }
+            };
+            let (y, x) = width_div.div_rem((pair >> shift) as usize);
+            *slot = (d.geometry.index(x, y), (pair & mask) as usize);
+        }
+        for &(idx, k) in &block[..n] {
+            d.try_copy::<F>(idx, k, None);
+        }
+        left -= n as u64;
     }
 }

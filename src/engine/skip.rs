@@ -6,6 +6,7 @@ use rand::RngExt;
 
 use super::dynamics::{Copied, Dynamics};
 use super::{Geometric, PairSet, Simulation};
+use crate::hamiltonian::IntegerEnergy;
 
 /// What the skip sampler keeps between calls: its candidates, the capacity C ≥ |pairs| it
 /// draws over and the law of the waits for that capacity.
@@ -72,7 +73,7 @@ impl Simulation {
 
     super::cpu::by_cpu_level! {
         /// `attempts` naive-equivalent attempts with the skip sampler (see `skip_loop`),
-        /// compiled for the processor's level.
+        /// compiled for the processor's level and the energy's form.
         pub(super) fn run_skipping => skip_loop
     }
 
@@ -89,59 +90,88 @@ impl Simulation {
     /// this is the same chain, and knowing the coming indices lets their list slots be
     /// prefetched while the current draw is decided.
     #[inline(always)]
-    fn skip_loop(&mut self, attempts: u64) {
+    fn skip_loop<const F: u8>(&mut self, attempts: u64, integer: Option<IntegerEnergy>) {
         self.skip_state_or_build();
-        let SkipState {
-            mut pairs,
-            mut capacity,
-            mut waits,
-        } = self.skip_state.take().expect("built above");
+        let state = self.skip_state.take().expect("built above");
         let total_pairs = (self.grid.sites() * self.copy_offsets.len()) as u64;
-        let mut d = self.dynamics();
-        let mut remaining = attempts;
-        let mut ahead = [[0u64; 2]; AHEAD];
-        for slot in &mut ahead {
-            *slot = d.rng.random();
-        }
-        let mut head = 0;
-        loop {
-            let len = pairs.len() as u64;
-            if len == 0 {
-                break;
-            }
-            if len > capacity || len + len / 32 < capacity {
-                capacity = (len + len / 64 + 16).min(total_pairs / 2);
-                waits = Geometric::new(2.0 * capacity as f64 / total_pairs as f64);
-            }
-            let [wait_word, index_word] = ahead[head];
-            ahead[head] = d.rng.random();
-            prefetch_candidate(&pairs, ahead[head][1], capacity);
-            head = (head + 1) % AHEAD;
-            // Memoryless, so cutting the wait at the end of the budget is exact.
-            let (skipped, accept_word) = waits.sample_with_spare(wait_word, &mut d.rng);
-            if skipped >= remaining {
-                break;
-            }
-            remaining -= skipped + 1;
-            // An edge and a direction: together uniform over 2C directed pairs.
-            let i = crate::rng::below_from(index_word, 2 * capacity, &mut d.rng);
-            if i / 2 < len {
-                let (a, b) = pairs.get((i / 2) as usize);
-                let (idx, from) = if i % 2 == 0 { (a, b) } else { (b, a) };
-                let new = d.ids[from];
-                if let Some(copied) = d.try_copy_id(idx, new, Some(accept_word)) {
-                    update_pairs_after_copy(&d, &mut pairs, idx, copied);
-                }
-            }
-        }
+        let mut d = self.dynamics(integer);
+        let state = skip_draws::<F>(&mut d, state, total_pairs, attempts);
         d.stats.attempts += attempts;
         let outcome = d.finish();
         self.settle(outcome);
-        self.skip_state = Some(SkipState {
+        self.skip_state = Some(state);
+    }
+}
+
+/// The draws of [`Simulation::run_skipping`] for ΔH form `F` (`d.form`), over `total_pairs`
+/// copy pairs (like or unlike: sites × stencil).
+#[inline(always)]
+fn skip_draws<const F: u8>(
+    d: &mut Dynamics,
+    state: SkipState,
+    total_pairs: u64,
+    attempts: u64,
+) -> SkipState {
+    let SkipState {
+        mut pairs,
+        mut capacity,
+        mut waits,
+    } = state;
+    let mut remaining = attempts;
+    let mut ahead = [[0u64; 2]; AHEAD];
+    for slot in &mut ahead {
+        *slot = d.rng.random();
+    }
+    let mut head = 0;
+    // The set and so C change only when a copy is accepted.
+    if pairs.is_empty() {
+        return SkipState {
             pairs,
             capacity,
             waits,
-        });
+        };
+    }
+    fit_capacity(pairs.len() as u64, &mut capacity, &mut waits, total_pairs);
+    loop {
+        let [wait_word, index_word] = ahead[head];
+        ahead[head] = d.rng.random();
+        prefetch_candidate(&pairs, ahead[head][1], capacity);
+        head = (head + 1) % AHEAD;
+        // Memoryless, so cutting the wait at the end of the budget is exact.
+        let (skipped, accept_word) = waits.sample_with_spare(wait_word, &mut d.rng);
+        if skipped >= remaining {
+            break;
+        }
+        remaining -= skipped + 1;
+        // An edge and a direction: together uniform over 2C directed pairs.
+        let i = crate::rng::below_from(index_word, 2 * capacity, &mut d.rng);
+        if i / 2 < pairs.len() as u64 {
+            let (a, b) = pairs.get((i / 2) as usize);
+            let (idx, from) = if i % 2 == 0 { (a, b) } else { (b, a) };
+            let new = d.ids[from];
+            if let Some(copied) = d.try_copy_id::<F>(idx, new, Some(accept_word)) {
+                update_pairs_after_copy(d, &mut pairs, idx, copied);
+                let len = pairs.len() as u64;
+                if len == 0 {
+                    break;
+                }
+                fit_capacity(len, &mut capacity, &mut waits, total_pairs);
+            }
+        }
+    }
+    SkipState {
+        pairs,
+        capacity,
+        waits,
+    }
+}
+
+/// Keeps C within a little slack of the set size `len`, rebuilding the wait law when it moves.
+#[inline(always)]
+fn fit_capacity(len: u64, capacity: &mut u64, waits: &mut Geometric, total_pairs: u64) {
+    if len > *capacity || len + len / 32 < *capacity {
+        *capacity = (len + len / 64 + 16).min(total_pairs / 2);
+        *waits = Geometric::new(2.0 * *capacity as f64 / total_pairs as f64);
     }
 }
 

@@ -115,19 +115,24 @@ impl Adhesion {
         old: u32,
         new: u32,
     ) -> i32 {
-        #[cfg(target_arch = "x86_64")]
         match self.square {
-            // SAFETY: orders 2 and 5 are the 3×3 and 5×5 squares less the centre, the padding
-            // is at least as deep (asserted in `new`), and the storage has spare ids after its
-            // last row for the fourth lane of the 3-wide rows, so every load is inside it.
-            Some(5) => {
-                return unsafe { count_square5_sse2(ids.base_ptr(), site, self.stride, old, new) };
-            }
-            Some(3) => {
-                return unsafe { count_square3_sse2(ids.base_ptr(), site, self.stride, old, new) };
-            }
+            // SAFETY: `square` is the stencil's side.
+            Some(5) => return unsafe { self.count_difference_square::<5, R>(ids, site, old, new) },
+            Some(3) => return unsafe { self.count_difference_square::<3, R>(ids, site, old, new) },
             _ => {}
         }
+        self.count_difference_stencil(ids, site, old, new)
+    }
+
+    /// The same by one load per stencil offset, for any stencil.
+    #[inline(always)]
+    fn count_difference_stencil<R: SiteRead + ?Sized>(
+        &self,
+        ids: &R,
+        site: usize,
+        old: u32,
+        new: u32,
+    ) -> i32 {
         let (mut n_old, mut n_new) = (0i32, 0i32);
         for &off in &self.offsets {
             let n = ids.read((site as isize + off) as usize);
@@ -135,6 +140,40 @@ impl Adhesion {
             n_new += (n == new) as i32;
         }
         n_old - n_new
+    }
+
+    /// Side of the full square (less its centre) the stencil is, if it is one (3 or 5).
+    pub fn square(&self) -> Option<usize> {
+        self.square
+    }
+
+    /// [`Adhesion::count_difference`] for the square stencil of side `SIDE` (3 or 5) with no
+    /// test of which stencil this is, for loops that chose their form once.
+    ///
+    /// # Safety
+    /// [`Adhesion::square`] must be `Some(SIDE)`: the loads reach as far as the square does.
+    #[inline(always)]
+    pub unsafe fn count_difference_square<const SIDE: usize, R: SiteRead + ?Sized>(
+        &self,
+        ids: &R,
+        site: usize,
+        old: u32,
+        new: u32,
+    ) -> i32 {
+        debug_assert_eq!(self.square, Some(SIDE));
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: orders 2 and 5 are the 3×3 and 5×5 squares less the centre, the padding
+            // is at least as deep (asserted in `new`), and the storage has spare ids after its
+            // last row for the fourth lane of the 3-wide rows, so every load is inside it.
+            if SIDE == 5 {
+                count_square5_sse2(ids.base_ptr(), site, self.stride, old, new)
+            } else {
+                count_square3_sse2(ids.base_ptr(), site, self.stride, old, new)
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        self.count_difference_stencil(ids, site, old, new)
     }
 
     #[inline(always)]

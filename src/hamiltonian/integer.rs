@@ -8,7 +8,7 @@ use super::Hamiltonian;
 use crate::cells::Cells;
 use crate::lattice::SiteRead;
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct IntegerEnergy {
     j: i64,
     /// Per cell id (the wall included): λ of its type and its area minus its target.
@@ -18,14 +18,9 @@ pub struct IntegerEnergy {
 impl IntegerEnergy {
     /// The integer form of `hamiltonian` for the current `cells`, if it has one.
     pub fn new(hamiltonian: &Hamiltonian, cells: &Cells) -> Option<Self> {
-        let as_int = |v: f64| (v.fract() == 0.0 && v.abs() < 1e6).then_some(v as i32);
         let j = as_int(hamiltonian.adhesion.uniform_j()?)?;
         let records = (0..=cells.len() as u32)
-            .map(|id| {
-                let lambda = as_int(hamiltonian.area.lambda(cells.kind(id)))?;
-                let target = as_int(cells.target(id))?;
-                Some([lambda, i32::try_from(cells.area(id)).ok()? - target])
-            })
+            .map(|id| record(hamiltonian, cells, id))
             .collect::<Option<Vec<_>>>()?;
         Some(Self {
             j: j as i64,
@@ -43,7 +38,15 @@ impl IntegerEnergy {
         old: u32,
         new: u32,
     ) -> i64 {
-        let d = hamiltonian.adhesion.count_difference(ids, site, old, new) as i64;
+        let d = hamiltonian.adhesion.count_difference(ids, site, old, new);
+        self.delta_from_count(d, old, new)
+    }
+
+    /// ΔH of copying `new` into a site now `old`, whose stencil holds `d` more sites of `old`
+    /// (itself excluded) than of `new`.
+    #[inline(always)]
+    pub fn delta_from_count(&self, d: i32, old: u32, new: u32) -> i64 {
+        let d = d as i64;
         let [lo, eo] = self.cells[old as usize];
         let [ln, en] = self.cells[new as usize];
         // (e−1)² − e² = 1 − 2e ; (e+1)² − e² = 1 + 2e
@@ -56,4 +59,17 @@ impl IntegerEnergy {
         self.cells[old as usize][1] -= 1;
         self.cells[new as usize][1] += 1;
     }
+}
+
+/// `v` as an `i32` when it is an integer of moderate size (ΔH then stays exact in `i64` and
+/// in `f64`).
+fn as_int(v: f64) -> Option<i32> {
+    (v.fract() == 0.0 && v.abs() < 1e6).then_some(v as i32)
+}
+
+/// Cell `id`'s packed (λ, A − A_target), if both are integers.
+fn record(hamiltonian: &Hamiltonian, cells: &Cells, id: u32) -> Option<[i32; 2]> {
+    let lambda = as_int(hamiltonian.area.lambda(cells.kind(id)))?;
+    let target = as_int(cells.target(id))?;
+    Some([lambda, i32::try_from(cells.area(id)).ok()? - target])
 }
