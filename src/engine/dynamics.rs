@@ -40,12 +40,11 @@ pub(super) struct Dynamics<'a> {
 pub(super) mod form {
     /// Floating point: any J, λ and targets.
     pub const REAL: u8 = 0;
-    /// Integer ([`IntegerEnergy`](crate::hamiltonian::IntegerEnergy)) over any stencil.
+    /// Integer ([`IntegerEnergy`](crate::hamiltonian::IntegerEnergy)) over any stencil (a
+    /// form of its own for the 5×5 square measured 6 % more instructions on `study-63`).
     pub const INTEGER: u8 = 1;
     /// Integer over the 3×3 square (order 2).
     pub const SQUARE3: u8 = 2;
-    /// Integer over the 5×5 square (order 5).
-    pub const SQUARE5: u8 = 3;
 
     use crate::hamiltonian::{Hamiltonian, IntegerEnergy};
 
@@ -65,9 +64,6 @@ macro_rules! by_form {
         match $form {
             $crate::engine::dynamics::form::SQUARE3 => {
                 $body::<{ $crate::engine::dynamics::form::SQUARE3 }>($($arg),*)
-            }
-            $crate::engine::dynamics::form::SQUARE5 => {
-                $body::<{ $crate::engine::dynamics::form::SQUARE5 }>($($arg),*)
             }
             $crate::engine::dynamics::form::INTEGER => {
                 $body::<{ $crate::engine::dynamics::form::INTEGER }>($($arg),*)
@@ -214,10 +210,8 @@ impl Dynamics<'_> {
                 };
                 return Delta::Real(self.hamiltonian.delta_h_in(ids, &cells, idx, old, new));
             }
-            // SAFETY: these forms are chosen only for the stencil of that side.
+            // SAFETY: this form is chosen only for the 3×3 stencil.
             form::SQUARE3 => unsafe { adhesion.count_difference_square::<3, _>(ids, idx, old, new) },
-            // SAFETY: as above.
-            form::SQUARE5 => unsafe { adhesion.count_difference_square::<5, _>(ids, idx, old, new) },
             _ => adhesion.count_difference(ids, idx, old, new),
         };
         Delta::Integer(self.integer.delta_from_count(count, old, new))
