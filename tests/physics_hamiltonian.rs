@@ -130,6 +130,43 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// With one J for every pair, the boundary energy is J × the unlike pairs: counted here
+    /// from every site over its whole stencil, where a pair of two sites is seen twice and a
+    /// site–wall pair once.
+    #[test]
+    fn uniform_boundary_energy_counts_every_unlike_pair_once(
+        order in 1usize..=froth::lattice::MAX_ORDER,
+        by in boundary(),
+        w in 9usize..14,
+        h in 9usize..14,
+        n in 1usize..7,
+        seed_labels in proptest::collection::vec(0u32..1000, 13 * 13),
+        j in 0.25f64..4.0,
+    ) {
+        let (grid, c) = random_lattice(order, by, (w, h, n), &seed_labels, 10.0);
+        let ham = hamiltonian(order, [[j; kind::COUNT]; kind::COUNT], [0.0; 3], &grid);
+        prop_assert!(ham.adhesion.uniform_j().is_some());
+        let stencil = froth::lattice::Neighborhood::new(order).unwrap();
+        let (mut seen, mut walls) = (0u64, 0u64);
+        for y in 0..h {
+            for x in 0..w {
+                for &(dx, dy) in stencil.offsets() {
+                    let nb = grid.neighbor(x, y, dx, dy);
+                    seen += u64::from(nb != grid.get(x, y));
+                    walls += u64::from(nb == c.wall_id());
+                }
+            }
+        }
+        let expected = j * ((seen + walls) / 2) as f64;
+        let total = ham.adhesion.total(&grid, &c);
+        prop_assert!((total - expected).abs() <= 1e-12 * expected.max(1.0),
+            "order {order} {by:?}: total {total}, pairs counted {expected}");
+    }
+}
+
 #[test]
 fn straight_interface_energy_is_counted_exactly() {
     // Two halves of a 10×10 periodic lattice: two straight vertical interfaces of length 10.

@@ -211,7 +211,9 @@ impl Dynamics<'_> {
                 return Delta::Real(self.hamiltonian.delta_h_in(ids, &cells, idx, old, new));
             }
             // SAFETY: this form is chosen only for the 3×3 stencil.
-            form::SQUARE3 => unsafe { adhesion.count_difference_square::<3, _>(ids, idx, old, new) },
+            form::SQUARE3 => unsafe {
+                adhesion.count_difference_square::<3, _>(ids, idx, old, new)
+            },
             _ => adhesion.count_difference(ids, idx, old, new),
         };
         Delta::Integer(self.integer.delta_from_count(count, old, new))

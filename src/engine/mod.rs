@@ -161,6 +161,13 @@ impl Simulation {
         self.hamiltonian.total(&self.grid, &self.cells)
     }
 
+    /// Replaces the tracked energy by a full recomputation, which it returns, where the
+    /// lattice was changed only by the dynamics (sums of ΔH may round; nothing else to redo).
+    pub fn correct_energy(&mut self) -> f64 {
+        self.energy = self.recompute_energy();
+        self.energy
+    }
+
     /// Replaces the tracked energy by a full recomputation (after the lattice was edited
     /// outside the dynamics, e.g. by a shear slide) and returns it.
     /// Call this after any edit of `grid` outside the dynamics: it also drops the sampler's

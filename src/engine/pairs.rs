@@ -29,6 +29,10 @@ pub struct PairSet {
     forward: u64,
     /// Per stencil offset: the rank among the forward offsets of it or of its opposite.
     slot: Vec<u32>,
+    /// Per stencil offset k, for a site `s` whose stencil needs no wrapping: the edge's key is
+    /// `(s << shift) + key_step[k]` and its other end `s + to_step[k]` (storage offsets).
+    key_step: Vec<isize>,
+    to_step: Vec<isize>,
 }
 
 /// Whether stencil offset (dx, dy) is in the forward half, whence edges are keyed.
@@ -64,7 +68,7 @@ impl PairSet {
     pub fn build(grid: &Grid, stencil: &Neighborhood, wall: u32) -> Self {
         let vectors = stencil.offsets();
         let halves: Vec<(i32, i32)> = vectors.iter().copied().filter(is_forward).collect();
-        let slot = vectors
+        let slot: Vec<u32> = vectors
             .iter()
             .map(|v| {
                 let f = if is_forward(v) { *v } else { (-v.0, -v.1) };
@@ -84,6 +88,19 @@ impl PairSet {
             (grid.raw().len() as u64) << shift <= u32::MAX as u64,
             "lattice too large for the skip sampler's 32-bit edge keys"
         );
+        let storage = |&(dx, dy): &(i32, i32)| grid.offset(dx, dy);
+        let key_step = vectors
+            .iter()
+            .zip(&slot)
+            .map(|(v, &r)| {
+                let from = if is_forward(v) { 0 } else { storage(v) };
+                (from << shift) + r as isize
+            })
+            .collect();
+        let to_step = vectors
+            .iter()
+            .map(|v| if is_forward(v) { storage(v) } else { 0 })
+            .collect();
         let mut set = Self {
             list: vec![0; grid.raw().len() << shift].into_boxed_slice(),
             len: 0,
@@ -91,6 +108,8 @@ impl PairSet {
             shift,
             forward,
             slot,
+            key_step,
+            to_step,
         };
         for_each_unlike_edge(grid, stencil, wall, |site, k, other| {
             set.insert_absent(site, k, other)
@@ -148,10 +167,26 @@ impl PairSet {
         at != ABSENT && self.list[at as usize] == e
     }
 
+    /// Key and list entry of the edge from site `site` along stencil offset k, when the
+    /// stencil around `site` needs no wrapping (its other end is then `site`'s neighbour in
+    /// storage).
+    #[inline(always)]
+    pub fn entry_inner(&self, site: usize, k: usize) -> (usize, u64) {
+        let key = ((site << self.shift) as isize + self.key_step[k]) as usize;
+        let to = (site as isize + self.to_step[k]) as usize;
+        (key, (key as u64) << 32 | to as u64)
+    }
+
     /// Adds an edge known not to be a member (after a copy, from the ids that changed).
     #[inline(always)]
     pub fn insert_absent(&mut self, site: usize, k: usize, other: usize) {
         let (key, e) = self.entry(site, k, other);
+        self.insert_entry(key, e);
+    }
+
+    /// Adds the edge with key `key` and list entry `e`, known not to be a member.
+    #[inline(always)]
+    pub fn insert_entry(&mut self, key: usize, e: u64) {
         debug_assert_eq!(self.position[key], ABSENT);
         self.position[key] = self.len as u32;
         self.list[self.len] = e;
@@ -162,7 +197,12 @@ impl PairSet {
     /// branch: when the edge is the last one, it is first moved onto itself.
     #[inline(always)]
     pub fn remove_present(&mut self, site: usize, k: usize, other: usize) {
-        let (key, _) = self.entry(site, k, other);
+        self.remove_key(self.entry(site, k, other).0);
+    }
+
+    /// Removes the edge with key `key`, known to be a member (see `remove_present`).
+    #[inline(always)]
+    pub fn remove_key(&mut self, key: usize) {
         let at = self.position[key];
         debug_assert_ne!(at, ABSENT);
         self.len -= 1;

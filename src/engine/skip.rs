@@ -189,25 +189,35 @@ fn update_pairs_after_copy(d: &Dynamics, pairs: &mut PairSet, idx: usize, copied
         joins |= ((nb == old) as u64) << k;
         leaves |= ((nb == new) as u64) << k;
     }
-    let inner = d.geometry.is_inner(x, y, d.copy_reach);
-    let canonical = |k: usize| {
-        if inner {
-            (idx as isize + d.copy_offsets[k]) as usize
-        } else {
-            // A ghost neighbour: key the pair by the interior site it mirrors.
-            let (dx, dy) = d.copy_vectors[k];
-            d.geometry.wrapped_index(x, y, dx, dy)
+    if d.geometry.is_inner(x, y, d.copy_reach) {
+        // No ghost neighbour: the keys follow from `idx` and k alone.
+        while joins != 0 {
+            let k = joins.trailing_zeros() as usize;
+            joins &= joins - 1;
+            let (key, e) = pairs.entry_inner(idx, k);
+            pairs.insert_entry(key, e);
         }
+        while leaves != 0 {
+            let k = leaves.trailing_zeros() as usize;
+            leaves &= leaves - 1;
+            pairs.remove_key(pairs.entry_inner(idx, k).0);
+        }
+        return;
+    }
+    // A ghost neighbour: key the pair by the interior site it mirrors.
+    let mirrored = |k: usize| {
+        let (dx, dy) = d.copy_vectors[k];
+        d.geometry.wrapped_index(x, y, dx, dy)
     };
     while joins != 0 {
         let k = joins.trailing_zeros() as usize;
         joins &= joins - 1;
-        pairs.insert_absent(idx, k, canonical(k));
+        pairs.insert_absent(idx, k, mirrored(k));
     }
     while leaves != 0 {
         let k = leaves.trailing_zeros() as usize;
         leaves &= leaves - 1;
-        pairs.remove_present(idx, k, canonical(k));
+        pairs.remove_present(idx, k, mirrored(k));
     }
 }
 

@@ -74,12 +74,11 @@ impl Recorder {
         temperature: f64,
     ) -> Row {
         let tracked = sim.energy();
-        let energy = sim.recompute_energy();
+        let energy = sim.correct_energy();
         debug_assert!(
             (tracked - energy).abs() <= 1e-6 * (1.0 + energy.abs()),
             "tracked energy {tracked} drifted from recomputed {energy}"
         );
-        sim.resync_energy();
         let shape = cell_shape(&sim.grid, 0, self.cavity_reference);
         if let Some(s) = &shape {
             self.cavity_reference = Some((s.x, s.y));

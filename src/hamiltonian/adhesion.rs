@@ -203,6 +203,41 @@ impl Adhesion {
 
     /// The whole boundary energy, each pair counted once; site–wall pairs included.
     pub fn total(&self, grid: &Grid, cells: &Cells) -> f64 {
+        match self.uniform {
+            Some(j) => j * self.unlike_pairs(grid) as f64,
+            None => self.total_by_types(grid, cells),
+        }
+    }
+
+    /// The number of unlike neighbour pairs, site–wall pairs included: whole rows at a time
+    /// (the measurements recompute H after every shear step, so this is not rare).
+    fn unlike_pairs(&self, grid: &Grid) -> u64 {
+        let raw = grid.raw();
+        let width = grid.width();
+        let mut unlike = 0u64;
+        let half: Vec<(i32, i32)> = self.neighborhood.half_offsets().collect();
+        for y in 0..grid.height() {
+            let row = grid.index(0, y);
+            let sites = &raw[row..row + width];
+            for &(dx, dy) in &half {
+                // The padding holds ghosts and wall layers at least as deep as the stencil.
+                let start = (row as isize + grid.offset(dx, dy)) as usize;
+                let across = &raw[start..start + width];
+                unlike += sites.iter().zip(across).filter(|(a, b)| a != b).count() as u64;
+            }
+        }
+        // Pairs reaching down into the bottom wall are not in any interior site's upper half
+        // stencil: each of the `dy` lowest rows has `width` of them per offset.
+        if grid.boundary_y() == crate::lattice::BoundaryY::Walls {
+            for &(_, dy) in &half {
+                unlike += (dy.max(0) as usize).min(grid.height()) as u64 * width as u64;
+            }
+        }
+        unlike
+    }
+
+    /// The same with J by cell types, site by site.
+    fn total_by_types(&self, grid: &Grid, cells: &Cells) -> f64 {
         let half: Vec<(i32, i32)> = self.neighborhood.half_offsets().collect();
         let mut h = 0.0;
         for y in 0..grid.height() {

@@ -5,7 +5,7 @@
 //! integer far below 2⁵³), so the dynamics are the same bit for bit.
 
 use super::Hamiltonian;
-use crate::cells::Cells;
+use crate::cells::{kind, Cells};
 use crate::lattice::SiteRead;
 
 #[derive(Debug, Clone, Default)]
@@ -19,9 +19,16 @@ impl IntegerEnergy {
     /// The integer form of `hamiltonian` for the current `cells`, if it has one.
     pub fn new(hamiltonian: &Hamiltonian, cells: &Cells) -> Option<Self> {
         let j = as_int(hamiltonian.adhesion.uniform_j()?)?;
-        let records = (0..=cells.len() as u32)
-            .map(|id| record(hamiltonian, cells, id))
-            .collect::<Option<Vec<_>>>()?;
+        // Built before every sampler call (once per MCS in the experiment): λ by type first,
+        // then one pass over the cells.
+        let lambdas: [Option<i32>; kind::COUNT] =
+            std::array::from_fn(|k| as_int(hamiltonian.area.lambda(k as u8)));
+        let mut records = Vec::with_capacity(cells.len() + 1);
+        for id in 0..=cells.len() as u32 {
+            let lambda = lambdas[cells.kind(id) as usize]?;
+            let target = as_int(cells.target(id))?;
+            records.push([lambda, i32::try_from(cells.area(id)).ok()? - target]);
+        }
         Some(Self {
             j: j as i64,
             cells: records,
@@ -64,12 +71,6 @@ impl IntegerEnergy {
 /// `v` as an `i32` when it is an integer of moderate size (ΔH then stays exact in `i64` and
 /// in `f64`).
 fn as_int(v: f64) -> Option<i32> {
-    (v.fract() == 0.0 && v.abs() < 1e6).then_some(v as i32)
-}
-
-/// Cell `id`'s packed (λ, A − A_target), if both are integers.
-fn record(hamiltonian: &Hamiltonian, cells: &Cells, id: u32) -> Option<[i32; 2]> {
-    let lambda = as_int(hamiltonian.area.lambda(cells.kind(id)))?;
-    let target = as_int(cells.target(id))?;
-    Some([lambda, i32::try_from(cells.area(id)).ok()? - target])
+    let i = v as i32;
+    (i as f64 == v && v.abs() < 1e6).then_some(i)
 }
