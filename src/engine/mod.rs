@@ -11,6 +11,7 @@ mod boltzmann;
 pub mod cpu;
 mod dynamics;
 mod geometric;
+mod masks;
 mod pairs;
 mod skip;
 mod stripes;

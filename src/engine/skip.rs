@@ -5,6 +5,7 @@
 use rand::RngExt;
 
 use super::dynamics::{Copied, Dynamics};
+use super::masks::NeighbourMasks;
 use super::{Geometric, PairSet, Simulation};
 use crate::hamiltonian::IntegerEnergy;
 
@@ -117,6 +118,8 @@ fn skip_draws<const F: u8>(
         mut capacity,
         mut waits,
     } = state;
+    let copy_offsets = d.copy_offsets;
+    let masks = NeighbourMasks::new(copy_offsets);
     let mut remaining = attempts;
     let mut ahead = [[0u64; 2]; AHEAD];
     for slot in &mut ahead {
@@ -150,7 +153,7 @@ fn skip_draws<const F: u8>(
             let (idx, from) = if i % 2 == 0 { (a, b) } else { (b, a) };
             let new = d.ids[from];
             if let Some(copied) = d.try_copy_id::<F>(idx, new, Some(accept_word)) {
-                update_pairs_after_copy(d, &mut pairs, idx, copied);
+                update_pairs_after_copy(d, &masks, &mut pairs, idx, copied);
                 let len = pairs.len() as u64;
                 if len == 0 {
                     break;
@@ -180,15 +183,16 @@ fn fit_capacity(len: u64, capacity: &mut u64, waits: &mut Geometric, total_pairs
 /// exactly when it differs from the new id: only neighbours holding one of the two ids change
 /// membership (neither is the wall's), and the set knows which way.
 #[inline(always)]
-fn update_pairs_after_copy(d: &Dynamics, pairs: &mut PairSet, idx: usize, copied: Copied) {
+fn update_pairs_after_copy(
+    d: &Dynamics,
+    masks: &NeighbourMasks,
+    pairs: &mut PairSet,
+    idx: usize,
+    copied: Copied,
+) {
     let Copied { old, x, y } = copied;
     let new = d.ids[idx];
-    let (mut joins, mut leaves) = (0u64, 0u64);
-    for (k, &off) in d.copy_offsets.iter().enumerate() {
-        let nb = d.ids[(idx as isize + off) as usize];
-        joins |= ((nb == old) as u64) << k;
-        leaves |= ((nb == new) as u64) << k;
-    }
+    let (mut joins, mut leaves) = masks.masks(d.ids, idx, old, new);
     if d.geometry.is_inner(x, y, d.copy_reach) {
         // No ghost neighbour: the keys follow from `idx` and k alone.
         while joins != 0 {
