@@ -77,7 +77,11 @@ macro_rules! by_cpu_level {
         $vis fn $name(&mut self, attempts: u64) {
             use $crate::hamiltonian::IntegerEnergy;
             let integer = IntegerEnergy::new(&self.hamiltonian, &self.cells);
-            let form = $crate::engine::dynamics::form::of(&integer, &self.hamiltonian);
+            let form = $crate::engine::dynamics::form::of(
+                &integer,
+                &self.hamiltonian,
+                self.freeze_cavity,
+            );
             #[cfg(target_arch = "x86_64")]
             {
                 #[target_feature(

@@ -48,9 +48,12 @@ pub(super) mod form {
 
     use crate::hamiltonian::{Hamiltonian, IntegerEnergy};
 
-    /// The form of `hamiltonian`, `integer` being its integer form if it has one.
-    pub fn of(integer: &Option<IntegerEnergy>, hamiltonian: &Hamiltonian) -> u8 {
+    /// The form of `hamiltonian`, `integer` being its integer form if it has one. While the
+    /// cavity is frozen (a few MCS as the foam is prepared) the real form runs: the others do
+    /// not test for it.
+    pub fn of(integer: &Option<IntegerEnergy>, hamiltonian: &Hamiltonian, frozen: bool) -> u8 {
         match (integer, hamiltonian.adhesion.square()) {
+            _ if frozen => REAL,
             (None, _) => REAL,
             (Some(_), Some(3)) => SQUARE3,
             (Some(_), _) => INTEGER,
@@ -106,7 +109,7 @@ impl Simulation {
     pub(super) fn dynamics(&mut self, integer: Option<IntegerEnergy>) -> Dynamics<'_> {
         let geometry = self.grid.geometry();
         let wall = self.cells.wall_id();
-        let form = form::of(&integer, &self.hamiltonian);
+        let form = form::of(&integer, &self.hamiltonian, self.freeze_cavity);
         let (kinds, areas, targets) = self.cells.parts_mut();
         Dynamics {
             ids: self.grid.raw_mut(),
@@ -166,7 +169,36 @@ impl Dynamics<'_> {
         new: u32,
         accept_word: Option<u64>,
     ) -> Option<Copied> {
-        let old = self.mover(idx, new)?;
+        let old = self.mover::<F>(idx, new)?;
+        self.evaluate::<F>(idx, old, new, accept_word)
+    }
+
+    /// [`Dynamics::try_copy_id`] for a copy known to be between unlike ids and not from the
+    /// wall (the skip sampler's candidates), with the pre-drawn uniform word.
+    #[inline(always)]
+    pub fn try_copy_unlike<const F: u8>(
+        &mut self,
+        idx: usize,
+        new: u32,
+        accept_word: u64,
+    ) -> Option<Copied> {
+        let old = self.ids[idx];
+        debug_assert!(old != new && new != self.wall);
+        if self.frozen::<F>(old, new) {
+            return None;
+        }
+        self.evaluate::<F>(idx, old, new, Some(accept_word))
+    }
+
+    /// The Metropolis step proper, for a move `mover` admitted.
+    #[inline(always)]
+    fn evaluate<const F: u8>(
+        &mut self,
+        idx: usize,
+        old: u32,
+        new: u32,
+        accept_word: Option<u64>,
+    ) -> Option<Copied> {
         self.stats.evaluated += 1;
         let delta = self.delta_h::<F>(idx, old, new);
         let accepted = match accept_word {
@@ -180,18 +212,22 @@ impl Dynamics<'_> {
     /// to evaluate: not a copy of its own id, not from the wall, not into or out of a frozen
     /// cavity.
     #[inline(always)]
-    pub fn mover(&self, idx: usize, new: u32) -> Option<u32> {
+    pub fn mover<const F: u8>(&self, idx: usize, new: u32) -> Option<u32> {
         let old = self.ids[idx];
-        if new == old || new == self.wall {
-            return None;
-        }
-        if self.freeze_cavity
-            && (self.kinds[old as usize] == kind::CAVITY
-                || self.kinds[new as usize] == kind::CAVITY)
-        {
+        if new == old || new == self.wall || self.frozen::<F>(old, new) {
             return None;
         }
         Some(old)
+    }
+
+    /// Whether a frozen cavity forbids copying `new` over `old` (only the real form runs with
+    /// a frozen cavity, see [`form::of`]).
+    #[inline(always)]
+    fn frozen<const F: u8>(&self, old: u32, new: u32) -> bool {
+        F == form::REAL
+            && self.freeze_cavity
+            && (self.kinds[old as usize] == kind::CAVITY
+                || self.kinds[new as usize] == kind::CAVITY)
     }
 
     /// ΔH of copying `new` into the site at `idx`, currently `old`, in form `F` (which must

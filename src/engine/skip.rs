@@ -152,7 +152,7 @@ fn skip_draws<const F: u8>(
             let (a, b) = pairs.get((i / 2) as usize);
             let (idx, from) = if i % 2 == 0 { (a, b) } else { (b, a) };
             let new = d.ids[from];
-            if let Some(copied) = d.try_copy_id::<F>(idx, new, Some(accept_word)) {
+            if let Some(copied) = d.try_copy_unlike::<F>(idx, new, accept_word) {
                 update_pairs_after_copy(d, &masks, &mut pairs, idx, copied);
                 let len = pairs.len() as u64;
                 if len == 0 {

@@ -11,8 +11,10 @@ use crate::lattice::SiteRead;
 #[derive(Debug, Clone, Default)]
 pub struct IntegerEnergy {
     j: i64,
-    /// Per cell id (the wall included): λ of its type and its area minus its target.
-    cells: Vec<[i32; 2]>,
+    /// Per cell id (the wall included), with e = A − A_target and λ its type's: the area
+    /// energy change of losing a site, λ((e−1)² − e²) = λ(1 − 2e), of gaining one,
+    /// λ(1 + 2e), and 2λ, by which both move when e does.
+    cells: Vec<[i64; 3]>,
 }
 
 impl IntegerEnergy {
@@ -27,7 +29,9 @@ impl IntegerEnergy {
         for id in 0..=cells.len() as u32 {
             let lambda = lambdas[cells.kind(id) as usize]?;
             let target = as_int(cells.target(id))?;
-            records.push([lambda, i32::try_from(cells.area(id)).ok()? - target]);
+            let area = i32::try_from(cells.area(id)).ok()?;
+            let (lambda, e) = (lambda as i64, area as i64 - target as i64);
+            records.push([lambda * (1 - 2 * e), lambda * (1 + 2 * e), 2 * lambda]);
         }
         Some(Self {
             j: j as i64,
@@ -53,18 +57,18 @@ impl IntegerEnergy {
     /// (itself excluded) than of `new`.
     #[inline(always)]
     pub fn delta_from_count(&self, d: i32, old: u32, new: u32) -> i64 {
-        let d = d as i64;
-        let [lo, eo] = self.cells[old as usize];
-        let [ln, en] = self.cells[new as usize];
-        // (e−1)² − e² = 1 − 2e ; (e+1)² − e² = 1 + 2e
-        self.j * d + lo as i64 * (1 - 2 * eo as i64) + ln as i64 * (1 + 2 * en as i64)
+        self.j * d as i64 + self.cells[old as usize][0] + self.cells[new as usize][1]
     }
 
     /// Records that one site passed from cell `old` to cell `new`.
     #[inline(always)]
     pub fn transfer(&mut self, old: u32, new: u32) {
-        self.cells[old as usize][1] -= 1;
-        self.cells[new as usize][1] += 1;
+        let [loss, gain, step] = &mut self.cells[old as usize];
+        *loss += *step;
+        *gain -= *step;
+        let [loss, gain, step] = &mut self.cells[new as usize];
+        *loss -= *step;
+        *gain += *step;
     }
 }
 
