@@ -130,23 +130,33 @@ fn every_instruction_set_level_gives_the_same_trajectory() {
     // baseline build must give the same bytes, or results would depend on the processor.
     let tmp = tempfile::tempdir().unwrap();
     let small = std::fs::read_to_string(write_small_config(tmp.path())).unwrap();
-    for sampler in ["naive", "skip", "auto"] {
-        let cfg = tmp.path().join(format!("{sampler}.toml"));
-        std::fs::write(&cfg, format!("{small}[engine]\nsampler = \"{sampler}\"\n")).unwrap();
-        let mut outputs = Vec::new();
-        for baseline in [false, true] {
-            let out = tmp.path().join(format!("{sampler}-{baseline}"));
-            let mut cmd = froth();
-            cmd.arg("run").arg(&cfg).arg("--out").arg(&out);
-            if baseline {
-                cmd.env("FROTH_BASELINE_CPU", "1");
-            } else {
-                cmd.env_remove("FROTH_BASELINE_CPU");
+    // The default model (order-5 energy, 4-neighbour copy, walls) and an 8-neighbour one on a
+    // periodic lattice: the two vector ΔH kernels and the gathered neighbour masks, ghost
+    // sites included.
+    let models = [
+        "",
+        "[model]\nneighbor_order = 2\ncopy_order = 2\nboundary_y = \"periodic\"\n",
+    ];
+    for (m, model) in models.iter().enumerate() {
+        for sampler in ["naive", "skip", "auto"] {
+            let cfg = tmp.path().join(format!("{sampler}-{m}.toml"));
+            let text = format!("{small}{model}[engine]\nsampler = \"{sampler}\"\n");
+            std::fs::write(&cfg, text).unwrap();
+            let mut outputs = Vec::new();
+            for baseline in [false, true] {
+                let out = tmp.path().join(format!("{sampler}-{m}-{baseline}"));
+                let mut cmd = froth();
+                cmd.arg("run").arg(&cfg).arg("--out").arg(&out);
+                if baseline {
+                    cmd.env("FROTH_BASELINE_CPU", "1");
+                } else {
+                    cmd.env_remove("FROTH_BASELINE_CPU");
+                }
+                assert!(cmd.status().unwrap().success());
+                outputs.push(std::fs::read(out.join("timeseries.csv")).unwrap());
             }
-            assert!(cmd.status().unwrap().success());
-            outputs.push(std::fs::read(out.join("timeseries.csv")).unwrap());
+            assert_eq!(outputs[0], outputs[1], "{sampler}, model {m}");
         }
-        assert_eq!(outputs[0], outputs[1], "{sampler}");
     }
 }
 
