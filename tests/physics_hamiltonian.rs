@@ -13,15 +13,41 @@ fn boundary() -> impl Strategy<Value = BoundaryY> {
     prop_oneof![Just(BoundaryY::Walls), Just(BoundaryY::Periodic)]
 }
 
-/// A `w`×`h` lattice of `n` cells labelled from proptest's seeds, padded for neighbour order
-/// `order`, and its cell table with the areas counted.
-fn random_lattice(
+/// A random lattice's description: neighbour order, boundary, `w`×`h` sites of `n` cells,
+/// labels drawn from `seed_labels`.
+#[derive(Debug, Clone)]
+struct LatticeCase {
     order: usize,
     by: BoundaryY,
-    (w, h, n): (usize, usize, usize),
-    seed_labels: &[u32],
-    target: f64,
-) -> (Grid, Cells) {
+    size: (usize, usize, usize),
+    seed_labels: Vec<u32>,
+}
+
+/// Lattices of 9–13 sites a side, every order and boundary, `min_cells` to 6 cells.
+fn lattice_case(min_cells: usize) -> impl Strategy<Value = LatticeCase> {
+    (
+        1usize..=froth::lattice::MAX_ORDER,
+        boundary(),
+        (9usize..14, 9usize..14, min_cells..7),
+        proptest::collection::vec(0u32..1000, 13 * 13),
+    )
+        .prop_map(|(order, by, size, seed_labels)| LatticeCase {
+            order,
+            by,
+            size,
+            seed_labels,
+        })
+}
+
+/// The lattice of `case`, padded for its order, and its cell table (targets `target`) with
+/// the areas counted.
+fn random_lattice(case: &LatticeCase, target: f64) -> (Grid, Cells) {
+    let LatticeCase {
+        order,
+        by,
+        size: (w, h, n),
+        ref seed_labels,
+    } = *case;
     let labels: Vec<u32> = (0..w * h)
         .map(|i| seed_labels[i % seed_labels.len()] % n as u32)
         .collect();
@@ -50,19 +76,15 @@ proptest! {
 
     #[test]
     fn delta_h_equals_full_recomputation(
-        order in 1usize..=froth::lattice::MAX_ORDER,
-        by in boundary(),
-        w in 9usize..14,
-        h in 9usize..14,
-        n in 2usize..7,
-        seed_labels in proptest::collection::vec(0u32..1000, 13 * 13),
+        case in lattice_case(2),
         j in proptest::collection::vec(0.0f64..5.0, 4),
         lambda in proptest::collection::vec(0.0f64..3.0, 2),
         target in 1.0f64..40.0,
         moves in proptest::collection::vec((0usize..169, 0u32..1000), 1..20),
         uniform in proptest::bool::ANY,
     ) {
-        let (mut grid, mut c) = random_lattice(order, by, (w, h, n), &seed_labels, target);
+        let (order, by, (_, _, n)) = (case.order, case.by, case.size);
+        let (mut grid, mut c) = random_lattice(&case, target);
         let (cv, bb, wl) = (kind::CAVITY as usize, kind::BUBBLE as usize, kind::WALL as usize);
         // Half the cases have one J for every pair: the counting (and vector) kernels.
         let j: Vec<f64> = if uniform { vec![j[0]; 4] } else { j };
@@ -91,19 +113,15 @@ proptest! {
     /// floating-point Hamiltonian, move after move; with a fractional parameter it declines.
     #[test]
     fn integer_delta_h_equals_the_floating_point_one(
-        order in 1usize..=froth::lattice::MAX_ORDER,
-        by in boundary(),
-        w in 9usize..14,
-        h in 9usize..14,
-        n in 2usize..7,
-        seed_labels in proptest::collection::vec(0u32..1000, 13 * 13),
+        case in lattice_case(2),
         j in 0i32..5,
         lambda in proptest::collection::vec(0i32..4, 2),
         target in 1i32..40,
         moves in proptest::collection::vec((0usize..169, 0u32..1000), 1..20),
         fractional in 0usize..4,
     ) {
-        let (mut grid, mut c) = random_lattice(order, by, (w, h, n), &seed_labels, target as f64);
+        let (order, n) = (case.order, case.size.2);
+        let (mut grid, mut c) = random_lattice(&case, target as f64);
         let mut jm = [[j as f64; kind::COUNT]; kind::COUNT];
         let mut lam = [lambda[0] as f64, lambda[1] as f64, 0.0];
         match fractional {
@@ -138,15 +156,11 @@ proptest! {
     /// site–wall pair once.
     #[test]
     fn uniform_boundary_energy_counts_every_unlike_pair_once(
-        order in 1usize..=froth::lattice::MAX_ORDER,
-        by in boundary(),
-        w in 9usize..14,
-        h in 9usize..14,
-        n in 1usize..7,
-        seed_labels in proptest::collection::vec(0u32..1000, 13 * 13),
+        case in lattice_case(1),
         j in 0.25f64..4.0,
     ) {
-        let (grid, c) = random_lattice(order, by, (w, h, n), &seed_labels, 10.0);
+        let (order, by, (w, h, _)) = (case.order, case.by, case.size);
+        let (grid, c) = random_lattice(&case, 10.0);
         let ham = hamiltonian(order, [[j; kind::COUNT]; kind::COUNT], [0.0; 3], &grid);
         prop_assert!(ham.adhesion.uniform_j().is_some());
         let stencil = froth::lattice::Neighborhood::new(order).unwrap();
