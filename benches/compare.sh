@@ -12,6 +12,12 @@ cargo build --release --quiet --bin froth --example scaling
 echo "## glazier 0.3.0 (peer-foam, 4000 timed MCS, median of 3)"
 PY=$(bash "$PEERS/setup.sh")
 (cd "$PEERS" && PEERS_TMP=/tmp "$PY" glazier_bench.py 4000 3 | tail -1)
+echo "## glazier and froth alternated, one run each, ALTERNATE (default 8) times"
+for _ in $(seq "${ALTERNATE:-8}"); do
+  g=$(cd "$PEERS" && PEERS_TMP=/tmp "$PY" glazier_bench.py 4000 1 | grep RESULT | awk '{print $NF}')
+  f=$(./target/release/froth bench --workload peer-foam --mcs 4000 | tail -1 | awk '{print $7}')
+  echo "glazier $g froth $f ratio $(python3 -c "print(f'{$f / $g:.1f}')")"
+done
 summarise() {
   python3 -c '
 import sys, json, collections
