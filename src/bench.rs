@@ -24,8 +24,14 @@ pub struct BenchResult {
     pub mcs: u64,
     pub seconds: f64,
     pub mcs_per_second: f64,
-    /// Copy attempts per second (one MCS = one attempt per site).
+    /// Copy attempts per second (one MCS = one attempt per site); with several runs, the
+    /// median run's (and `seconds`, `mcs_per_second` are that run's).
     pub attempts_per_second: f64,
+    /// Runs of the workload these figures summarise (`froth bench --repeat`).
+    pub runs: usize,
+    /// The fastest and the slowest run's attempts per second.
+    pub best_attempts_per_second: f64,
+    pub worst_attempts_per_second: f64,
     /// Peak resident memory of the process so far, bytes (Linux; 0 elsewhere).
     pub peak_rss_bytes: u64,
     /// Instruction-set level the inner loops ran at.
@@ -89,9 +95,28 @@ fn result(
         seconds,
         mcs_per_second: mcs as f64 / s,
         attempts_per_second: mcs as f64 * sites as f64 / s,
+        runs: 1,
+        best_attempts_per_second: mcs as f64 * sites as f64 / s,
+        worst_attempts_per_second: mcs as f64 * sites as f64 / s,
         peak_rss_bytes: peak_rss_bytes(),
         cpu_level: crate::engine::cpu::level().name(),
     }
+}
+
+/// One result for several runs of a workload: the median run's figures (the upper median of
+/// an even count), with the best and worst attempts per second and the peak memory of all.
+/// `runs` must not be empty.
+pub fn summarise(mut runs: Vec<BenchResult>) -> BenchResult {
+    runs.sort_by(|a, b| a.attempts_per_second.total_cmp(&b.attempts_per_second));
+    let n = runs.len();
+    let (worst, best) = (runs[0].attempts_per_second, runs[n - 1].attempts_per_second);
+    let peak = runs.iter().map(|r| r.peak_rss_bytes).max().unwrap_or(0);
+    let mut median = runs.swap_remove(n / 2);
+    median.runs = n;
+    median.best_attempts_per_second = best;
+    median.worst_attempts_per_second = worst;
+    median.peak_rss_bytes = peak;
+    median
 }
 
 /// Checks a workload name before anything runs.
@@ -166,4 +191,33 @@ pub fn run_workload(
         other => return Err(unknown_workload(other)),
     };
     Ok(result(name, engine, sites, done, seconds))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(rate: f64, peak: u64) -> BenchResult {
+        let mut r = result(
+            "peer-foam",
+            &EngineConfig::default(),
+            100,
+            10,
+            1000.0 / rate,
+        );
+        r.peak_rss_bytes = peak;
+        r
+    }
+
+    #[test]
+    fn summary_is_the_median_run_with_best_worst_and_peak_of_all() {
+        let s = summarise(vec![run(3.0, 5), run(1.0, 9), run(2.0, 7)]);
+        assert_eq!((s.runs, s.peak_rss_bytes), (3, 9));
+        assert!((s.attempts_per_second - 2.0).abs() < 1e-9);
+        assert!((s.best_attempts_per_second - 3.0).abs() < 1e-9);
+        assert!((s.worst_attempts_per_second - 1.0).abs() < 1e-9);
+        // An even count reports the upper median.
+        let s = summarise(vec![run(4.0, 1), run(1.0, 1), run(3.0, 1), run(2.0, 1)]);
+        assert!((s.attempts_per_second - 3.0).abs() < 1e-9);
+    }
 }

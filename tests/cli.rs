@@ -258,6 +258,8 @@ fn bench_prints_one_json_line_per_workload() {
             "stripes",
             "--threads",
             "2",
+            "--repeat",
+            "3",
         ])
         .output()
         .unwrap();
@@ -269,6 +271,17 @@ fn bench_prints_one_json_line_per_workload() {
     assert_eq!(v["threads"], 2);
     assert!(v["mcs"].as_u64().unwrap() >= 10);
     assert!(v["attempts_per_second"].as_f64().unwrap() > 0.0);
+    // Three runs: the median one's figures, between the worst and the best.
+    assert_eq!(v["runs"], 3);
+    let rate = |key: &str| v[key].as_f64().unwrap();
+    assert!(rate("worst_attempts_per_second") <= rate("attempts_per_second"));
+    assert!(rate("attempts_per_second") <= rate("best_attempts_per_second"));
+    let zero = froth()
+        .args(["bench", "--workload", "study-63", "--repeat", "0"])
+        .output()
+        .unwrap();
+    assert_eq!(zero.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&zero.stderr).contains("--repeat"));
     let bad = froth()
         .args(["bench", "--workload", "nope"])
         .output()

@@ -94,7 +94,9 @@ proptest::proptest! {
 fn fast_division_is_exact_at_the_edges() {
     for d in [1usize, 2, 3, 7, 171, 175, 4100, (1 << 32) - 1] {
         let f = froth::lattice::FastDiv::new(d);
-        for n in [0usize, 1, d - 1, d, d + 1, (1 << 32) - 1, (1 << 32) - 2] {
+        // The documented domain is n < 2^32 (d + 1 leaves it for the largest divisor).
+        let edges = [0usize, 1, d - 1, d, d + 1, (1 << 32) - 1, (1 << 32) - 2];
+        for n in edges.into_iter().filter(|&n| n < 1 << 32) {
             assert_eq!(f.div_rem(n), (n / d, n % d), "{n} / {d}");
         }
     }

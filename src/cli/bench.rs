@@ -8,6 +8,7 @@ use froth::{FrothError, Result};
 pub(super) fn bench(
     workloads: Vec<String>,
     mcs: u64,
+    repeat: usize,
     peer_labels: Option<PathBuf>,
     json: bool,
     engine: &EngineConfig,
@@ -23,6 +24,13 @@ pub(super) fn bench(
     for name in &names {
         froth::bench::check_workload(name)?;
     }
+    if repeat == 0 {
+        return Err(FrothError::config(
+            "command line",
+            "--repeat",
+            "must be at least 1",
+        ));
+    }
     let labels = peer_labels.unwrap_or_else(froth::bench::default_peer_labels);
     if !json {
         println!(
@@ -30,8 +38,17 @@ pub(super) fn bench(
             froth::engine::cpu::level().name()
         );
         println!(
-            "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10} {:>12} {:>10}",
-            "workload", "sampler", "sites", "threads", "MCS", "MCS/s", "attempts/s", "peak MiB"
+            "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10} {:>12} {:>10} {:>5} {:>12}",
+            "workload",
+            "sampler",
+            "sites",
+            "threads",
+            "MCS",
+            "MCS/s",
+            "attempts/s",
+            "peak MiB",
+            "runs",
+            "best"
         );
     }
     for name in names {
@@ -40,12 +57,15 @@ pub(super) fn bench(
         } else {
             mcs
         };
-        let r = froth::bench::run_workload(&name, n, &labels, engine)?;
+        let runs = (0..repeat)
+            .map(|_| froth::bench::run_workload(&name, n, &labels, engine))
+            .collect::<Result<Vec<_>>>()?;
+        let r = froth::bench::summarise(runs);
         if json {
             println!("{}", serde_json::to_string(&r).unwrap_or_default());
         } else {
             println!(
-                "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10.1} {:>12.3e} {:>10.1}",
+                "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10.1} {:>12.3e} {:>10.1} {:>5} {:>12.3e}",
                 r.workload,
                 format!("{:?}", r.sampler).to_lowercase(),
                 r.sites,
@@ -53,7 +73,9 @@ pub(super) fn bench(
                 r.mcs,
                 r.mcs_per_second,
                 r.attempts_per_second,
-                r.peak_rss_bytes as f64 / (1 << 20) as f64
+                r.peak_rss_bytes as f64 / (1 << 20) as f64,
+                r.runs,
+                r.best_attempts_per_second
             );
         }
     }

@@ -106,6 +106,9 @@ pub enum Command {
         /// Threads of the stripes sampler (0 = every core).
         #[arg(long, default_value_t = 1)]
         threads: usize,
+        /// Runs per workload: the median run is reported, with the best (for noisy machines).
+        #[arg(long, default_value_t = 1)]
+        repeat: usize,
     },
 }
 
@@ -139,11 +142,13 @@ pub fn execute(cli: Cli) -> Result<i32> {
             json,
             sampler,
             threads,
+            repeat,
         } => {
             let sampler = bench::parse_sampler(&sampler)?;
             bench::bench(
                 workloads,
                 mcs,
+                repeat,
                 peer_labels,
                 json,
                 &EngineConfig { sampler, threads },
