@@ -81,6 +81,7 @@ fn result(
     seconds: f64,
 ) -> BenchResult {
     let s = seconds.max(1e-9);
+    let rate = mcs as f64 * sites as f64 / s;
     let threads = match (engine.sampler, engine.threads) {
         (Sampler::Stripes, 0) => std::thread::available_parallelism().map_or(1, |n| n.get()),
         (Sampler::Stripes, n) => n,
@@ -94,10 +95,10 @@ fn result(
         mcs,
         seconds,
         mcs_per_second: mcs as f64 / s,
-        attempts_per_second: mcs as f64 * sites as f64 / s,
+        attempts_per_second: rate,
         runs: 1,
-        best_attempts_per_second: mcs as f64 * sites as f64 / s,
-        worst_attempts_per_second: mcs as f64 * sites as f64 / s,
+        best_attempts_per_second: rate,
+        worst_attempts_per_second: rate,
         peak_rss_bytes: peak_rss_bytes(),
         cpu_level: crate::engine::cpu::level().name(),
     }

@@ -176,8 +176,7 @@ impl Simulation {
     pub fn resync_energy(&mut self) -> f64 {
         self.skip_state = None;
         self.cells.recount(self.grid.interior_iter());
-        self.energy = self.recompute_energy();
-        self.energy
+        self.correct_energy()
     }
 
     /// Runs `n` Monte Carlo steps at temperature `temperature` (0 accepts exactly ΔH ≤ 0).

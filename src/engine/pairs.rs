@@ -150,7 +150,7 @@ impl PairSet {
     /// Key and list entry of the edge from interior site `site` along stencil offset k to the
     /// interior site `other`.
     #[inline(always)]
-    fn entry(&self, site: usize, k: usize, other: usize) -> (usize, u64) {
+    pub fn entry(&self, site: usize, k: usize, other: usize) -> (usize, u64) {
         let (from, to) = if self.forward & 1 << k != 0 {
             (site, other)
         } else {
@@ -193,14 +193,8 @@ impl PairSet {
         self.len += 1;
     }
 
-    /// Removes an edge known to be a member; the last edge of the list takes its place. No
-    /// branch: when the edge is the last one, it is first moved onto itself.
-    #[inline(always)]
-    pub fn remove_present(&mut self, site: usize, k: usize, other: usize) {
-        self.remove_key(self.entry(site, k, other).0);
-    }
-
-    /// Removes the edge with key `key`, known to be a member (see `remove_present`).
+    /// Removes the edge with key `key`, known to be a member; the last edge of the list takes
+    /// its place. No branch: when the edge is the last one, it is first moved onto itself.
     #[inline(always)]
     pub fn remove_key(&mut self, key: usize) {
         let at = self.position[key];

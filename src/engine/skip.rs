@@ -118,47 +118,40 @@ fn skip_draws<const F: u8>(
         mut capacity,
         mut waits,
     } = state;
-    let copy_offsets = d.copy_offsets;
-    let masks = NeighbourMasks::new(copy_offsets);
+    let masks = NeighbourMasks::new(d.copy_offsets);
     let mut remaining = attempts;
     let mut ahead = [[0u64; 2]; AHEAD];
     for slot in &mut ahead {
         *slot = d.rng.random();
     }
     let mut head = 0;
-    // The set and so C change only when a copy is accepted.
-    if pairs.is_empty() {
-        return SkipState {
-            pairs,
-            capacity,
-            waits,
-        };
-    }
-    fit_capacity(pairs.len() as u64, &mut capacity, &mut waits, total_pairs);
-    loop {
-        let [wait_word, index_word] = ahead[head];
-        ahead[head] = d.rng.random();
-        prefetch_candidate(&pairs, ahead[head][1], capacity);
-        head = (head + 1) % AHEAD;
-        // Memoryless, so cutting the wait at the end of the budget is exact.
-        let (skipped, accept_word) = waits.sample_with_spare(wait_word, &mut d.rng);
-        if skipped >= remaining {
-            break;
-        }
-        remaining -= skipped + 1;
-        // An edge and a direction: together uniform over 2C directed pairs.
-        let i = crate::rng::below_from(index_word, 2 * capacity, &mut d.rng);
-        if i / 2 < pairs.len() as u64 {
-            let (a, b) = pairs.get((i / 2) as usize);
-            let (idx, from) = if i % 2 == 0 { (a, b) } else { (b, a) };
-            let new = d.ids[from];
-            if let Some(copied) = d.try_copy_unlike::<F>(idx, new, accept_word) {
-                update_pairs_after_copy(d, &masks, &mut pairs, idx, copied);
-                let len = pairs.len() as u64;
-                if len == 0 {
-                    break;
+    // The set and so C change only when a copy is accepted: checked then.
+    if !pairs.is_empty() {
+        fit_capacity(pairs.len() as u64, &mut capacity, &mut waits, total_pairs);
+        loop {
+            let [wait_word, index_word] = ahead[head];
+            ahead[head] = d.rng.random();
+            prefetch_candidate(&pairs, ahead[head][1], capacity);
+            head = (head + 1) % AHEAD;
+            // Memoryless, so cutting the wait at the end of the budget is exact.
+            let (skipped, accept_word) = waits.sample_with_spare(wait_word, &mut d.rng);
+            if skipped >= remaining {
+                break;
+            }
+            remaining -= skipped + 1;
+            // An edge and a direction: together uniform over 2C directed pairs.
+            let i = crate::rng::below_from(index_word, 2 * capacity, &mut d.rng);
+            if i / 2 < pairs.len() as u64 {
+                let (a, b) = pairs.get((i / 2) as usize);
+                let (idx, from) = if i % 2 == 0 { (a, b) } else { (b, a) };
+                let new = d.ids[from];
+                if let Some(copied) = d.try_copy_unlike::<F>(idx, new, accept_word) {
+                    update_pairs_after_copy(d, &masks, &mut pairs, idx, copied);
+                    if pairs.is_empty() {
+                        break;
+                    }
+                    fit_capacity(pairs.len() as u64, &mut capacity, &mut waits, total_pairs);
                 }
-                fit_capacity(len, &mut capacity, &mut waits, total_pairs);
             }
         }
     }
@@ -192,36 +185,38 @@ fn update_pairs_after_copy(
 ) {
     let Copied { old, x, y } = copied;
     let new = d.ids[idx];
-    let (mut joins, mut leaves) = masks.masks(d.ids, idx, old, new);
+    let (joins, leaves) = masks.masks(d.ids, idx, old, new);
     if d.geometry.is_inner(x, y, d.copy_reach) {
         // No ghost neighbour: the keys follow from `idx` and k alone.
-        while joins != 0 {
-            let k = joins.trailing_zeros() as usize;
-            joins &= joins - 1;
-            let (key, e) = pairs.entry_inner(idx, k);
-            pairs.insert_entry(key, e);
-        }
-        while leaves != 0 {
-            let k = leaves.trailing_zeros() as usize;
-            leaves &= leaves - 1;
-            pairs.remove_key(pairs.entry_inner(idx, k).0);
-        }
-        return;
+        change_edges(pairs, joins, leaves, |pairs, k| pairs.entry_inner(idx, k));
+    } else {
+        // A ghost neighbour: key the pair by the interior site it mirrors.
+        change_edges(pairs, joins, leaves, |pairs, k| {
+            let (dx, dy) = d.copy_vectors[k];
+            pairs.entry(idx, k, d.geometry.wrapped_index(x, y, dx, dy))
+        });
     }
-    // A ghost neighbour: key the pair by the interior site it mirrors.
-    let mirrored = |k: usize| {
-        let (dx, dy) = d.copy_vectors[k];
-        d.geometry.wrapped_index(x, y, dx, dy)
-    };
+}
+
+/// Inserts the edges along the offsets set in `joins` and removes those set in `leaves`, in
+/// that order, `entry` giving an offset's key and list entry.
+#[inline(always)]
+fn change_edges(
+    pairs: &mut PairSet,
+    mut joins: u64,
+    mut leaves: u64,
+    entry: impl Fn(&PairSet, usize) -> (usize, u64),
+) {
     while joins != 0 {
         let k = joins.trailing_zeros() as usize;
         joins &= joins - 1;
-        pairs.insert_absent(idx, k, mirrored(k));
+        let (key, e) = entry(pairs, k);
+        pairs.insert_entry(key, e);
     }
     while leaves != 0 {
         let k = leaves.trailing_zeros() as usize;
         leaves &= leaves - 1;
-        pairs.remove_present(idx, k, mirrored(k));
+        pairs.remove_key(entry(pairs, k).0);
     }
 }
 
