@@ -68,9 +68,9 @@ fn detect() -> Level {
 }
 
 /// Defines the method `$name(&mut self, attempts: u64)` of `Simulation` that runs the
-/// `#[inline(always)]` method `$body::<F>(attempts, integer)` compiled for the processor's level and for the
-/// simulation's ΔH form `F` (see [`form`](super::dynamics::form)), with the energy's integer
-/// form when it has one: one function per pair, so each holds a single loop.
+/// `#[inline(always)]` method `$body::<F>(attempts, integer)` compiled for the processor's
+/// level and for the simulation's ΔH form `F` (see [`form`](super::dynamics::form)), with the
+/// energy's integer form when it has one: one function per pair, so each holds a single loop.
 macro_rules! by_cpu_level {
     ($(#[$doc:meta])* $vis:vis fn $name:ident => $body:ident) => {
         $(#[$doc])*

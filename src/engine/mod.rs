@@ -231,9 +231,33 @@ impl Simulation {
     /// chain; having the block's addresses ahead lets the memory loads overlap.
     #[inline(always)]
     fn naive_loop<const F: u8>(&mut self, attempts: u64, integer: Option<IntegerEnergy>) {
+        const BLOCK: usize = 64;
         let (width_div, shift) = (self.width_div, self.copy_shift);
+        // One uniform draw over (site, padded neighbour slot); slots past the stencil are
+        // drawn again, so (site, k) is uniform over sites × stencil.
+        let draws = (self.grid.sites() as u64) << shift;
+        let mask = (1u64 << shift) - 1;
         let mut d = self.dynamics(integer);
-        naive_attempts::<F>(&mut d, attempts, width_div, shift);
+        let stencil = d.copy_offsets.len();
+        let mut block = [(0usize, 0usize); BLOCK];
+        let mut left = attempts;
+        while left > 0 {
+            let n = (left as usize).min(BLOCK);
+            for slot in &mut block[..n] {
+                let pair = loop {
+                    let r = d.rng.random_range(0..draws);
+                    if ((r & mask) as usize) < stencil {
+                        break r;
+                    }
+                };
+                let (y, x) = width_div.div_rem((pair >> shift) as usize);
+                *slot = (d.geometry.index(x, y), (pair & mask) as usize);
+            }
+            for &(idx, k) in &block[..n] {
+                d.try_copy::<F>(idx, k, None);
+            }
+            left -= n as u64;
+        }
         d.stats.attempts += attempts;
         let outcome = d.finish();
         self.settle(outcome);
@@ -253,40 +277,5 @@ impl Simulation {
         self.cells.transfer(old, new);
         self.energy += dh;
         self.skip_state = None;
-    }
-}
-
-/// The attempts of [`Simulation::naive_loop`] for ΔH form `F` (`d.form`).
-#[inline(always)]
-fn naive_attempts<const F: u8>(
-    d: &mut dynamics::Dynamics,
-    attempts: u64,
-    width_div: FastDiv,
-    shift: u32,
-) {
-    const BLOCK: usize = 64;
-    // One uniform draw over (site, padded neighbour slot); slots past the stencil are
-    // drawn again, so (site, k) is uniform over sites × stencil.
-    let draws = ((d.geometry.width * d.geometry.height) as u64) << shift;
-    let mask = (1u64 << shift) - 1;
-    let stencil = d.copy_offsets.len();
-    let mut block = [(0usize, 0usize); BLOCK];
-    let mut left = attempts;
-    while left > 0 {
-        let n = (left as usize).min(BLOCK);
-        for slot in &mut block[..n] {
-            let pair = loop {
-                let r = d.rng.random_range(0..draws);
-                if ((r & mask) as usize) < stencil {
-                    break r;
-                }
-            };
-            let (y, x) = width_div.div_rem((pair >> shift) as usize);
-            *slot = (d.geometry.index(x, y), (pair & mask) as usize);
-        }
-        for &(idx, k) in &block[..n] {
-            d.try_copy::<F>(idx, k, None);
-        }
-        left -= n as u64;
     }
 }
