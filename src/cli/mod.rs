@@ -1,5 +1,5 @@
 //! Command-line interface: raw arguments become validated settings here, then the library runs.
-//! `run.rs` runs and resumes experiments, `study.rs` holds sweep, paper and fit, `bench.rs`
+//! `run.rs` runs and resumes experiments, `study.rs` holds sweep, paper, calibrate and fit, `bench.rs`
 //! the benchmarks.
 
 mod bench;
@@ -80,6 +80,25 @@ pub enum Command {
         #[arg(long)]
         jobs: Option<usize>,
     },
+    /// Map the study's regime over (start, T, λ, angle), pick the default T and λ by the stated
+    /// criterion, draw the heat maps and write regime.md (resumable; coarse, then refined).
+    Calibrate {
+        /// A reduced map (small foam, few points and cycles): ~1 minute.
+        #[arg(long)]
+        quick: bool,
+        /// Figures go to OUT/figures, the report to OUT/regime.md.
+        #[arg(long, default_value = "regime")]
+        out: PathBuf,
+        /// Run directories (default: OUT/runs); complete runs there are reused.
+        #[arg(long)]
+        runs: Option<PathBuf>,
+        /// Parallel runs (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Only print stage 1 (the map) as a sweep file for `froth sweep`, and exit.
+        #[arg(long)]
+        print_sweep: bool,
+    },
     /// Refit finished runs (relaxation time, diffusion slope) and rewrite their summary.json.
     Fit {
         /// Run directories.
@@ -119,6 +138,26 @@ pub fn execute(cli: Cli) -> Result<i32> {
             print!("{}", render_toml(&Config::default()));
             Ok(0)
         }
+        Command::Calibrate {
+            quick,
+            print_sweep: true,
+            ..
+        } => {
+            let scale = if quick {
+                froth::regime::Scale::quick()
+            } else {
+                froth::regime::Scale::full()
+            };
+            print!("{}", scale.coarse_sweep_toml());
+            Ok(0)
+        }
+        Command::Calibrate {
+            quick,
+            out,
+            runs,
+            jobs,
+            ..
+        } => study::calibrate(quick, out, runs, jobs),
         Command::Fit { dirs } => study::fit(&dirs),
         Command::Paper {
             quick,

@@ -100,6 +100,51 @@ pub(super) fn paper(
     Ok(0)
 }
 
+pub(super) fn calibrate(
+    quick: bool,
+    out: PathBuf,
+    runs: Option<PathBuf>,
+    jobs: Option<usize>,
+) -> Result<i32> {
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
+    let mut command = String::from("froth calibrate");
+    if quick {
+        command.push_str(" --quick");
+    }
+    command.push_str(&format!(" --out {}", out.display()));
+    if let Some(r) = &runs {
+        command.push_str(&format!(" --runs {}", r.display()));
+    }
+    let opts = froth::regime::CalibrateOptions {
+        quick,
+        out,
+        runs,
+        jobs: jobs.unwrap_or_else(default_jobs),
+        command,
+    };
+    let started = std::time::Instant::now();
+    let outcome = froth::regime::calibrate(&opts, &STOP, &|name, k, n, secs| {
+        eprintln!("[{k}/{n}] {name} done in {secs:.1} s");
+    })?;
+    if outcome.interrupted > 0 {
+        eprintln!("interrupted; run the same command again to continue");
+        return Ok(INTERRUPTED);
+    }
+    match outcome.decision.as_ref().and_then(|d| d.pick()) {
+        Some(c) => eprintln!("choice: {}", c.label()),
+        None => eprintln!("choice: no point of the map meets the criterion"),
+    }
+    eprintln!(
+        "{} map runs, {} refining runs; {} files written in {:.0} s under {}",
+        outcome.coarse_runs,
+        outcome.refine_runs,
+        outcome.files.len(),
+        started.elapsed().as_secs_f64(),
+        opts.out.display()
+    );
+    Ok(0)
+}
+
 pub(super) fn fmt_opt(v: Option<f64>) -> String {
     v.map_or_else(|| "none".into(), |x| format!("{x:.4}"))
 }

@@ -3,6 +3,7 @@
 
 pub mod chart;
 pub mod foam;
+pub mod heatmap;
 
 use std::sync::Once;
 

@@ -13,7 +13,7 @@ use crate::error::{FrothError, Result};
 use crate::experiment::{self, output::is_complete, Hooks, Outcome};
 
 /// What a call of [`execute`] did.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[derive(Debug, Default)]
 pub struct ExecReport {
     /// Runs of the shard that were already complete.
     pub skipped: usize,
@@ -23,6 +23,8 @@ pub struct ExecReport {
     pub interrupted: usize,
     /// Names of the runs done, in sweep order.
     pub done: Vec<String>,
+    /// Runs that failed (name, error), in sweep order; only [`execute_all`] returns them.
+    pub failed: Vec<(String, FrothError)>,
 }
 
 /// Directory of a run inside a sweep's output directory.
@@ -90,6 +92,35 @@ pub fn execute(
     stop: &AtomicBool,
     on_done: &(dyn Fn(&RunSpec, usize, usize, f64) + Sync),
 ) -> Result<ExecReport> {
+    let mut report = execute_all(runs, out, shard, jobs, stop, on_done)?;
+    let mut errors = std::mem::take(&mut report.failed);
+    if errors.len() > 1 {
+        let lines: Vec<String> = errors
+            .iter()
+            .map(|(n, e)| format!("run {n}: {e}"))
+            .collect();
+        return Err(FrothError::Input {
+            path: out.to_path_buf(),
+            message: format!("{} runs failed:\n{}", errors.len(), lines.join("\n")),
+        });
+    }
+    match errors.pop() {
+        Some((_, e)) => Err(e),
+        None => Ok(report),
+    }
+}
+
+/// As [`execute`], but failed runs are returned in the report (`failed`) instead of as an
+/// error: for callers to whom a run that cannot start is a result (a foam too soft to hold
+/// its bubbles together, say). Only the output directory being unusable is an error.
+pub fn execute_all(
+    runs: &[RunSpec],
+    out: &Path,
+    shard: Shard,
+    jobs: usize,
+    stop: &AtomicBool,
+    on_done: &(dyn Fn(&RunSpec, usize, usize, f64) + Sync),
+) -> Result<ExecReport> {
     std::fs::create_dir_all(out.join("runs"))
         .map_err(|e| FrothError::io(format!("cannot create {}", out.display()), e))?;
     let mine: Vec<&RunSpec> = runs.iter().filter(|r| shard.contains(r.index)).collect();
@@ -117,7 +148,6 @@ pub fn execute(
             .collect()
     });
     let mut report = ExecReport::default();
-    let mut errors = Vec::new();
     for (name, r) in results {
         match r {
             Ok(Done::Skipped) => {
@@ -129,21 +159,8 @@ pub fn execute(
                 report.done.push(name);
             }
             Ok(Done::Interrupted) => report.interrupted += 1,
-            Err(e) => errors.push((name, e)),
+            Err(e) => report.failed.push((name, e)),
         }
     }
-    if errors.len() > 1 {
-        let lines: Vec<String> = errors
-            .iter()
-            .map(|(n, e)| format!("run {n}: {e}"))
-            .collect();
-        return Err(FrothError::Input {
-            path: out.to_path_buf(),
-            message: format!("{} runs failed:\n{}", errors.len(), lines.join("\n")),
-        });
-    }
-    match errors.pop() {
-        Some((_, e)) => Err(e),
-        None => Ok(report),
-    }
+    Ok(report)
 }
