@@ -42,6 +42,10 @@ fn paper_quick_writes_every_figure_and_the_report() {
         "| 8 |",
         "fig11_calibration.png",
         "froth paper --quick",
+        "| 5a held |",
+        "one step away",
+        "## Shear and temperature against either alone",
+        "## Where a claim does not reproduce",
     ] {
         assert!(report.contains(needle), "report lacks {needle}");
     }
@@ -65,4 +69,66 @@ fn paper_quick_writes_every_figure_and_the_report() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("figures are 1 to 11"));
+}
+
+#[test]
+fn neighbours_are_one_step_away_in_t_and_lambda() {
+    use froth::paper::plan::{neighbours, Scale};
+    let s = Scale::full();
+    let n: Vec<(f64, f64)> = neighbours(&s, 2.0, 1.0)
+        .into_iter()
+        .map(|(_, t, l)| (t, l))
+        .collect();
+    assert_eq!(n, vec![(1.5, 1.0), (2.5, 1.0), (2.0, 0.5), (2.0, 2.0)]);
+    // Half a step down where a whole one reaches T = 0; none below the smallest λ.
+    let n: Vec<(f64, f64)> = neighbours(&s, 0.5, 0.25)
+        .into_iter()
+        .map(|(_, t, l)| (t, l))
+        .collect();
+    assert_eq!(n, vec![(0.25, 0.25), (1.0, 0.25), (0.5, 0.5)]);
+}
+
+#[test]
+fn a_verdict_that_flips_one_step_away_is_fragile() {
+    use froth::paper::report::Robust;
+    assert_eq!(
+        Robust::of(Some(true), &[Some(true), None]),
+        Robust::Reproduces
+    );
+    assert_eq!(
+        Robust::of(Some(true), &[Some(true), Some(false)]),
+        Robust::Fragile
+    );
+    assert_eq!(
+        Robust::of(Some(false), &[Some(false)]),
+        Robust::DoesNot(false)
+    );
+    assert_eq!(
+        Robust::of(Some(false), &[Some(true)]),
+        Robust::DoesNot(true)
+    );
+    assert_eq!(Robust::of(None, &[Some(true)]), Robust::NoData);
+}
+
+#[test]
+fn the_held_cavity_variant_holds_the_cavity_and_nothing_else() {
+    use froth::paper::plan::{claim_points, points, Scale};
+    let s = Scale::full();
+    let base = froth::Config::default();
+    let all = points(&s, base.protocol.temperature);
+    let held: Vec<_> = all.iter().filter(|p| p.hold_cavity).collect();
+    assert_eq!(held.len(), s.ratios.len());
+    for p in held {
+        let c = p.config(&s, &base);
+        assert_eq!(c.model.lambda_cavity, c.model.lambda_bubble);
+        let free = froth::paper::Point {
+            hold_cavity: false,
+            ..*p
+        }
+        .config(&s, &base);
+        assert_eq!(free.model.lambda_cavity, 0.0);
+    }
+    let claims = claim_points(&s, base.protocol.temperature);
+    assert!(claims.iter().all(|p| !p.hold_cavity));
+    assert!(claims.len() < all.len());
 }

@@ -14,7 +14,8 @@ pub use crate::lattice::BoundaryY;
 
 pub use render::render_toml;
 
-/// The study's default: 20×20 bubbles of 63 sites, a 35-bubble elliptical cavity, 9° shear.
+/// The study's default: 20×20 bubbles of 63 sites (a Voronoi foam), a 35-bubble elliptical
+/// cavity, 9° shear, T = 0.5 and λ = 1 as the regime map's criterion chose them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
@@ -211,7 +212,8 @@ impl Default for ModelConfig {
             j_bubble_bubble: 1.0,
             j_bubble_cavity: 1.0,
             j_wall: 1.0,
-            lambda_bubble: 2.0,
+            // Chosen with T by `froth calibrate` (docs/regime.md).
+            lambda_bubble: 1.0,
             lambda_cavity: 0.0,
         }
     }
@@ -220,7 +222,8 @@ impl Default for ModelConfig {
 impl Default for FoamConfig {
     fn default() -> Self {
         Self {
-            init: InitSource::Generated(Arrangement::Hexagonal),
+            // The disordered start: the regime map finds the study's 9° window only there.
+            init: InitSource::Generated(Arrangement::Voronoi),
             bubbles_x: 20,
             bubbles_y: 20,
             bubble_area: 63,
@@ -248,7 +251,8 @@ impl Default for ProtocolConfig {
             cycles: 20,
             hot_mcs: 100,
             cold_mcs: 100,
-            temperature: 2.0,
+            // Chosen with λ by `froth calibrate` (docs/regime.md).
+            temperature: 0.5,
             incremental: 1,
         }
     }

@@ -26,7 +26,10 @@ pub struct RunData {
 #[derive(Debug, Clone)]
 pub struct Group {
     pub point: Point,
+    /// The complete runs whose cavity survived: only these enter fits, means and figures.
     pub runs: Vec<RunData>,
+    /// Complete runs whose cavity vanished (the bubbles absorbed it), counted apart.
+    pub vanished: usize,
 }
 
 fn load_run(dir: &Path, config: &Config) -> Result<RunData> {
@@ -54,20 +57,27 @@ fn load_run(dir: &Path, config: &Config) -> Result<RunData> {
     })
 }
 
-/// Loads the complete runs of every point.
+/// Loads the complete runs of every point; a run whose cavity vanished is counted, not kept.
 pub fn load(points: &[Point], runs: &[RunSpec], root: &Path) -> Result<Vec<Group>> {
     let mut groups = Vec::new();
     for (i, p) in points.iter().enumerate() {
         let mut data = Vec::new();
+        let mut vanished = 0;
         for r in runs.iter().filter(|r| r.point == i) {
             let dir = run_dir(root, r);
             if crate::experiment::output::is_complete(&dir) {
-                data.push(load_run(&dir, &r.config)?);
+                let run = load_run(&dir, &r.config)?;
+                if run.summary.cavity_area_initial > 0 && run.summary.cavity_area_final == 0 {
+                    vanished += 1;
+                } else {
+                    data.push(run);
+                }
             }
         }
         groups.push(Group {
             point: *p,
             runs: data,
+            vanished,
         });
     }
     Ok(groups)

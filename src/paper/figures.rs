@@ -32,6 +32,10 @@ pub fn stem(n: u32) -> &'static str {
 
 /// Whether figure `n` uses the runs of `p` (`t` the default temperature).
 pub fn needs(n: u32, p: &Point, s: &Scale, t: f64) -> bool {
+    if p.hold_cavity {
+        // The held-cavity variant serves the report's claims 5a and 5b only.
+        return false;
+    }
     let big = p.ratio == s.ratios[3];
     let ell = p.shape == CavityShape::Ellipse;
     let sheared = s.angles.contains(&p.angle) && p.temperature == t;
@@ -56,7 +60,9 @@ pub fn needs(n: u32, p: &Point, s: &Scale, t: f64) -> bool {
 }
 
 fn find(groups: &[Group], f: impl Fn(&Point) -> bool) -> Option<&Group> {
-    groups.iter().find(|g| f(&g.point) && !g.runs.is_empty())
+    groups
+        .iter()
+        .find(|g| !g.point.hold_cavity && f(&g.point) && !g.runs.is_empty())
 }
 
 fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<()> {

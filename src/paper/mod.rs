@@ -53,6 +53,7 @@ fn cycle_config(scale: &Scale, base: &Config) -> Config {
         large_bubbles: false,
         angle: scale.angles[2],
         temperature: base.protocol.temperature,
+        hold_cavity: false,
     };
     let mut c = p.config(scale, base);
     c.seed = SEED;
@@ -98,9 +99,11 @@ pub fn paper(
     let needed: Vec<sweep::RunSpec> = all_runs
         .iter()
         .filter(|r| {
-            wanted
-                .iter()
-                .any(|&n| figures::needs(n, &points[r.point], &scale, t))
+            // The report needs every point; a single figure only its own.
+            opts.figure.is_none()
+                || wanted
+                    .iter()
+                    .any(|&n| figures::needs(n, &points[r.point], &scale, t))
         })
         .cloned()
         .collect();
@@ -146,7 +149,23 @@ pub fn paper(
         );
     }
     if opts.figure.is_none() {
-        let md = report::render(&groups, &scale, &base, run_seconds, &opts.command);
+        let neighbours = neighbour_verdicts(&scale, &base, &runs_dir, opts, stop, on_run)?;
+        let Some(neighbours) = neighbours else {
+            return Ok(PaperOutcome {
+                files,
+                run_seconds,
+                runs: needed.len(),
+                interrupted: 1,
+            });
+        };
+        let md = report::render(
+            &groups,
+            &scale,
+            &base,
+            run_seconds,
+            &opts.command,
+            &neighbours,
+        );
         let path = opts.out.join("reproduction.md");
         write_atomic(&path, md.as_bytes())?;
         files.push(path);
@@ -171,6 +190,78 @@ pub fn paper(
         runs: needed.len(),
         interrupted: 0,
     })
+}
+
+/// The claims' verdicts at each neighbour of the defaults in the regime map (one step in T
+/// and in λ each way), from `scale.neighbour_replicates` seeds per point run under
+/// `runs_dir/neighbours`; `None` if interrupted.
+fn neighbour_verdicts(
+    scale: &Scale,
+    base: &Config,
+    runs_dir: &Path,
+    opts: &PaperOptions,
+    stop: &AtomicBool,
+    on_run: &(dyn Fn(&str, usize, usize, f64) + Sync),
+) -> Result<Option<Vec<report::Neighbour>>> {
+    let root = runs_dir.join("neighbours");
+    let mut sets = Vec::new();
+    let mut all = Vec::new();
+    let list = plan::neighbours(scale, base.protocol.temperature, base.model.lambda_bubble);
+    for (k, (label, t, lambda)) in list.into_iter().enumerate() {
+        let mut nb = base.clone();
+        nb.protocol.temperature = t;
+        nb.model.lambda_bubble = lambda;
+        let points = plan::claim_points(scale, t);
+        let specs = points
+            .iter()
+            .map(|p| (vec![("point".to_string(), p.label())], p.config(scale, &nb)))
+            .collect();
+        let seed = crate::rng::derive_seed(SEED, 2_000 + k as u64);
+        let tag = format!("T{t}-l{lambda}");
+        let runs: Vec<sweep::RunSpec> = sweep::plan(specs, scale.neighbour_replicates, seed)
+            .into_iter()
+            .map(|mut r| {
+                r.name = format!("{tag}-{}", r.name);
+                r
+            })
+            .collect();
+        all.extend(runs.iter().cloned());
+        sets.push((label, nb, points, runs));
+    }
+    let report = sweep::exec::execute_all(
+        &all,
+        &root,
+        Shard::WHOLE,
+        opts.jobs,
+        stop,
+        &|r, k, n, secs| on_run(&format!("neighbour {}", r.name), k, n, secs),
+    )?;
+    if report.interrupted > 0 {
+        return Ok(None);
+    }
+    // A run whose foam cannot be built at a neighbour (too soft a λ for the start-up checks) is
+    // missing data there, not a failure of the report; anything else is.
+    let mut failed: Vec<String> = Vec::new();
+    for (name, e) in report.failed {
+        if !e.is_bad_input() {
+            return Err(e);
+        }
+        failed.push(name);
+    }
+    let mut out = Vec::new();
+    for (label, nb, points, runs) in sets {
+        let groups = data::load(&points, &runs, &root)?;
+        let failed_starts = runs.iter().filter(|r| failed.contains(&r.name)).count();
+        out.push(report::Neighbour {
+            label,
+            temperature: nb.protocol.temperature,
+            lambda: nb.model.lambda_bubble,
+            verdicts: report::verdicts(&groups, scale, &nb),
+            runs: groups.iter().map(|g| g.runs.len() + g.vanished).sum(),
+            failed_starts,
+        });
+    }
+    Ok(Some(out))
 }
 
 /// Whether every file of `outcome` exists and is not empty.

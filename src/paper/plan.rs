@@ -20,6 +20,11 @@ pub struct Scale {
     pub shear_only_angles: [f64; 4],
     /// Temperatures of the calibration scan (the default's is added).
     pub calibration_temperatures: Vec<f64>,
+    /// Seeds per point at each neighbour of the defaults in the regime map (robustness).
+    pub neighbour_replicates: usize,
+    /// The regime map's temperature step and stiffness values: a neighbour is one step away.
+    pub temperature_step: f64,
+    pub lambdas: Vec<f64>,
 }
 
 impl Scale {
@@ -40,6 +45,9 @@ impl Scale {
             angles: [9.0, 18.0, 27.0],
             shear_only_angles: [9.0, 18.0, 27.0, 30.0],
             calibration_temperatures: vec![0.5, 1.0, 2.5],
+            neighbour_replicates: 4,
+            temperature_step: 0.5,
+            lambdas: vec![0.25, 0.5, 1.0, 2.0, 4.0],
         }
     }
 
@@ -58,6 +66,9 @@ impl Scale {
             angles: [9.0, 18.0, 27.0],
             shear_only_angles: [9.0, 18.0, 27.0, 30.0],
             calibration_temperatures: vec![1.0],
+            neighbour_replicates: 2,
+            temperature_step: 0.5,
+            lambdas: vec![0.25, 0.5, 1.0, 2.0, 4.0],
         }
     }
 }
@@ -70,6 +81,9 @@ pub struct Point {
     pub large_bubbles: bool,
     pub angle: f64,
     pub temperature: f64,
+    /// The variant that holds the cavity at its initial area (λ_cavity = λ_bubble) instead of
+    /// the study's free cavity (λ_cavity = 0).
+    pub hold_cavity: bool,
 }
 
 impl Point {
@@ -79,11 +93,12 @@ impl Point {
             CavityShape::Rectangle => "rectangle",
         };
         format!(
-            "{shape} ratio {} bubbles {} θ {}° T {}",
+            "{shape} ratio {} bubbles {} θ {}° T {}{}",
             self.ratio,
             if self.large_bubbles { "large" } else { "small" },
             self.angle,
-            self.temperature
+            self.temperature,
+            if self.hold_cavity { " held cavity" } else { "" }
         )
     }
 
@@ -104,6 +119,9 @@ impl Point {
         c.protocol.hot_mcs = scale.hot_mcs;
         c.protocol.cold_mcs = scale.cold_mcs;
         c.output.snapshot_every = 0;
+        if self.hold_cavity {
+            c.model.lambda_cavity = c.model.lambda_bubble;
+        }
         c
     }
 }
@@ -117,6 +135,7 @@ pub fn points(scale: &Scale, t: f64) -> Vec<Point> {
         large_bubbles,
         angle,
         temperature,
+        hold_cavity: false,
     };
     let mut v = Vec::new();
     for &a in &scale.angles {
@@ -133,6 +152,13 @@ pub fn points(scale: &Scale, t: f64) -> Vec<Point> {
         v.push(p(CavityShape::Ellipse, big_ratio, false, a, 0.0));
     }
     v.push(p(CavityShape::Ellipse, big_ratio, false, 0.0, 0.0));
+    // Claims 5a and 5b again with the cavity held at its initial area.
+    for &r in &scale.ratios {
+        v.push(Point {
+            hold_cavity: true,
+            ..p(CavityShape::Ellipse, r, false, scale.angles[0], t)
+        });
+    }
     // Calibration: the rounding against temperature, without and with shear.
     for &temp in &scale.calibration_temperatures {
         v.push(p(CavityShape::Ellipse, big_ratio, false, 0.0, temp));
@@ -158,4 +184,42 @@ pub fn points(scale: &Scale, t: f64) -> Vec<Point> {
         }
     }
     unique
+}
+
+/// The points the claims need (no calibration scan, no held-cavity variant): what is run at
+/// each neighbour of the defaults to test the verdicts' robustness.
+pub fn claim_points(scale: &Scale, t: f64) -> Vec<Point> {
+    let calibration = |p: &Point| p.temperature != t && p.temperature != 0.0;
+    points(scale, t)
+        .into_iter()
+        .filter(|p| !p.hold_cavity && !calibration(p))
+        .collect()
+}
+
+/// The neighbours of (t, λ) in the regime map: one temperature step and one stiffness step
+/// each way, where they exist (half a step down in T where a whole one would reach 0), as
+/// (label, T, λ).
+pub fn neighbours(scale: &Scale, t: f64, lambda: f64) -> Vec<(String, f64, f64)> {
+    let mut v = Vec::new();
+    // Below, a full step would reach T = 0 (the shear-only control): half a step then.
+    let below = if t - scale.temperature_step > 0.0 {
+        t - scale.temperature_step
+    } else {
+        t / 2.0
+    };
+    for tn in [below, t + scale.temperature_step] {
+        if tn > 0.0 {
+            v.push((format!("T {tn}"), tn, lambda));
+        }
+    }
+    if let Some(i) = scale.lambdas.iter().position(|&l| l == lambda) {
+        if i > 0 {
+            let l = scale.lambdas[i - 1];
+            v.push((format!("λ {l}"), t, l));
+        }
+        if let Some(&l) = scale.lambdas.get(i + 1) {
+            v.push((format!("λ {l}"), t, l));
+        }
+    }
+    v
 }
