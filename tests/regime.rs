@@ -346,3 +346,63 @@ fn the_committed_map_picks_the_defaults() {
     assert_eq!(def.model.lambda_bubble, pick.lambda);
     assert_eq!(def.foam.init, InitSource::Generated(pick.start));
 }
+
+#[test]
+fn calibrate_quick_writes_the_maps_and_the_report_and_resumes() {
+    use std::process::Command;
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("regime");
+    let run = || {
+        Command::new(env!("CARGO_BIN_EXE_froth"))
+            .args(["calibrate", "--quick", "--jobs", "2", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    let o = run();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for stem in froth::regime::figures::stems(&Scale::quick()) {
+        for ext in ["svg", "png", "csv"] {
+            let p = out.join("figures").join(format!("{stem}.{ext}"));
+            let len = std::fs::metadata(&p).map(|m| m.len()).unwrap_or(0);
+            assert!(len > 50, "{} missing or empty", p.display());
+        }
+    }
+    let report = std::fs::read_to_string(out.join("regime.md")).unwrap();
+    for needle in [
+        "## The criterion",
+        "## The decision",
+        "### Candidates at 9°",
+        "regime_separation_9deg.png",
+        "froth calibrate --quick",
+    ] {
+        assert!(report.contains(needle), "regime.md lacks {needle}");
+    }
+    let map = std::fs::read(out.join("figures/regime_map.csv")).unwrap();
+    let cells = table::read_csv(&map, "regime_map.csv").unwrap();
+    let s = Scale::quick();
+    assert!(
+        cells.len() >= s.starts.len() * s.lambdas.len() * s.temperatures.len() * s.angles.len()
+    );
+    // The report's decision is the criterion's on the map it wrote.
+    let d = decide(&cells, &s.criterion, &s.sheared_angles());
+    match d.pick() {
+        Some(c) => assert!(report.contains(&format!(
+            "**Where the choice fell: T = {}, λ = {}",
+            c.temperature, c.lambda
+        ))),
+        None => assert!(report.contains("No point of the map meets the criterion at any angle")),
+    }
+    // Again: every run is reused.
+    let again = run();
+    assert!(again.status.success());
+    assert!(!String::from_utf8_lossy(&again.stderr).contains("done in"));
+    let printed = Command::new(env!("CARGO_BIN_EXE_froth"))
+        .args(["calibrate", "--print-sweep"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        String::from_utf8_lossy(&printed.stdout),
+        include_str!("../examples/regime/map.toml")
+    );
+}

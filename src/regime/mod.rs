@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
+use crate::config::Arrangement;
 use crate::error::{FrothError, Result};
 use crate::experiment::output::{is_complete, read_summary};
 use crate::io::write_atomic;
@@ -82,6 +83,37 @@ pub fn load(
     Ok(out)
 }
 
+/// The cells of the temperatures halfway between map columns on each side of (start, t, λ) at
+/// `angle`: shear + temperature, thermal only, and the shared shear-only control.
+pub fn midpoints(
+    scale: &Scale,
+    start: Arrangement,
+    t: f64,
+    lambda: f64,
+    angle: f64,
+) -> Vec<MapPoint> {
+    let step = scale
+        .temperatures
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min)
+        / 2.0;
+    let max_t = scale.temperatures.iter().copied().fold(0.0, f64::max);
+    let mut v = Vec::new();
+    for tm in [t - step, t + step] {
+        if tm > 0.0 && tm <= max_t {
+            let p = MapPoint {
+                start,
+                lambda,
+                temperature: tm,
+                angle,
+            };
+            v.extend([p, p.with(tm, 0.0), p.with(0.0, angle)]);
+        }
+    }
+    v
+}
+
 /// The points stage 2 brings to the criterion's seed count, with the runs stage 1 gave each.
 pub fn refine_points(scale: &Scale, coarse: &[Cell]) -> Vec<(MapPoint, usize)> {
     let crit = &scale.criterion;
@@ -109,25 +141,8 @@ pub fn refine_points(scale: &Scale, coarse: &[Cell]) -> Vec<(MapPoint, usize)> {
         // Halfway temperatures on each side of the best candidate at the smallest angle.
         let angle = sheared[0];
         if let Some(&(start, t, lambda)) = plan::refine_candidates(coarse, crit, angle, 1).first() {
-            let step = scale
-                .temperatures
-                .windows(2)
-                .map(|w| w[1] - w[0])
-                .fold(f64::INFINITY, f64::min)
-                / 2.0;
-            let max_t = scale.temperatures.iter().copied().fold(0.0, f64::max);
-            for tm in [t - step, t + step] {
-                if tm > 0.0 && tm <= max_t {
-                    let p = MapPoint {
-                        start,
-                        lambda,
-                        temperature: tm,
-                        angle,
-                    };
-                    add(p);
-                    add(p.with(tm, 0.0));
-                    add(p.with(0.0, angle));
-                }
+            for p in midpoints(scale, start, t, lambda, angle) {
+                add(p);
             }
         }
     }
@@ -234,8 +249,48 @@ pub fn calibrate(
     }
     let mut all = coarse_outcomes;
     all.extend(load(&refine, &refine_root, &report.failed)?);
-    let cells = table::cells(&all);
-    let decision = criterion::decide(&cells, &scale.criterion, &scale.sheared_angles());
+    let mut refined = refine_points;
+    let mut cells = table::cells(&all);
+    let mut decision = criterion::decide(&cells, &scale.criterion, &scale.sheared_angles());
+    // Stage 3: the halfway temperatures around the pick itself, at full seeds, decided again
+    // until the pick's neighbourhood is resolved (at most three rounds).
+    for _ in 0..3 {
+        let Some(pick) = decision.pick().filter(|_| scale.refine_midpoints) else {
+            break;
+        };
+        let extra: Vec<(MapPoint, usize)> = midpoints(
+            &scale,
+            pick.start,
+            pick.temperature,
+            pick.lambda,
+            pick.angle,
+        )
+        .into_iter()
+        .map(|p| (p, all.iter().filter(|(q, _)| *q == p).count()))
+        .filter(|(_, have)| *have < scale.criterion.min_runs)
+        .collect();
+        if extra.is_empty() {
+            break;
+        }
+        let runs = scale.refine_runs(&extra)?;
+        let report = run_stage(
+            &runs,
+            &refine_root,
+            Shard::WHOLE,
+            opts.jobs,
+            stop,
+            &tell("around the pick"),
+        )?;
+        if report.interrupted > 0 {
+            outcome.interrupted = report.interrupted;
+            return Ok(outcome);
+        }
+        all.extend(load(&runs, &refine_root, &report.failed)?);
+        outcome.refine_runs += runs.len();
+        refined.extend(extra);
+        cells = table::cells(&all);
+        decision = criterion::decide(&cells, &scale.criterion, &scale.sheared_angles());
+    }
     let fig_dir = opts.out.join("figures");
     std::fs::create_dir_all(&fig_dir)
         .map_err(|e| FrothError::io(format!("cannot create {}", fig_dir.display()), e))?;
@@ -250,9 +305,9 @@ pub fn calibrate(
         cells: &cells,
         scale: &scale,
         decision: &decision,
-        refined: &refine_points,
+        refined: &refined,
         coarse_runs: coarse.len(),
-        refine_runs: refine.len(),
+        refine_runs: outcome.refine_runs,
         seconds: wall,
         command: &opts.command,
     });

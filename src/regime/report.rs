@@ -13,7 +13,7 @@ pub struct Inputs<'a> {
     pub cells: &'a [Cell],
     pub scale: &'a Scale,
     pub decision: &'a Decision,
-    /// Stage 2's points and the stage-1 runs each already had.
+    /// Stage 2's and 3's points and the runs each already had.
     pub refined: &'a [(MapPoint, usize)],
     pub coarse_runs: usize,
     pub refine_runs: usize,
@@ -126,7 +126,7 @@ pub fn render(i: &Inputs) -> String {
         s.refine_top,
         crit.min_runs,
         if s.refine_midpoints {
-            "and the temperatures halfway between map columns on each side of the best candidate at the smallest angle are added with all their seeds."
+            "the temperatures halfway between map columns on each side of the best candidate at the smallest angle are added with all their seeds; and once a point is picked, the halfway temperatures on each side of it too, deciding again until they are in (stage 3)."
         } else {
             "no temperatures are added."
         }
@@ -162,17 +162,32 @@ Of the qualifying candidates the largest separation wins; ties go to the smaller
     for a in &i.decision.angles {
         match (&a.chosen, &a.best_failing) {
             (Some(c), _) => {
+                let all: Vec<String> = a
+                    .candidates
+                    .iter()
+                    .filter(|c| c.qualifies())
+                    .map(|q| {
+                        format!(
+                            "{} T = {}, λ = {} ({} SE)",
+                            start_name(q.start),
+                            q.temperature,
+                            q.lambda,
+                            z_text(q.separation)
+                        )
+                    })
+                    .collect();
                 let _ = writeln!(
                     o,
-                    "- **{}°: {} qualifies** — separation {} SE (shear + temperature {:.3}, thermal only {:.3}, shear only {:.3}); {} of {} candidates qualify.",
+                    "- **{}°: {} qualifies** — separation {} SE (shear + temperature {:.3}, thermal only {:.3}, shear only {:.3}); {} of {} candidates qualify: {}.",
                     a.angle,
                     c.label(),
                     z_text(c.separation),
                     c.both,
                     c.thermal,
                     c.shear,
-                    a.candidates.iter().filter(|c| c.qualifies()).count(),
-                    a.candidates.len()
+                    all.len(),
+                    a.candidates.len(),
+                    all.join("; ")
                 );
             }
             (None, Some(b)) => {
