@@ -223,6 +223,7 @@ pub fn render(
     let mut rows = String::new();
     let verdicts = claims(&c, &mut rows);
     let mut finals: Vec<(String, Robust)> = Vec::new();
+    let mut flips: Vec<(String, Vec<String>)> = Vec::new();
     for (line, (id, v)) in rows.lines().zip(&verdicts) {
         let at: Vec<Option<bool>> = neighbours
             .iter()
@@ -234,6 +235,13 @@ pub fn render(
             .map(|(n, x)| format!("{}: {}", n.label, short(*x)))
             .collect();
         let r = Robust::of(*v, &at);
+        let differ: Vec<String> = neighbours
+            .iter()
+            .zip(&at)
+            .filter(|(_, x)| x.is_some() && *x != v)
+            .map(|(n, _)| n.label.clone())
+            .collect();
+        flips.push((id.clone(), differ));
         let _ = writeln!(
             o,
             "{line} {} | {} |",
@@ -247,7 +255,7 @@ pub fn render(
         finals.push((id.clone(), r));
     }
     controls_table(&mut o, &c);
-    diagnosis(&mut o, &c, &finals);
+    diagnosis(&mut o, &c, &finals, &flips);
 
     let _ = writeln!(o, "\n## Every grid point\n\n| point | runs | τ_c (MCS) | τ_c (cycles) | rate (1/MCS) | R² | ln e drop | MSD slope (sites²/MCS) | T1 pairs per sub-step | e final | cavity gone |\n|---|---|---|---|---|---|---|---|---|---|---|");
     for g in groups {
@@ -778,7 +786,12 @@ fn controls_table(o: &mut String, c: &Ctx) {
 }
 
 /// For each claim that does not reproduce (or is fragile), the measured reason.
-fn diagnosis(o: &mut String, c: &Ctx, finals: &[(String, Robust)]) {
+fn diagnosis(
+    o: &mut String,
+    c: &Ctx,
+    finals: &[(String, Robust)],
+    flips: &[(String, Vec<String>)],
+) {
     let s = c.s;
     let big = s.ratios[3];
     let bad: Vec<&(String, Robust)> = finals
@@ -982,7 +995,47 @@ fn diagnosis(o: &mut String, c: &Ctx, finals: &[(String, Robust)]) {
                         )
                     })
                     .collect();
-                format!("the centre of mass of a small cavity is the centre of few sites, and runs whose cavity vanished are left out. {}.", cells.join("; "))
+                let sig: Vec<String> = s
+                    .ratios
+                    .iter()
+                    .filter(|&&r| {
+                        g_stat(c.size(r, false), |x| x.analysis.msd.map(|m| m.slope))
+                            .is_some_and(|d| d.n > 1 && d.mean / d.stderr > Z_DIFFERENT)
+                    })
+                    .map(|r| format!("ratio {r}"))
+                    .collect();
+                format!(
+                    "runs whose cavity vanished are left out; the slope of (R_CM − R₀)² is above 0 by more than {Z_DIFFERENT} SE at {} (at 9°). {}.",
+                    if sig.is_empty() { "no size".to_string() } else { sig.join(", ") },
+                    cells.join("; ")
+                )
+            }
+            "3" => {
+                let r: Vec<Option<GroupStats>> =
+                    s.angles.iter().map(|&a| g_stat(c.ell(a), rate)).collect();
+                let steps: Vec<String> = s
+                    .angles
+                    .windows(2)
+                    .zip(r.windows(2))
+                    .map(|(a, w)| format!("{}° → {}°: z = {}", a[0], a[1], z_text(z(w[1], w[0]))))
+                    .collect();
+                let cells: Vec<String> = s
+                    .angles
+                    .iter()
+                    .zip(&r)
+                    .map(|(a, g)| {
+                        format!(
+                            "{a}°: rate {} /MCS, ln e drop {}",
+                            sci(*g),
+                            pm(g_stat(c.ell(*a), drop), 3)
+                        )
+                    })
+                    .collect();
+                format!(
+                    "the rate must grow from angle to angle and the largest beat the smallest by more than {Z_DIFFERENT} SE; measured steps {}. {}.",
+                    steps.join(", "),
+                    cells.join("; ")
+                )
             }
             "8" => {
                 let base = |p: &Point| {
@@ -1018,14 +1071,23 @@ fn diagnosis(o: &mut String, c: &Ctx, finals: &[(String, Robust)]) {
             }
             _ => "the row above gives the numbers the rule was applied to.".to_string(),
         };
-        let _ = writeln!(
-            o,
-            "- **Claim {id}** ({}): {why}",
-            match r {
-                Robust::Fragile => "fragile",
-                _ => "does not reproduce",
-            }
-        );
+        let away = flips
+            .iter()
+            .find(|(i, _)| i == id)
+            .map(|(_, v)| v.clone())
+            .unwrap_or_default();
+        let status = match r {
+            Robust::Fragile => format!(
+                "fragile: reproduces at the defaults, not at {}",
+                away.join(", ")
+            ),
+            Robust::DoesNot(true) => format!(
+                "does not reproduce at the defaults; does at {}",
+                away.join(", ")
+            ),
+            _ => "does not reproduce".to_string(),
+        };
+        let _ = writeln!(o, "- **Claim {id}** ({status}): {why}");
     }
     let _ = writeln!(o);
 }
