@@ -4,7 +4,7 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use froth::engine::Sampler;
 use froth::hamiltonian::IntegerEnergy;
-use froth::{init, Config};
+use froth::init;
 
 fn study_mcs(c: &mut Criterion) {
     let mut g = c.benchmark_group("kernel");
@@ -15,7 +15,7 @@ fn study_mcs(c: &mut Criterion) {
         (5, Sampler::Skip),
         (5, Sampler::Stripes),
     ] {
-        let mut cfg = Config::default();
+        let mut cfg = froth::bench::study_workload_config();
         cfg.model.neighbor_order = order;
         cfg.engine.sampler = sampler;
         let mut sim = init::prepare(&cfg).unwrap();
@@ -43,7 +43,7 @@ fn study_mcs(c: &mut Criterion) {
 /// ΔH alone, floating-point and integer forms, over a fixed list of moves on the study's foam.
 fn delta_h(c: &mut Criterion) {
     let mut g = c.benchmark_group("delta_h");
-    let sim = init::prepare(&Config::default()).unwrap();
+    let sim = init::prepare(&froth::bench::study_workload_config()).unwrap();
     let (w, h) = (sim.grid.width(), sim.grid.height());
     let moves: Vec<(usize, u32, u32)> = (0..4096)
         .map(|i| {

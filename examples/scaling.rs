@@ -33,7 +33,7 @@ fn main() {
         let mut row = Vec::new();
         let mut sites = 0;
         for sampler in [Sampler::Naive, Sampler::Skip, Sampler::Stripes] {
-            let mut cfg = Config::default();
+            let mut cfg = froth::bench::study_workload_config();
             cfg.model.boundary_y = BoundaryY::Periodic;
             cfg.cavity.area_ratio = 0.0;
             cfg.foam.bubbles_x = n;
@@ -65,7 +65,7 @@ fn main() {
             (Sampler::Skip, 1.0),
             (Sampler::Skip, 2.0),
         ] {
-            let mut cfg = Config::default();
+            let mut cfg = froth::bench::study_workload_config();
             cfg.model.neighbor_order = order;
             cfg.model.j_wall = j_wall;
             cfg.engine.sampler = sampler;

@@ -140,6 +140,17 @@ fn unknown_workload(name: &str) -> crate::error::FrothError {
     )
 }
 
+/// The study's foam as the benchmarks have always timed it (hexagonal start, T = 2, λ = 2:
+/// the defaults before the regime map chose others), pinned so that figures in
+/// docs/performance.md stay comparable whatever the defaults become.
+pub fn study_workload_config() -> Config {
+    let mut c = Config::default();
+    c.foam.init = InitSource::Generated(crate::config::Arrangement::Hexagonal);
+    c.protocol.temperature = 2.0;
+    c.model.lambda_bubble = 2.0;
+    c
+}
+
 /// Runs one workload for `mcs` timed MCS (after its warm-up) with the given engine.
 pub fn run_workload(
     name: &str,
@@ -160,7 +171,7 @@ pub fn run_workload(
         "study-63" | "study-99" => {
             let mut cfg = Config {
                 engine: engine.clone(),
-                ..Config::default()
+                ..study_workload_config()
             };
             cfg.foam.bubble_area = if name == "study-63" { 63 } else { 99 };
             let per_cycle = cfg.mcs_per_cycle();
@@ -176,7 +187,7 @@ pub fn run_workload(
         "large" => {
             let mut cfg = Config {
                 engine: engine.clone(),
-                ..Config::default()
+                ..study_workload_config()
             };
             cfg.model.boundary_y = BoundaryY::Periodic;
             cfg.cavity.area_ratio = 0.0;
