@@ -78,6 +78,7 @@ j_bubble_cavity = {jbc}
 # Every site–wall neighbour pair costs this.
 j_wall = {jw}
 # Area stiffness λ in λ·(A − A_target)². The cavity's is 0: its area is fixed implicitly.
+# The default λ, temperature and start were chosen by `froth calibrate` (docs/regime.md).
 lambda_bubble = {lb}
 lambda_cavity = {lc}
 
@@ -113,7 +114,7 @@ cycles = {cycles}
 # After each slide: hot_mcs MCS at `temperature`, then cold_mcs MCS at T = 0.
 hot_mcs = {hot}
 cold_mcs = {cold}
-# Fluctuation temperature of the hot phase; 0 = shear-only control.
+# Fluctuation temperature of the hot phase; 0 = shear-only control (default: docs/regime.md).
 temperature = {temp}
 # Apply each slide in this many equal steps, the MCS split between them (1 = the study).
 incremental = {inc}
