@@ -170,4 +170,15 @@ fn a_rerun_skips_complete_runs_and_finishes_the_rest_identically() {
     changed[0].config.protocol.hot_mcs = 6;
     let e = execute(&changed, &out, Shard::WHOLE, 1, &stop, &|_, _, _, _| {}).unwrap_err();
     assert!(e.to_string().contains("differs"), "{e}");
+
+    // Comments of a run's config.toml (they change with froth's version) are not values.
+    let cfg = out.join("runs").join(&runs[0].name).join("config.toml");
+    let text = std::fs::read_to_string(&cfg).unwrap();
+    std::fs::write(
+        &cfg,
+        format!("# an older froth's comment\n{}", text.replace("# ", "#  ")),
+    )
+    .unwrap();
+    let fourth = execute(&runs, &out, Shard::WHOLE, 1, &stop, &|_, _, _, _| {}).unwrap();
+    assert_eq!((fourth.finished, fourth.skipped), (0, 12));
 }

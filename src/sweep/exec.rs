@@ -8,7 +8,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::{RunSpec, Shard};
-use crate::config::render_toml;
+use crate::config::{render_toml, Config};
 use crate::error::{FrothError, Result};
 use crate::experiment::{self, output::is_complete, Hooks, Outcome};
 
@@ -32,14 +32,19 @@ pub fn run_dir(out: &Path, run: &RunSpec) -> PathBuf {
     out.join("runs").join(&run.name)
 }
 
-/// A run directory must hold the run's own config, or the sweep file changed under it.
+/// A run directory must hold the run's own config (the same values), or the sweep file changed
+/// under it.
 fn check_same_config(dir: &Path, run: &RunSpec) -> Result<()> {
     let path = dir.join("config.toml");
     let text = std::fs::read_to_string(&path).map_err(|e| FrothError::Input {
         path: path.clone(),
         message: format!("cannot read: {e}"),
     })?;
-    if text != render_toml(&run.config) {
+    // The same values, however the file's comments read (they change with froth's version).
+    let same = text == render_toml(&run.config)
+        || Config::from_toml_str(&text, &path.display().to_string(), None)
+            .is_ok_and(|c| c == run.config);
+    if !same {
         return Err(FrothError::Input {
             path,
             message: "this run's config differs from what the sweep now asks for (the sweep file changed?); use another --out or remove the run directory".into(),
