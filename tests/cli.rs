@@ -289,3 +289,105 @@ fn bench_prints_one_json_line_per_workload() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown workload `nope`"));
 }
+
+#[test]
+fn set_overrides_keys_records_them_and_refuses_bad_ones() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = write_small_config(tmp.path());
+    let out = tmp.path().join("run");
+    let o = froth()
+        .arg("run")
+        .arg(&cfg)
+        .args([
+            "--set",
+            "protocol.cycles=1",
+            "--set",
+            "protocol.temperature=1.25",
+            "--set",
+            "foam.init=hexagonal",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let resolved = std::fs::read_to_string(out.join("config.toml")).unwrap();
+    for line in [
+        "cycles = 1",
+        "temperature = 1.25",
+        "init = \"hexagonal\"",
+        "bubbles_x = 8",
+    ] {
+        assert!(
+            resolved.lines().any(|l| l == line),
+            "config.toml lacks `{line}`"
+        );
+    }
+    // The resolved config repeats the run.
+    let again = tmp.path().join("again");
+    assert!(run_into(&out.join("config.toml"), &again).status.success());
+    assert_eq!(
+        std::fs::read(out.join("timeseries.csv")).unwrap(),
+        std::fs::read(again.join("timeseries.csv")).unwrap()
+    );
+    let cases: [(&str, &str); 5] = [
+        ("protocol.temprature=1", "protocol.temprature"),
+        ("protocol.temperature=-1", "≥ 0"),
+        ("protocol.temperature", "KEY=VALUE"),
+        ("protocol.cycles=abc", "protocol.cycles"),
+        ("seed=3", "--seed"),
+    ];
+    for (arg, needle) in cases {
+        let bad = tmp.path().join("bad");
+        let o = froth()
+            .arg("run")
+            .arg(&cfg)
+            .args(["--set", arg, "--out"])
+            .arg(&bad)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "--set {arg}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.lines().count(), 1, "one line for --set {arg}: {err}");
+        assert!(err.contains(needle), "--set {arg}: {err}");
+        assert!(!bad.exists(), "nothing written for --set {arg}");
+    }
+}
+
+#[test]
+fn sweep_set_applies_to_every_run_and_not_to_swept_keys() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sweep = tmp.path().join("s.toml");
+    std::fs::write(
+        &sweep,
+        "replicates = 1\n[set]\n\"protocol.cycles\" = 2\n\"protocol.hot_mcs\" = 5\n\"protocol.cold_mcs\" = 5\n\
+         foam = { bubbles_x = 6, bubbles_y = 6, bubble_area = 30 }\n\"cavity.area_ratio\" = 3\n\
+         [grid]\n\"protocol.max_angle_deg\" = [9, 27]\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let o = froth()
+        .arg("sweep")
+        .arg(&sweep)
+        .args(["--jobs", "2", "--set", "protocol.cycles=1", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for run in ["p000-r00", "p001-r00"] {
+        let text = std::fs::read_to_string(out.join("runs").join(run).join("config.toml")).unwrap();
+        assert!(
+            text.lines().any(|l| l == "cycles = 1"),
+            "{run}: --set wins over [set]"
+        );
+    }
+    let o = froth()
+        .arg("sweep")
+        .arg(&sweep)
+        .args(["--set", "protocol.max_angle_deg=18", "--out"])
+        .arg(tmp.path().join("out2"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("swept by the grid"));
+}

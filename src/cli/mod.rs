@@ -36,8 +36,12 @@ pub enum Command {
         /// Override the config's seed.
         #[arg(long)]
         seed: Option<u64>,
+        /// Set a config key (repeatable; dotted as in `froth config`), e.g.
+        /// `--set protocol.temperature=1.5`; recorded in the run's config.toml.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
         /// Continue the killed or interrupted run in DIR from its last checkpoint.
-        #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "out", "seed"])]
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "out", "seed", "set"])]
         resume: Option<PathBuf>,
     },
     /// Print the full default config, commented.
@@ -61,6 +65,10 @@ pub enum Command {
         /// Only write sweep.csv and groups.csv from the runs already complete.
         #[arg(long)]
         aggregate_only: bool,
+        /// Set a config key for every run (repeatable), over the file's `[set]`, e.g.
+        /// `--set protocol.cycles=40`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// Regenerate the study's figures (SVG, PNG, CSV) and docs-ready reproduction.md.
     Paper {
@@ -173,7 +181,11 @@ pub fn execute(cli: Cli) -> Result<i32> {
             shard,
             merge,
             aggregate_only,
-        } => study::sweep_command(&sweep, out, jobs, shard, &merge, aggregate_only),
+            set,
+        } => {
+            let sets = parse_sets(&set)?;
+            study::sweep_command(&sweep, out, jobs, shard, &merge, aggregate_only, &sets)
+        }
         Command::Bench {
             workloads,
             mcs,
@@ -197,12 +209,28 @@ pub fn execute(cli: Cli) -> Result<i32> {
             resume: Some(dir), ..
         } => run::run(None, &dir),
         Command::Run {
-            config, out, seed, ..
+            config,
+            out,
+            seed,
+            set,
+            ..
         } => {
             let mut cfg = match &config {
                 Some(path) => Config::from_file(path)?,
                 None => Config::default(),
             };
+            let sets = parse_sets(&set)?;
+            if sets.iter().any(|(k, _)| k == "seed") {
+                return Err(FrothError::config(
+                    "--set",
+                    "seed",
+                    "the seed has its own flag: --seed N",
+                ));
+            }
+            if !sets.is_empty() {
+                let dir = config.as_deref().and_then(froth::config::containing_dir);
+                cfg = froth::sweep::apply_overrides(&cfg, &sets, "--set", "", "", dir.as_deref())?;
+            }
             if let Some(s) = seed {
                 cfg.seed = s;
             }
@@ -210,6 +238,13 @@ pub fn execute(cli: Cli) -> Result<i32> {
             run::run(Some(&cfg), &out)
         }
     }
+}
+
+/// The `--set KEY=VALUE` arguments, parsed.
+fn parse_sets(args: &[String]) -> Result<Vec<(String, toml::Value)>> {
+    args.iter()
+        .map(|a| froth::sweep::parse_assignment(a))
+        .collect()
 }
 
 /// Threads to use when `--jobs` is not given: every core.

@@ -16,9 +16,13 @@ pub(super) fn sweep_command(
     shard: Option<froth::sweep::Shard>,
     merge: &[PathBuf],
     aggregate_only: bool,
+    sets: &[(String, toml::Value)],
 ) -> Result<i32> {
     use froth::sweep::{aggregate, execute, merge_shards, Shard, SweepSpec};
-    let spec = SweepSpec::from_file(file)?;
+    let mut spec = SweepSpec::from_file(file)?;
+    if !sets.is_empty() {
+        spec.add_command_line_sets(sets)?;
+    }
     let runs = spec.runs()?;
     let out = out.unwrap_or_else(|| {
         let stem = file

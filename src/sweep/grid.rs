@@ -42,6 +42,14 @@ pub fn apply_overrides(
     base_dir: Option<&Path>,
 ) -> Result<Config> {
     let context = section;
+    // The key as the user wrote it, under its table (`set.x`) unless it came bare (`--set x`).
+    let named = |key: &str| {
+        if context.is_empty() {
+            key.to_string()
+        } else {
+            format!("{context}.{key}")
+        }
+    };
     let mut table: toml::Table = toml::from_str(&render_toml(base)).map_err(|e| {
         FrothError::config(file, "base", format!("cannot re-read the base config: {e}"))
     })?;
@@ -49,7 +57,7 @@ pub fn apply_overrides(
         if key == "seed" {
             return Err(FrothError::config(
                 file,
-                &format!("{context}.seed"),
+                &named("seed"),
                 "the seed is not a sweep key: set the sweep's top-level `seed` and `replicates`",
             ));
         }
@@ -62,7 +70,7 @@ pub fn apply_overrides(
                 _ => {
                     return Err(FrothError::config(
                         file,
-                        &format!("{context}.{key}"),
+                        &named(key),
                         format!(
                         "no such config key (`{s}` is not a config section; see `froth config`)"
                     ),
@@ -73,7 +81,7 @@ pub fn apply_overrides(
         let Some(old) = t.get(*last) else {
             return Err(FrothError::config(
                 file,
-                &format!("{context}.{key}"),
+                &named(key),
                 "no such config key (see `froth config` for every key)",
             ));
         };
@@ -82,7 +90,7 @@ pub fn apply_overrides(
             (toml::Value::Table(_), toml::Value::Table(_)) if sections.is_empty() => {
                 return Err(FrothError::config(
                     file,
-                    &format!("{context}.{key}"),
+                    &named(key),
                     "is a config section, not a key",
                 ))
             }
@@ -97,5 +105,46 @@ pub fn apply_overrides(
             format!("cannot write the overridden config: {e}"),
         )
     })?;
-    Config::from_toml_str(&text, &format!("{file} ({label})"), base_dir)
+    let source = if label.is_empty() {
+        file.to_string()
+    } else {
+        format!("{file} ({label})")
+    };
+    Config::from_toml_str(&text, &source, base_dir).map_err(|e| match e {
+        // Line numbers point into the config rebuilt here, not into anything the user wrote.
+        FrothError::Config { file, key, message } => {
+            let message = match message.rfind(" (line ") {
+                Some(i) if message.ends_with(')') => message[..i].to_string(),
+                _ => message,
+            };
+            FrothError::Config { file, key, message }
+        }
+        other => other,
+    })
+}
+
+/// Parses one `--set KEY=VALUE`: the value is read as TOML (`9.0`, `20`, `"voronoi"`,
+/// `[1, 2]`), and a bare word that is not TOML as a string (`foam.init=voronoi`).
+pub fn parse_assignment(arg: &str) -> Result<(String, toml::Value)> {
+    let bad = |m: String| FrothError::config("--set", arg, m);
+    let Some((key, value)) = arg.split_once('=') else {
+        return Err(bad(
+            "expected KEY=VALUE with a dotted config key, e.g. --set protocol.temperature=1.5"
+                .into(),
+        ));
+    };
+    let (key, value) = (key.trim(), value.trim());
+    if key.is_empty() || key.split('.').any(str::is_empty) {
+        return Err(bad(format!(
+            "`{key}` is not a dotted config key (e.g. protocol.temperature; see `froth config`)"
+        )));
+    }
+    if value.is_empty() {
+        return Err(bad(format!("no value after `{key}=`")));
+    }
+    let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(value.to_string()));
+    Ok((key.to_string(), parsed))
 }

@@ -12,7 +12,7 @@ use crate::config::Config;
 
 pub use aggregate::{aggregate, merge_shards, quantities, GroupStats, RunRecord, QUANTITIES};
 pub use exec::{execute, ExecReport};
-pub use grid::{apply_overrides, expand_grid};
+pub use grid::{apply_overrides, expand_grid, parse_assignment};
 pub use shard::Shard;
 pub use spec::SweepSpec;
 

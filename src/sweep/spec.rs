@@ -173,6 +173,28 @@ impl SweepSpec {
         Ok(plan(points, self.replicates, self.seed))
     }
 
+    /// Adds `--set` assignments from the command line: fixed for every run, after (so over)
+    /// the file's `[set]`; a key the grid sweeps is refused, as is any key or value the config
+    /// does not allow (named as `--set KEY`).
+    pub fn add_command_line_sets(&mut self, sets: &[(String, toml::Value)]) -> Result<()> {
+        for (key, _) in sets {
+            if self.axes.iter().any(|(k, _)| k == key) {
+                return Err(FrothError::config(
+                    "--set",
+                    key,
+                    format!(
+                        "is swept by the grid of {}; a key is either set or swept",
+                        self.file
+                    ),
+                ));
+            }
+        }
+        apply_overrides(&self.base, sets, "--set", "", "", self.base_dir.as_deref())?;
+        self.set.extend(sets.iter().cloned());
+        self.runs()?;
+        Ok(())
+    }
+
     /// The swept keys, in column order.
     pub fn keys(&self) -> Vec<String> {
         self.axes.iter().map(|(k, _)| k.clone()).collect()
