@@ -387,16 +387,16 @@ pub fn draw(n: u32, groups: &[Group], s: &Scale, t: f64, dir: &Path) -> Result<(
                 p.shape == CavityShape::Ellipse && p.ratio == s.ratios[3] && !p.large_bubbles
             };
             if let Some(g) = find(groups, |p| base(p) && p.angle == 0.0 && p.temperature == t) {
-                items.push((format!("thermal only, T = {t}"), g, 7));
+                items.push((format!("thermal only, T = {t}"), g, 8));
             }
             if let Some(g) = find(groups, |p| {
                 base(p) && p.angle == 0.0 && p.temperature == 0.0
             }) {
-                items.push(("neither (T = 0, no shear)".to_string(), g, 6));
+                items.push(("neither (T = 0, no shear)".to_string(), g, 9));
             }
             for (i, &a) in s.shear_only_angles.iter().enumerate() {
                 if let Some(g) = find(groups, |p| base(p) && p.angle == a && p.temperature == 0.0) {
-                    items.push((format!("shear only {a}°, T = 0"), g, 3 + (i % 3)));
+                    items.push((format!("shear only {a}°, T = 0"), g, 3 + i));
                 }
             }
             let controls = items.clone();

@@ -47,15 +47,19 @@ pub struct Figure {
     pub panel_size: (u32, u32),
 }
 
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-    RGBColor(255, 127, 14),
-    RGBColor(23, 190, 207),
-    RGBColor(140, 86, 75),
-    RGBColor(127, 127, 127),
+/// Paul Tol's "muted" scheme (distinct under the common colour-vision deficiencies) and a grey:
+/// ten colours, so no figure needs to reuse one.
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(51, 34, 136),
+    RGBColor(204, 102, 119),
+    RGBColor(17, 119, 51),
+    RGBColor(136, 204, 238),
+    RGBColor(153, 153, 51),
+    RGBColor(136, 34, 85),
+    RGBColor(68, 170, 153),
+    RGBColor(221, 204, 119),
+    RGBColor(170, 68, 153),
+    RGBColor(119, 119, 119),
 ];
 
 pub fn color(i: usize) -> RGBColor {
@@ -92,6 +96,37 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     }
     let pad = 0.05 * (hi - lo);
     (lo - pad, hi + pad)
+}
+
+/// The corner whose quarter-box (45 % of the width, 45 % of the height) holds the fewest data
+/// points and error-bar ends, for the legend: legends stay clear of the data.
+fn legend_corner(chart: &Chart, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> SeriesLabelPosition {
+    let (w, h) = ((x1 - x0).max(1e-300), (y1 - y0).max(1e-300));
+    let mut counts = [0usize; 4]; // upper right, upper left, lower right, lower left
+    for s in &chart.series {
+        for p in &s.points {
+            let e = if p.2.is_finite() { p.2 } else { 0.0 };
+            for y in [p.1 - e, p.1, p.1 + e] {
+                if !(p.0.is_finite() && y.is_finite()) {
+                    continue;
+                }
+                let (u, v) = ((p.0 - x0) / w, (y - y0) / h);
+                let (right, left, up, down) = (u > 0.55, u < 0.45, v > 0.55, v < 0.45);
+                counts[0] += usize::from(right && up);
+                counts[1] += usize::from(left && up);
+                counts[2] += usize::from(right && down);
+                counts[3] += usize::from(left && down);
+            }
+        }
+    }
+    let best = (0..4).min_by_key(|&i| (counts[i], i)).unwrap_or(0);
+    [
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::LowerRight,
+        SeriesLabelPosition::LowerLeft,
+    ][best]
+        .clone()
 }
 
 fn draw_chart<DB: DrawingBackend>(
@@ -179,7 +214,7 @@ fn draw_chart<DB: DrawingBackend>(
             .label_font((FAMILY, 13))
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(180, 180, 180))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(legend_corner(chart, (x0, x1), (y0, y1)))
             .draw()
             .map_err(|e| err(&e))?;
     }
