@@ -128,7 +128,10 @@ fn the_held_cavity_variant_holds_the_cavity_and_nothing_else() {
         .config(&s, &base);
         assert_eq!(free.model.lambda_cavity, 0.0);
     }
+    // The neighbours run every claim's points, the held variant last (so the others keep their
+    // run indices and seeds), and no calibration point.
     let claims = claim_points(&s, base.protocol.temperature);
-    assert!(claims.iter().all(|p| !p.hold_cavity));
+    let first_held = claims.iter().position(|p| p.hold_cavity).unwrap();
+    assert!(claims[first_held..].iter().all(|p| p.hold_cavity));
     assert!(claims.len() < all.len());
 }

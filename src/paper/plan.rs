@@ -186,13 +186,13 @@ pub fn points(scale: &Scale, t: f64) -> Vec<Point> {
     unique
 }
 
-/// The points the claims need (no calibration scan, no held-cavity variant): what is run at
-/// each neighbour of the defaults to test the verdicts' robustness.
+/// The points the claims need (every point but the calibration scan; the held-cavity variant
+/// last): what is run at each neighbour of the defaults to test the verdicts' robustness.
 pub fn claim_points(scale: &Scale, t: f64) -> Vec<Point> {
     let calibration = |p: &Point| p.temperature != t && p.temperature != 0.0;
     points(scale, t)
         .into_iter()
-        .filter(|p| !p.hold_cavity && !calibration(p))
+        .filter(|p| !calibration(p))
         .collect()
 }
 
