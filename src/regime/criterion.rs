@@ -323,3 +323,58 @@ pub fn decide(cells: &[Cell], crit: &Criterion, angles: &[f64]) -> Decision {
         .collect();
     Decision { angles }
 }
+
+/// `regime_candidates.csv`: every candidate at every angle, as judged, best first per angle.
+pub fn csv(d: &Decision) -> crate::error::Result<Vec<u8>> {
+    use crate::error::FrothError;
+    let err = |e: csv::Error| FrothError::io("cannot encode csv", std::io::Error::other(e));
+    let num = |x: f64| {
+        if x.is_nan() {
+            String::new()
+        } else {
+            format!("{x}")
+        }
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "angle_deg",
+        "rank",
+        "start",
+        "temperature",
+        "lambda",
+        "drop_shear_and_temperature",
+        "drop_thermal_only",
+        "drop_shear_only",
+        "separation_se",
+        "qualifies",
+        "chosen",
+        "shortfalls",
+    ])
+    .map_err(err)?;
+    for a in &d.angles {
+        for (rank, c) in a.candidates.iter().enumerate() {
+            let chosen = a.chosen.as_ref() == Some(c);
+            w.write_record([
+                format!("{}", a.angle),
+                (rank + 1).to_string(),
+                start_name(c.start).to_string(),
+                format!("{}", c.temperature),
+                format!("{}", c.lambda),
+                num(c.both),
+                num(c.thermal),
+                num(c.shear),
+                num(c.separation),
+                c.qualifies().to_string(),
+                chosen.to_string(),
+                c.shortfalls
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            ])
+            .map_err(err)?;
+        }
+    }
+    w.into_inner()
+        .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e.to_string())))
+}

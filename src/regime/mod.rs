@@ -297,6 +297,9 @@ pub fn calibrate(
     let map_csv = fig_dir.join("regime_map.csv");
     write_atomic(&map_csv, &table::csv(&cells)?)?;
     outcome.files.push(map_csv);
+    let candidates_csv = fig_dir.join("regime_candidates.csv");
+    write_atomic(&candidates_csv, &criterion::csv(&decision)?)?;
+    outcome.files.push(candidates_csv);
     outcome
         .files
         .extend(figures::draw(&cells, &scale, &decision, &fig_dir)?);

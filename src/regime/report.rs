@@ -137,6 +137,26 @@ pub fn render(i: &Inputs) -> String {
         let pts: Vec<String> = i.refined.iter().map(|(p, _)| label(*p)).collect();
         let _ = writeln!(o, "  Points refined: {}.", pts.join("; "));
     }
+    let failed: usize = i.cells.iter().map(|c| c.failed_runs).sum();
+    if failed > 0 {
+        let mut at: Vec<String> = Vec::new();
+        for c in i.cells.iter().filter(|c| c.failed_runs > 0) {
+            let k = format!(
+                "{} start, λ = {}",
+                start_name(c.point.start),
+                c.point.lambda
+            );
+            if !at.contains(&k) {
+                at.push(k);
+            }
+        }
+        let _ = writeln!(
+            o,
+            "\n{failed} runs could not start: their initial foam failed the start-up check (a bubble more than {:.0} % off its target area after healing); they count against their cell's health and enter no mean. They occurred at: {}.",
+            crate::init::AREA_TOLERANCE * 100.0,
+            at.join("; ")
+        );
+    }
     let _ = writeln!(
         o,
         "\nRounding is the ln e drop between the end of the first cycle (the transient) and the end of the run, per run (`log_e_drop` of `summary.json`); errors are standard errors of the mean over seeds. A run whose cavity vanished enters no mean.\n"
@@ -255,7 +275,7 @@ Of the qualifying candidates the largest separation wins; ties go to the smaller
     for a in &i.decision.angles {
         let _ = writeln!(
             o,
-            "### Candidates at {}°, best first (the first 12 of {})\n\n| start | T | λ | shear + temperature | thermal only | shear only (T = 0) | separation (SE) | verdict |\n|---|---|---|---|---|---|---|---|",
+            "### Candidates at {}°, best first (the first 12 of {}; all in `figures/regime_candidates.csv`)\n\n| start | T | λ | shear + temperature | thermal only | shear only (T = 0) | separation (SE) | verdict |\n|---|---|---|---|---|---|---|---|",
             a.angle,
             a.candidates.len()
         );
@@ -267,7 +287,7 @@ Of the qualifying candidates the largest separation wins; ties go to the smaller
     let _ = writeln!(o, "## The maps\n");
     let _ = writeln!(
         o,
-        "Each map has one panel per start; the chosen point is outlined. Every map's data is beside it as `figures/<name>.csv`, and `figures/regime_map.csv` holds every cell (runs, ln e drop ± SE, R², T1 per sub-step, fragmented runs, area / target mean and spread, vanished cavities).\n"
+        "Each map has one panel per start; the chosen point is outlined. Every map's data is beside it as `figures/<name>.csv`; `figures/regime_map.csv` holds every cell (runs, ln e drop ± SE, R², T1 per sub-step, fragmented runs, area / target mean and spread, vanished cavities, runs that could not start) and `figures/regime_candidates.csv` every candidate at every angle with its separation and the rules it breaks.\n"
     );
     for stem in stems(s) {
         let _ = writeln!(o, "![{stem}](figures/{stem}.png)\n");
