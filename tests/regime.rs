@@ -378,6 +378,10 @@ fn calibrate_quick_writes_the_maps_and_the_report_and_resumes() {
     ] {
         assert!(report.contains(needle), "regime.md lacks {needle}");
     }
+    let judged = std::fs::read_to_string(out.join("figures/regime_candidates.csv")).unwrap();
+    assert!(judged.starts_with("angle_deg,rank,start,temperature,lambda,"));
+    let chosen = judged.lines().filter(|l| l.contains(",true,true,")).count();
+    assert!(chosen <= Scale::quick().sheared_angles().len());
     let map = std::fs::read(out.join("figures/regime_map.csv")).unwrap();
     let cells = table::read_csv(&map, "regime_map.csv").unwrap();
     let s = Scale::quick();
