@@ -391,3 +391,35 @@ fn sweep_set_applies_to_every_run_and_not_to_swept_keys() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("swept by the grid"));
 }
+
+#[test]
+fn a_sweep_run_that_cannot_start_is_named_and_the_rest_are_aggregated() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sweep = tmp.path().join("s.toml");
+    // λ = 0 leaves a Voronoi start far off its target areas: the start-up check refuses it.
+    std::fs::write(
+        &sweep,
+        "replicates = 1\n[set]\n\"protocol.cycles\" = 1\n\"protocol.hot_mcs\" = 5\n\"protocol.cold_mcs\" = 5\n\
+         foam = { bubbles_x = 6, bubbles_y = 6, bubble_area = 30, init = \"voronoi\" }\n\
+         \"cavity.area_ratio\" = 3\n[grid]\n\"model.lambda_bubble\" = [2.0, 0.0]\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let o = froth()
+        .arg("sweep")
+        .arg(&sweep)
+        .args(["--jobs", "2", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("error: run p001-r00: initial foam"), "{err}");
+    let table = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert_eq!(
+        table.lines().count(),
+        2,
+        "the header and the run that finished"
+    );
+    assert!(table.lines().nth(1).unwrap().starts_with("p000-r00,"));
+}

@@ -18,7 +18,8 @@ pub(super) fn sweep_command(
     aggregate_only: bool,
     sets: &[(String, toml::Value)],
 ) -> Result<i32> {
-    use froth::sweep::{aggregate, execute, merge_shards, Shard, SweepSpec};
+    use froth::sweep::exec::execute_all;
+    use froth::sweep::{aggregate, merge_shards, Shard, SweepSpec};
     let mut spec = SweepSpec::from_file(file)?;
     if !sets.is_empty() {
         spec.add_command_line_sets(sets)?;
@@ -39,15 +40,28 @@ pub(super) fn sweep_command(
     } else if !aggregate_only {
         let shard = shard.unwrap_or(Shard::WHOLE);
         let jobs = jobs.unwrap_or_else(default_jobs);
-        let report = execute(&runs, &out, shard, jobs, &STOP, &|run, k, n, secs| {
+        let report = execute_all(&runs, &out, shard, jobs, &STOP, &|run, k, n, secs| {
             eprintln!("[{k}/{n}] {} done in {secs:.1} s", run.name);
         })?;
+        // A run that fails stops no other and does not keep the others out of the tables.
+        for (name, e) in &report.failed {
+            eprintln!("error: run {name}: {e}");
+        }
         eprintln!(
-            "{} runs finished, {} already complete, {} interrupted",
-            report.finished, report.skipped, report.interrupted
+            "{} runs finished, {} already complete, {} interrupted, {} failed",
+            report.finished,
+            report.skipped,
+            report.interrupted,
+            report.failed.len()
         );
         if report.interrupted > 0 {
             code = INTERRUPTED;
+        } else if !report.failed.is_empty() {
+            code = if report.failed.iter().all(|(_, e)| e.is_bad_input()) {
+                2
+            } else {
+                1
+            };
         }
     }
     let records = aggregate(&runs, &spec.keys(), &out)?;
