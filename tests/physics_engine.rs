@@ -84,6 +84,27 @@ fn initial_foams_are_whole_and_near_target() {
     }
 }
 
+/// Without an area constraint (λ = 0, a dry coarsening foam) the start-up keeps every bubble
+/// whole but lets areas be what the seeding made them; with one, a foam far off its targets is
+/// still refused.
+#[test]
+fn a_foam_without_area_constraint_starts_whole() {
+    let text = "[model]\nboundary_y = \"periodic\"\nlambda_bubble = 0.0\n[foam]\ninit = \"voronoi\"\nbubbles_x = 12\nbubbles_y = 12\nbubble_area = 200\nrelax_mcs = 0\n[cavity]\narea_ratio = 0.0";
+    let cfg = froth::Config::from_toml_str(text, "test.toml", None).unwrap();
+    let sim = init::prepare(&cfg).expect("λ = 0 starts");
+    let health = foam_health(&sim.grid, &sim.cells);
+    assert_eq!(health.bubbles_fragmented, 0, "{health:?}");
+    assert_eq!(health.bubbles_alive, 144, "{health:?}");
+    assert!(
+        health.max_area_deviation > init::AREA_TOLERANCE,
+        "the seeded areas are free: {health:?}"
+    );
+    let stiff = text.replace("lambda_bubble = 0.0", "lambda_bubble = 0.05");
+    let cfg = froth::Config::from_toml_str(&stiff, "test.toml", None).unwrap();
+    let e = init::prepare(&cfg).err().expect("λ > 0 checks the areas");
+    assert!(e.to_string().contains("deviates"), "{e}");
+}
+
 #[test]
 fn same_seed_same_trajectory_other_seed_other_trajectory() {
     let run = |seed: u64| {

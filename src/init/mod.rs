@@ -283,7 +283,7 @@ fn relax(sim: &mut Simulation, config: &Config) -> Result<()> {
         merge_fragments(sim);
         sim.run_mcs(f.relax_mcs, 0.0);
         merge_fragments(sim);
-        outcome = check_relaxed(sim);
+        outcome = check_relaxed(sim, config.model.lambda_bubble > 0.0);
         if outcome.is_ok() || f.relax_mcs == 0 {
             break;
         }
@@ -294,7 +294,9 @@ fn relax(sim: &mut Simulation, config: &Config) -> Result<()> {
     outcome
 }
 
-fn check_relaxed(sim: &Simulation) -> Result<()> {
+/// Every bubble whole and, where an area constraint holds (`constrained`: λ > 0), within
+/// [`AREA_TOLERANCE`] of its own target. Without one (λ = 0, a coarsening foam) areas are free.
+fn check_relaxed(sim: &Simulation, constrained: bool) -> Result<()> {
     let health = foam_health(&sim.grid, &sim.cells);
     if health.bubbles_fragmented > 0 {
         return Err(FrothError::Init(format!(
@@ -302,7 +304,7 @@ fn check_relaxed(sim: &Simulation) -> Result<()> {
             health.bubbles_fragmented
         )));
     }
-    if health.max_area_deviation > AREA_TOLERANCE {
+    if constrained && health.max_area_deviation > AREA_TOLERANCE {
         return Err(FrothError::Init(format!(
             "a bubble's area deviates {:.1} % from its target after relaxation (allowed {:.0} %); raise foam.relax_mcs or model.lambda_bubble",
             100.0 * health.max_area_deviation,
