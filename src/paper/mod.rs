@@ -166,6 +166,10 @@ pub fn paper(
             &opts.command,
             &neighbours,
         );
+        let md = match regime_section(&fig_dir, opts.quick, &base)? {
+            Some(section) => md.replacen("## Claims", &format!("{section}## Claims"), 1),
+            None => md,
+        };
         let path = opts.out.join("reproduction.md");
         write_atomic(&path, md.as_bytes())?;
         files.push(path);
@@ -262,6 +266,45 @@ fn neighbour_verdicts(
         });
     }
     Ok(Some(out))
+}
+
+/// Where the defaults come from, when `froth calibrate` wrote its map beside the figures: the
+/// criterion's decision, recomputed from `regime_map.csv`, and the separation map.
+fn regime_section(fig_dir: &Path, quick: bool, base: &Config) -> Result<Option<String>> {
+    use crate::regime::{criterion, table, Scale as MapScale};
+    let path = fig_dir.join("regime_map.csv");
+    let Ok(bytes) = std::fs::read(&path) else {
+        return Ok(None);
+    };
+    let cells = table::read_csv(&bytes, &path.display().to_string())?;
+    let scale = if quick {
+        MapScale::quick()
+    } else {
+        MapScale::full()
+    };
+    let angles = scale.sheared_angles();
+    let d = criterion::decide(&cells, &scale.criterion, &angles);
+    let mut o = String::from("## Where the defaults come from\n\n");
+    match d.pick() {
+        Some(c) => {
+            let matches = base.protocol.temperature == c.temperature
+                && base.model.lambda_bubble == c.lambda
+                && base.foam.init == crate::config::InitSource::Generated(c.start);
+            o.push_str(&format!(
+                "`froth calibrate` mapped the rounding over start × T × λ × angle and its criterion picks {} (separation {:.1} SE over the larger control; thermal only {:.3}, shear only {:.3}, both {:.3}); the defaults of this report {}. The criterion, the maps and every candidate: [regime.md](regime.md).\n\n![separation at {}°](figures/regime_separation_{}deg.png)\n\n",
+                c.label(),
+                c.separation,
+                c.thermal,
+                c.shear,
+                c.both,
+                if matches { "are that choice" } else { "are **not** that choice" },
+                angles[0],
+                angles[0]
+            ));
+        }
+        None => o.push_str("`froth calibrate`'s map has no point that meets its criterion at any angle; see [regime.md](regime.md).\n\n"),
+    }
+    Ok(Some(o))
 }
 
 /// Whether every file of `outcome` exists and is not empty.
