@@ -101,7 +101,9 @@ fn a_foam_without_area_constraint_starts_whole() {
     );
     let stiff = text.replace("lambda_bubble = 0.0", "lambda_bubble = 0.05");
     let cfg = froth::Config::from_toml_str(&stiff, "test.toml", None).unwrap();
-    let e = init::prepare(&cfg).err().expect("λ > 0 checks the areas");
+    let Err(e) = init::prepare(&cfg) else {
+        panic!("λ > 0 checks the areas");
+    };
     assert!(e.to_string().contains("deviates"), "{e}");
 }
 
