@@ -396,12 +396,12 @@ fn sweep_set_applies_to_every_run_and_not_to_swept_keys() {
 fn a_sweep_run_that_cannot_start_is_named_and_the_rest_are_aggregated() {
     let tmp = tempfile::tempdir().unwrap();
     let sweep = tmp.path().join("s.toml");
-    // λ = 0 leaves a Voronoi start far off its target areas: the start-up check refuses it.
+    // λ = 0.05 leaves a Voronoi start far off its target areas: the start-up check refuses it.
     std::fs::write(
         &sweep,
         "replicates = 1\n[set]\n\"protocol.cycles\" = 1\n\"protocol.hot_mcs\" = 5\n\"protocol.cold_mcs\" = 5\n\
          foam = { bubbles_x = 6, bubbles_y = 6, bubble_area = 30, init = \"voronoi\" }\n\
-         \"cavity.area_ratio\" = 3\n[grid]\n\"model.lambda_bubble\" = [2.0, 0.0]\n",
+         \"cavity.area_ratio\" = 3\n[grid]\n\"model.lambda_bubble\" = [2.0, 0.05]\n",
     )
     .unwrap();
     let out = tmp.path().join("out");
