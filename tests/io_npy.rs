@@ -82,3 +82,69 @@ fn malformed_files_are_clear_errors() {
     negative.extend_from_slice(&5i64.to_le_bytes());
     assert!(decode_labels(&negative).unwrap_err().contains("label -3"));
 }
+
+#[test]
+fn per_bubble_targets_come_from_the_start_or_from_an_array() {
+    use froth::config::{TargetRule, Targets};
+    use froth::io::npy::encode_values;
+    let tmp = tempfile::tempdir().unwrap();
+    let sim = init::prepare(&small_config()).unwrap();
+    let (w, h) = (sim.grid.width(), sim.grid.height());
+    let labels = tmp.path().join("labels.npy");
+    std::fs::write(&labels, encode_labels(&sim.grid.interior(), w, h).unwrap()).unwrap();
+    let mut cfg = small_config();
+    cfg.foam.init = InitSource::FromNpy {
+        from_npy: labels.clone(),
+    };
+    // As seeded: every bubble's target is its area in the file.
+    cfg.foam.targets = Targets::Rule(TargetRule::AsSeeded);
+    let seeded = init::prepare(&cfg).unwrap();
+    for id in seeded.cells.ids_of_kind(froth::cells::kind::BUBBLE) {
+        let a = seeded.cells.area(id);
+        if a > 0 {
+            assert_eq!(seeded.cells.target(id), a as f64, "bubble {id}");
+        }
+    }
+    // From an array: entry id is bubble id's target; entry 0 (the cavity) is not used.
+    let n = sim.cells.len();
+    let values: Vec<f64> = (0..n).map(|i| 20.0 + i as f64 * 0.5).collect();
+    let targets = tmp.path().join("targets.npy");
+    std::fs::write(&targets, encode_values(&values).unwrap()).unwrap();
+    cfg.foam.targets = Targets::FromNpy {
+        from_npy: targets.clone(),
+    };
+    let given = init::prepare(&cfg).unwrap();
+    for id in given.cells.ids_of_kind(froth::cells::kind::BUBBLE) {
+        assert_eq!(given.cells.target(id), values[id as usize]);
+    }
+    assert_eq!(
+        given.cells.target(0),
+        sim.cells.target(0),
+        "the cavity keeps its own"
+    );
+    // A wrong length, a non-positive target, a 2-D array: one clear error each.
+    let cases: [(Vec<u8>, &str); 3] = [
+        (encode_values(&values[..n - 1]).unwrap(), "the lattice has"),
+        (
+            encode_values(
+                &values
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &v)| if i == 3 { -1.0 } else { v })
+                    .collect::<Vec<_>>(),
+            )
+            .unwrap(),
+            "must be a finite number > 0",
+        ),
+        (encode_labels(&[1, 2, 3, 4], 2, 2).unwrap(), "1-D array"),
+    ];
+    for (bytes, needle) in cases {
+        std::fs::write(&targets, bytes).unwrap();
+        let e = init::prepare(&cfg)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(e.contains(needle) && e.contains("targets.npy"), "{e}");
+        assert!(e.lines().count() == 1, "{e}");
+    }
+}

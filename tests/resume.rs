@@ -181,3 +181,71 @@ fn resume_refuses_what_is_not_a_run_or_was_edited() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("config.toml was changed"));
 }
+
+/// Per-bubble targets (here "as seeded", a polydisperse start) live in the checkpoint: a run
+/// stopped and resumed ends byte-identical to one never stopped.
+#[test]
+fn per_bubble_targets_survive_checkpoint_and_resume() {
+    use froth::experiment::{self, Hooks, Outcome};
+    use std::sync::atomic::AtomicBool;
+    let text = "[foam]\nbubbles_x = 8\nbubbles_y = 8\nbubble_area = 40\ntargets = \"as_seeded\"\n[cavity]\narea_ratio = 4.0\n[protocol]\ncycles = 3\nhot_mcs = 10\ncold_mcs = 10\n[output]\ncheckpoint_every = 1\n";
+    let cfg = froth::Config::from_toml_str(text, "t.toml", None).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let whole = tmp.path().join("whole");
+    let never = AtomicBool::new(false);
+    let mut quiet = |_: &experiment::Progress| {};
+    experiment::run(
+        &cfg,
+        &whole,
+        Hooks {
+            on_progress: &mut quiet,
+            stop: &never,
+        },
+    )
+    .unwrap();
+    // Stop after the first sub-step, then resume until done.
+    let split = tmp.path().join("split");
+    let stop = AtomicBool::new(false);
+    let mut stop_after_one = |p: &experiment::Progress| {
+        if p.substep >= 1 {
+            stop.store(true, std::sync::atomic::Ordering::SeqCst);
+        }
+    };
+    let first = experiment::run(
+        &cfg,
+        &split,
+        Hooks {
+            on_progress: &mut stop_after_one,
+            stop: &stop,
+        },
+    )
+    .unwrap();
+    assert!(matches!(first, Outcome::Interrupted { .. }), "{first:?}");
+    let mut quiet = |_: &experiment::Progress| {};
+    experiment::resume(
+        &split,
+        Hooks {
+            on_progress: &mut quiet,
+            stop: &never,
+        },
+    )
+    .unwrap();
+    // The targets are the start areas, and those differ from bubble to bubble.
+    let start = std::fs::read_to_string(whole.join("snapshots/cells_0.csv")).unwrap();
+    let mut areas: Vec<&str> = start
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(1) == Some("1"))
+        .filter_map(|l| l.split(',').nth(2))
+        .collect();
+    areas.sort();
+    areas.dedup();
+    assert!(areas.len() > 5, "a polydisperse start: {areas:?}");
+    for f in ["timeseries.csv", "summary.json", "snapshots/cells_240.csv"] {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(split.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+}

@@ -89,10 +89,38 @@ pub enum Arrangement {
     Voronoi,
 }
 
+/// Where each bubble's target area comes from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Targets {
+    Rule(TargetRule),
+    /// A 1-D array, entry `id` the target of bubble `id` (entry 0, the cavity/medium, unused).
+    FromNpy {
+        from_npy: PathBuf,
+    },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TargetRule {
+    /// Every bubble `bubble_area`.
+    Uniform,
+    /// Each bubble the area it starts with (a polydisperse foam keeps its sizes).
+    AsSeeded,
+}
+
+impl Default for Targets {
+    fn default() -> Self {
+        Targets::Rule(TargetRule::Uniform)
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FoamConfig {
     pub init: InitSource,
+    /// Target areas: "uniform" (`bubble_area`), "as_seeded", or { from_npy = "targets.npy" }.
+    pub targets: Targets,
     pub bubbles_x: usize,
     pub bubbles_y: usize,
     pub bubble_area: u32,
@@ -224,6 +252,7 @@ impl Default for FoamConfig {
         Self {
             // The disordered start: the regime map finds the study's 9° window only there.
             init: InitSource::Generated(Arrangement::Voronoi),
+            targets: Targets::default(),
             bubbles_x: 20,
             bubbles_y: 20,
             bubble_area: 63,
@@ -334,6 +363,49 @@ impl<'de> Deserialize<'de> for InitSource {
     }
 }
 
+impl<'de> Deserialize<'de> for Targets {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Targets;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(r#""uniform", "as_seeded" or { from_npy = "targets.npy" }"#)
+            }
+            fn visit_str<E: serde::de::Error>(
+                self,
+                s: &str,
+            ) -> std::result::Result<Self::Value, E> {
+                match s {
+                    "uniform" => Ok(Targets::Rule(TargetRule::Uniform)),
+                    "as_seeded" => Ok(Targets::Rule(TargetRule::AsSeeded)),
+                    other => Err(E::custom(format!(
+                        "unknown target rule `{other}`; allowed: \"uniform\", \"as_seeded\" or {{ from_npy = \"targets.npy\" }}"
+                    ))),
+                }
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> std::result::Result<Self::Value, A::Error> {
+                let mut npy: Option<PathBuf> = None;
+                while let Some(key) = map.next_key::<String>()? {
+                    match key.as_str() {
+                        "from_npy" => npy = Some(map.next_value()?),
+                        _ => {
+                            return Err(serde::de::Error::custom(format!(
+                                "unknown field `{key}`, expected `from_npy`"
+                            )))
+                        }
+                    }
+                }
+                npy.map(|from_npy| Targets::FromNpy { from_npy })
+                    .ok_or_else(|| serde::de::Error::custom("missing field `from_npy`"))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
 /// The absolute folder holding `path`, against which relative paths inside it are resolved.
 pub fn containing_dir(path: &Path) -> Option<PathBuf> {
     let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
@@ -354,6 +426,11 @@ impl Config {
         if let (Some(path), Some(base)) = (path, base_dir) {
             if path.is_relative() {
                 *path = base.join(&*path);
+            }
+        }
+        if let (Targets::FromNpy { from_npy }, Some(base)) = (&mut config.foam.targets, base_dir) {
+            if from_npy.is_relative() {
+                *from_npy = base.join(&*from_npy);
             }
         }
         config.validate(file)?;

@@ -3,7 +3,10 @@
 
 use std::fmt::Write;
 
-use super::{Arrangement, BoundaryY, CavityShape, Config, FitPoints, InitSource, Sampler};
+use super::{
+    Arrangement, BoundaryY, CavityShape, Config, FitPoints, InitSource, Sampler, TargetRule,
+    Targets,
+};
 
 /// A TOML float literal that parses back to exactly `v`.
 fn float(v: f64) -> String {
@@ -40,6 +43,14 @@ pub fn render_toml(c: &Config) -> String {
         } => format!(
             "{{ from_png = {}, cavity_rgb = [{r}, {g}, {b}] }}",
             string(&from_png.display().to_string())
+        ),
+    };
+    let targets = match &c.foam.targets {
+        Targets::Rule(TargetRule::Uniform) => string("uniform"),
+        Targets::Rule(TargetRule::AsSeeded) => string("as_seeded"),
+        Targets::FromNpy { from_npy } => format!(
+            "{{ from_npy = {} }}",
+            string(&from_npy.display().to_string())
         ),
     };
     let shape = match c.cavity.shape {
@@ -91,6 +102,9 @@ bubbles_x = {bx}
 bubbles_y = {by}
 # Target area of every bubble, in lattice sites (the study: 63 or 99).
 bubble_area = {ba}
+# Target areas: "uniform" (every bubble bubble_area), "as_seeded" (each bubble the area it
+# starts with), or {{ from_npy = "targets.npy" }}: a 1-D array, entry id the target of bubble id.
+targets = {targets}
 # The seeded foam is healed by relax_mcs MCS at relax_temperature then relax_mcs MCS at T = 0,
 # the cavity held fixed, before MCS 0.
 relax_mcs = {rm}

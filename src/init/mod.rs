@@ -5,11 +5,11 @@ pub mod cavity;
 pub mod seeds;
 
 use crate::cells::{kind, Cells};
-use crate::config::{Arrangement, Config, InitSource};
+use crate::config::{Arrangement, Config, InitSource, TargetRule, Targets};
 use crate::engine::Simulation;
 use crate::error::{FrothError, Result};
 use crate::hamiltonian::{Adhesion, AreaConstraint, Hamiltonian};
-use crate::io::npy::{read_labels, Labels};
+use crate::io::npy::{read_labels, read_values, Labels};
 use crate::io::png_labels::read_png_labels;
 use crate::lattice::{BoundaryY, Grid, Neighborhood};
 use crate::measure::connectivity::component_labels;
@@ -234,17 +234,23 @@ pub fn prepare(config: &Config) -> Result<Simulation> {
     let dynamics_seed = derive_seed(config.seed, stream::DYNAMICS);
     let mut sim = match &config.foam.init {
         InitSource::FromNpy { from_npy } => {
-            assemble(config, &read_labels(from_npy)?, None, dynamics_seed)?
+            let mut sim = assemble(config, &read_labels(from_npy)?, None, dynamics_seed)?;
+            apply_targets(&mut sim, config)?;
+            sim
         }
         InitSource::FromPng {
             from_png,
             cavity_rgb,
-        } => assemble(
-            config,
-            &read_png_labels(from_png, *cavity_rgb)?,
-            None,
-            dynamics_seed,
-        )?,
+        } => {
+            let mut sim = assemble(
+                config,
+                &read_png_labels(from_png, *cavity_rgb)?,
+                None,
+                dynamics_seed,
+            )?;
+            apply_targets(&mut sim, config)?;
+            sim
+        }
         InitSource::Generated(arrangement) => {
             let labels = seeded_labels(config, *arrangement)?;
             let mut sim = assemble(
@@ -253,7 +259,13 @@ pub fn prepare(config: &Config) -> Result<Simulation> {
                 None,
                 derive_seed(config.seed, stream::RELAX),
             )?;
+            // Targets before healing: each bubble heals towards its own.
+            apply_targets(&mut sim, config)?;
             relax(&mut sim, config)?;
+            if config.foam.targets == Targets::Rule(TargetRule::AsSeeded) {
+                // "As seeded" is each bubble's area at MCS 0, once healed.
+                apply_targets(&mut sim, config)?;
+            }
             sim.rng = stream_rng(config.seed, stream::DYNAMICS);
             sim.mcs = 0;
             sim.stats = Default::default();
@@ -264,6 +276,48 @@ pub fn prepare(config: &Config) -> Result<Simulation> {
     sim.cells.set_target(0, cavity_area);
     sim.resync_energy();
     Ok(sim)
+}
+
+/// Sets every bubble's target area by `foam.targets` (uniform ones are already set).
+fn apply_targets(sim: &mut Simulation, config: &Config) -> Result<()> {
+    let bubbles: Vec<u32> = sim.cells.ids_of_kind(kind::BUBBLE).collect();
+    match &config.foam.targets {
+        Targets::Rule(TargetRule::Uniform) => return Ok(()),
+        Targets::Rule(TargetRule::AsSeeded) => {
+            for id in bubbles {
+                let a = sim.cells.area(id);
+                if a > 0 {
+                    sim.cells.set_target(id, a as f64);
+                }
+            }
+        }
+        Targets::FromNpy { from_npy } => {
+            let values = read_values(from_npy)?;
+            let bad = |m: String| FrothError::Input {
+                path: from_npy.clone(),
+                message: m,
+            };
+            if values.len() != sim.cells.len() {
+                return Err(bad(format!(
+                    "holds {} targets, the lattice has {} cells (ids 0..{}; entry id is the target of bubble id, entry 0, the cavity/medium, is not used)",
+                    values.len(),
+                    sim.cells.len(),
+                    sim.cells.len() - 1
+                )));
+            }
+            for id in bubbles {
+                let t = values[id as usize];
+                if !(t.is_finite() && t > 0.0) {
+                    return Err(bad(format!(
+                        "entry {id} (bubble {id}) is {t}; every bubble's target must be a finite number > 0"
+                    )));
+                }
+                sim.cells.set_target(id, t);
+            }
+        }
+    }
+    sim.resync_energy();
+    Ok(())
 }
 
 /// Rounds of relaxation tried before a foam that stays out of tolerance is an error.
@@ -283,7 +337,11 @@ fn relax(sim: &mut Simulation, config: &Config) -> Result<()> {
         merge_fragments(sim);
         sim.run_mcs(f.relax_mcs, 0.0);
         merge_fragments(sim);
-        outcome = check_relaxed(sim, config.model.lambda_bubble > 0.0);
+        // Areas are checked where a constraint holds them to a target set beforehand; "as
+        // seeded" targets are the healed areas themselves.
+        let constrained = config.model.lambda_bubble > 0.0
+            && config.foam.targets != Targets::Rule(TargetRule::AsSeeded);
+        outcome = check_relaxed(sim, constrained);
         if outcome.is_ok() || f.relax_mcs == 0 {
             break;
         }

@@ -21,6 +21,21 @@ pub fn encode_labels(labels: &[u32], width: usize, height: usize) -> Result<Vec<
     Ok(buf)
 }
 
+/// Encodes a 1-D float64 array (per-bubble values, e.g. target areas) as `.npy` bytes.
+pub fn encode_values(values: &[f64]) -> Result<Vec<u8>> {
+    let mut buf = Vec::new();
+    let map = |e| FrothError::io("cannot encode npy", e);
+    let mut w = npyz::WriteOptions::<f64>::new()
+        .default_dtype()
+        .shape(&[values.len() as u64])
+        .writer(&mut buf)
+        .begin_nd()
+        .map_err(map)?;
+    w.extend(values.iter().copied()).map_err(map)?;
+    w.finish().map_err(map)?;
+    Ok(buf)
+}
+
 /// A label field read from a file.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Labels {
@@ -133,4 +148,46 @@ fn read_any_integer(npy: npyz::NpyFile<&[u8]>) -> Option<Widened> {
         Err(n) => n,
     };
     attempt::<u8>(npy).ok()
+}
+
+/// Reads a 1-D numeric array (float64, float32 or any integer dtype that labels accept) as
+/// f64: per-bubble target areas.
+pub fn read_values(path: &Path) -> Result<Vec<f64>> {
+    let bytes = std::fs::read(path).map_err(|e| bad(path, format!("cannot read: {e}")))?;
+    decode_values(&bytes).map_err(|m| bad(path, m))
+}
+
+/// Decodes `.npy` bytes holding a 1-D numeric array.
+pub fn decode_values(bytes: &[u8]) -> std::result::Result<Vec<f64>, String> {
+    let npy = npyz::NpyFile::new(bytes).map_err(|e| format!("not a valid .npy file: {e}"))?;
+    let shape = npy.shape().to_vec();
+    if shape.len() != 1 {
+        return Err(format!(
+            "expected a 1-D array (entry id = the target of bubble id), got shape {shape:?}"
+        ));
+    }
+    let n = shape[0] as usize;
+    let dtype = npy.dtype();
+    let values: std::io::Result<Vec<f64>> = match npy.try_data::<f64>() {
+        Ok(r) => r.collect(),
+        Err(npy) => match npy.try_data::<f32>() {
+            Ok(r) => r.map(|v| v.map(f64::from)).collect(),
+            Err(npy) => match read_any_integer(npy) {
+                Some(v) => v.map(|v| v.into_iter().map(|x| x as f64).collect()),
+                None => {
+                    return Err(format!(
+                        "dtype {dtype:?} is not numeric; allowed: float64, float32, integers"
+                    ))
+                }
+            },
+        },
+    };
+    let values = values.map_err(|e| format!("truncated or unreadable data: {e}"))?;
+    if values.len() != n {
+        return Err(format!(
+            "holds {} values, the shape {shape:?} needs {n}",
+            values.len()
+        ));
+    }
+    Ok(values)
 }
