@@ -119,3 +119,52 @@ fn same_seed_same_trajectory_other_seed_other_trajectory() {
     assert_eq!(run(11), run(11));
     assert_ne!(run(11), run(12));
 }
+
+/// A Voronoi start of N seeds on a W × H lattice has that lattice and N bubbles.
+#[test]
+fn a_voronoi_start_of_n_seeds_on_any_lattice() {
+    let text = "[model]\nboundary_y = \"periodic\"\n[foam]\ninit = \"voronoi\"\nwidth = 96\nheight = 70\nbubbles = 60\nbubble_area = 112\n[cavity]\narea_ratio = 0.0";
+    let cfg = froth::Config::from_toml_str(text, "test.toml", None).unwrap();
+    let sim = init::prepare(&cfg).unwrap();
+    assert_eq!((sim.grid.width(), sim.grid.height()), (96, 70));
+    let health = foam_health(&sim.grid, &sim.cells);
+    assert_eq!(health.bubbles_alive, 60, "{health:?}");
+    assert_eq!(health.bubbles_fragmented, 0, "{health:?}");
+}
+
+/// Dispersity spreads the seeded sizes: over 4 seeds the coefficient of variation of the start
+/// areas at dispersity 0.5 (log-normal: about 0.5) is more than twice the monodisperse one
+/// (a Voronoi foam of well-spaced seeds: about 0.1–0.2), and the targets follow the areas.
+#[test]
+fn dispersity_spreads_the_seeded_sizes() {
+    let cv = |dispersity: f64| -> f64 {
+        let mut sum = 0.0;
+        for seed in 1..=4 {
+            let text = format!("seed = {seed}\n[model]\nboundary_y = \"periodic\"\n[foam]\ninit = \"voronoi\"\nbubbles_x = 12\nbubbles_y = 12\nbubble_area = 63\ndispersity = {dispersity}\ntargets = \"as_seeded\"\n[cavity]\narea_ratio = 0.0");
+            let cfg = froth::Config::from_toml_str(&text, "test.toml", None).unwrap();
+            let sim = init::prepare(&cfg).unwrap();
+            let areas: Vec<f64> = sim
+                .cells
+                .ids_of_kind(froth::cells::kind::BUBBLE)
+                .map(|id| sim.cells.area(id) as f64)
+                .filter(|&a| a > 0.0)
+                .collect();
+            for id in sim.cells.ids_of_kind(froth::cells::kind::BUBBLE) {
+                if sim.cells.area(id) > 0 {
+                    assert_eq!(sim.cells.target(id), sim.cells.area(id) as f64);
+                }
+            }
+            let n = areas.len() as f64;
+            let m = areas.iter().sum::<f64>() / n;
+            let sd = (areas.iter().map(|a| (a - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            sum += sd / m;
+        }
+        sum / 4.0
+    };
+    let (mono, poly) = (cv(0.0), cv(0.5));
+    assert!(
+        poly > 2.0 * mono,
+        "CV {poly:.3} at dispersity 0.5 vs {mono:.3} at 0"
+    );
+    assert!((0.3..0.8).contains(&poly), "CV {poly:.3}");
+}

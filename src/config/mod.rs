@@ -89,6 +89,31 @@ pub enum Arrangement {
     Voronoi,
 }
 
+impl FoamConfig {
+    /// The generated lattice's width and height: as given, or sized for bubbles_x × bubbles_y
+    /// hexagons of bubble_area sites.
+    pub fn lattice_size(&self) -> (usize, usize) {
+        if self.width > 0 {
+            (self.width, self.height)
+        } else {
+            crate::init::seeds::hexagonal_dimensions(
+                self.bubbles_x,
+                self.bubbles_y,
+                f64::from(self.bubble_area),
+            )
+        }
+    }
+
+    /// Bubbles seeded before the cavity takes its place.
+    pub fn seed_count(&self) -> usize {
+        if self.bubbles > 0 {
+            self.bubbles
+        } else {
+            self.bubbles_x * self.bubbles_y
+        }
+    }
+}
+
 /// Where each bubble's target area comes from.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
@@ -124,6 +149,13 @@ pub struct FoamConfig {
     pub bubbles_x: usize,
     pub bubbles_y: usize,
     pub bubble_area: u32,
+    /// Lattice width and height of a Voronoi start (0, 0: sized for bubbles_x × bubbles_y).
+    pub width: usize,
+    pub height: usize,
+    /// Seeds of a Voronoi start (0: bubbles_x × bubbles_y).
+    pub bubbles: usize,
+    /// Relative spread (log-normal SD) of a Voronoi start's seeded sizes; 0 = monodisperse.
+    pub dispersity: f64,
     /// MCS at `relax_temperature` (cavity frozen) to heal the seeded foam, then as many at T = 0.
     pub relax_mcs: u64,
     pub relax_temperature: f64,
@@ -256,6 +288,10 @@ impl Default for FoamConfig {
             bubbles_x: 20,
             bubbles_y: 20,
             bubble_area: 63,
+            width: 0,
+            height: 0,
+            bubbles: 0,
+            dispersity: 0.0,
             relax_mcs: 20,
             relax_temperature: 2.0,
         }

@@ -102,6 +102,13 @@ bubbles_x = {bx}
 bubbles_y = {by}
 # Target area of every bubble, in lattice sites (the study: 63 or 99).
 bubble_area = {ba}
+# A Voronoi start of `bubbles` seeds on a width × height lattice (0: bubbles_x × bubbles_y
+# seeds on a lattice sized for them), sizes spread log-normally by `dispersity` (SD of log
+# size; 0 = monodisperse; pair it with targets = "as_seeded" to keep the sizes).
+width = {fw}
+height = {fh}
+bubbles = {fb}
+dispersity = {fd}
 # Target areas: "uniform" (every bubble bubble_area), "as_seeded" (each bubble the area it
 # starts with), or {{ from_npy = "targets.npy" }}: a 1-D array, entry id the target of bubble id.
 targets = {targets}
@@ -182,6 +189,10 @@ fit_points = {fp}
         bx = f.bubbles_x,
         by = f.bubbles_y,
         ba = f.bubble_area,
+        fw = f.width,
+        fh = f.height,
+        fb = f.bubbles,
+        fd = float(f.dispersity),
         rm = f.relax_mcs,
         rt = float(f.relax_temperature),
         shape = string(shape),

@@ -56,21 +56,59 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
         "foam.bubbles_x",
         || "bubbles_x × bubbles_y × bubble_area must be at most 2^30 lattice sites".into(),
     )?;
+    let voronoi = c.foam.init == super::InitSource::Generated(super::Arrangement::Voronoi);
+    for (key, set) in [
+        ("foam.width", f.width > 0 || f.height > 0),
+        ("foam.bubbles", f.bubbles > 0),
+        ("foam.dispersity", f.dispersity != 0.0),
+    ] {
+        check(!set || voronoi, file, key, || {
+            "applies to a Voronoi start only (init = \"voronoi\"); a hexagonal foam is bubbles_x × bubbles_y, a file's foam is the file's".into()
+        })?;
+    }
+    if f.width > 0 || f.height > 0 {
+        int_in(file, "foam.width", f.width as u64, 8, 1 << 16)?;
+        int_in(file, "foam.height", f.height as u64, 8, 1 << 16)?;
+        check(
+            (f.width as u64) * (f.height as u64) <= 1 << 30,
+            file,
+            "foam.width",
+            || "width × height must be at most 2^30 lattice sites".into(),
+        )?;
+    }
+    let (w, h) = f.lattice_size();
+    let most = w * h / 4;
+    check(f.bubbles <= most, file, "foam.bubbles", || {
+        format!(
+            "{} bubbles cannot fit a {w}×{h} lattice: at most {most} (4 sites a bubble)",
+            f.bubbles
+        )
+    })?;
+    check(
+        f.dispersity.is_finite() && (0.0..=2.0).contains(&f.dispersity),
+        file,
+        "foam.dispersity",
+        || {
+            format!(
+                "must be in [0, 2] (the SD of log size), got {}",
+                f.dispersity
+            )
+        },
+    )?;
     int_in(file, "foam.relax_mcs", f.relax_mcs, 0, 1_000_000)?;
     finite_at_least(file, "foam.relax_temperature", f.relax_temperature, 0.0)?;
 
     let cav = &c.cavity;
     finite_at_least(file, "cavity.area_ratio", cav.area_ratio, 0.0)?;
     check(
-        cav.area_ratio <= 0.5 * (f.bubbles_x * f.bubbles_y) as f64,
+        cav.area_ratio <= 0.5 * f.seed_count() as f64,
         file,
         "cavity.area_ratio",
         || {
             format!(
-                "the cavity must leave at least half the foam to bubbles: at most {} for {}×{} bubbles, got {}",
-                0.5 * (f.bubbles_x * f.bubbles_y) as f64,
-                f.bubbles_x,
-                f.bubbles_y,
+                "the cavity must leave at least half the foam to bubbles: at most {} for {} bubbles, got {}",
+                0.5 * f.seed_count() as f64,
+                f.seed_count(),
                 cav.area_ratio
             )
         },
@@ -206,8 +244,7 @@ pub(super) fn describe_toml_error(e: &toml::de::Error, text: &str, file: &str) -
 /// The generated lattice must exceed the stencil, and the cavity must fit inside it.
 fn check_fits(c: &Config, file: &str) -> Result<()> {
     let f = &c.foam;
-    let (w, h) =
-        crate::init::seeds::hexagonal_dimensions(f.bubbles_x, f.bubbles_y, f.bubble_area as f64);
+    let (w, h) = f.lattice_size();
     let pad = crate::init::stencil_pad(c);
     for (key, side, n) in [
         ("foam.bubbles_x", w, f.bubbles_x),

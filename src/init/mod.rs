@@ -104,7 +104,7 @@ pub fn assemble(
 pub fn seeded_labels(config: &Config, arrangement: Arrangement) -> Result<Labels> {
     let f = &config.foam;
     let area = f.bubble_area as f64;
-    let (w, h) = seeds::hexagonal_dimensions(f.bubbles_x, f.bubbles_y, area);
+    let (w, h) = f.lattice_size();
     let periodic_y = config.model.boundary_y == BoundaryY::Periodic;
     let cav = &config.cavity;
     let outline = CavityOutline::new(
@@ -128,7 +128,7 @@ pub fn seeded_labels(config: &Config, arrangement: Arrangement) -> Result<Labels
         vec![false; w * h]
     };
     let cavity_sites = mask.iter().filter(|&&m| m).count();
-    let total = f.bubbles_x * f.bubbles_y;
+    let total = f.seed_count();
     // The cavity takes the place of the bubbles nearest its centre; without one every seed
     // stays (the rounded lattice then shares its few spare or missing sites among all).
     let n_bubbles = if cavity_sites == 0 {
@@ -139,21 +139,41 @@ pub fn seeded_labels(config: &Config, arrangement: Arrangement) -> Result<Labels
     if n_bubbles == 0 {
         return Err(FrothError::Init("no room is left for bubbles".into()));
     }
-    let mut all = match arrangement {
+    let mut weights = None;
+    let all = match arrangement {
         Arrangement::Hexagonal => seeds::hexagonal_seeds(f.bubbles_x, f.bubbles_y, w, h),
         Arrangement::Voronoi => {
             let mut rng = stream_rng(config.seed, stream::INIT);
-            seeds::voronoi_seeds(total, w, h, periodic_y, &mut rng)
+            let all = seeds::voronoi_seeds(total, w, h, periodic_y, &mut rng);
+            // A polydisperse start: power-diagram weights from log-normal sizes, drawn after
+            // the seeds (a monodisperse start draws nothing more, so it is unchanged).
+            if f.dispersity > 0.0 {
+                weights = Some(seeds::lognormal_weights(
+                    all.len(),
+                    w * h,
+                    f.dispersity,
+                    &mut rng,
+                ));
+            }
+            all
         }
     };
-    // The cavity replaces the bubbles nearest its centre.
-    all.sort_by(|p, q| {
+    // The cavity replaces the bubbles nearest its centre (a stable sort: ties keep seed order).
+    let mut order: Vec<usize> = (0..all.len()).collect();
+    order.sort_by(|&p, &q| {
         outline
-            .radius(q.0, q.1)
-            .total_cmp(&outline.radius(p.0, p.1))
+            .radius(all[q].0, all[q].1)
+            .total_cmp(&outline.radius(all[p].0, all[p].1))
     });
-    all.truncate(n_bubbles);
-    let mut ids = seeds::nearest_seed_labels(&all, w, h, periodic_y, &mask, 0, 1);
+    order.truncate(n_bubbles);
+    let kept: Vec<(f64, f64)> = order.iter().map(|&i| all[i]).collect();
+    let mut ids = match &weights {
+        None => seeds::nearest_seed_labels(&kept, w, h, periodic_y, &mask, 0, 1),
+        Some(wt) => {
+            let kept_w: Vec<f64> = order.iter().map(|&i| wt[i]).collect();
+            seeds::power_labels(&kept, &kept_w, w, h, periodic_y, &mask, 0, 1)
+        }
+    };
     renumber_in_scan_order(&mut ids);
     Ok(Labels {
         width: w,

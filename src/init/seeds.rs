@@ -137,3 +137,59 @@ pub fn nearest_seed_labels(
     }
     labels
 }
+
+/// Power-diagram weights (squared radii) for `n` seeds on `sites` lattice sites, from sizes
+/// drawn log-normal with SD `sigma` of log size and mean size `sites / n`: cell i tends to
+/// area ∝ its size. Each weight is the squared radius of a disk of that area.
+pub fn lognormal_weights(
+    n: usize,
+    sites: usize,
+    sigma: f64,
+    rng: &mut Xoshiro256PlusPlus,
+) -> Vec<f64> {
+    let mean = sites as f64 / n.max(1) as f64;
+    (0..n)
+        .map(|_| {
+            // Box–Muller from two uniforms in (0, 1].
+            let (u1, u2) = (1.0 - rng.random::<f64>(), rng.random::<f64>());
+            let z = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+            let size = mean * (sigma * z - 0.5 * sigma * sigma).exp();
+            size / std::f64::consts::PI
+        })
+        .collect()
+}
+
+/// As [`nearest_seed_labels`], but by power distance |p − s|² − weight (a Laguerre diagram):
+/// heavier seeds take larger cells, each cell convex (so connected) or empty. Brute force over
+/// all seeds per site, so meant for starts, not for lattices of millions of bubbles.
+#[allow(clippy::too_many_arguments)]
+pub fn power_labels(
+    seeds: &[(f64, f64)],
+    weights: &[f64],
+    width: usize,
+    height: usize,
+    periodic_y: bool,
+    mask: &[bool],
+    masked_id: u32,
+    first_id: u32,
+) -> Vec<u32> {
+    let (w, h) = (width as f64, height as f64);
+    let mut labels = vec![masked_id; width * height];
+    for y in 0..height {
+        for x in 0..width {
+            if mask[y * width + x] {
+                continue;
+            }
+            let p = (x as f64 + 0.5, y as f64 + 0.5);
+            let mut best = (f64::INFINITY, 0u32);
+            for (i, (&s, &wt)) in seeds.iter().zip(weights).enumerate() {
+                let d = distance2(p, s, w, h, periodic_y) - wt;
+                if d < best.0 {
+                    best = (d, i as u32);
+                }
+            }
+            labels[y * width + x] = first_id + best.1;
+        }
+    }
+    labels
+}
