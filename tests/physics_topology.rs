@@ -180,3 +180,53 @@ fn power_laws_give_their_exponent() {
     let (a, _) = power_law(&pts).unwrap();
     assert!((a + 1.0).abs() < 1e-12);
 }
+
+/// A dry foam (λ = 0, T = 0, periodic, no cavity) coarsens by von Neumann's law: over 4 seeds,
+/// from the first two snapshots of `foam.csv` (MCS 0 and 200), every k > 0 and the mean n₀ lies
+/// within 3 standard errors (over seeds) and within 0.3 of 6; the side count of a periodic foam
+/// never averages above 6 (Euler, 4-fold vertices only lowering it), and the bubbles decrease.
+#[test]
+fn a_coarsening_foam_obeys_von_neumann() {
+    use froth::experiment::{self, Hooks};
+    use std::sync::atomic::AtomicBool;
+    let tmp = tempfile::tempdir().unwrap();
+    let mut n0s = Vec::new();
+    for seed in 1..=4u64 {
+        let text = format!("seed = {seed}\n[model]\nboundary_y = \"periodic\"\nlambda_bubble = 0.0\n[foam]\ninit = \"voronoi\"\nbubbles_x = 12\nbubbles_y = 12\nbubble_area = 200\n[cavity]\narea_ratio = 0.0\n[protocol]\nmax_angle_deg = 0.0\ntemperature = 0.0\ncycles = 2\nhot_mcs = 25\ncold_mcs = 25\n");
+        let cfg = froth::Config::from_toml_str(&text, "t.toml", None).unwrap();
+        let dir = tmp.path().join(format!("run{seed}"));
+        let never = AtomicBool::new(false);
+        let mut quiet = |_: &experiment::Progress| {};
+        experiment::run(
+            &cfg,
+            &dir,
+            Hooks {
+                on_progress: &mut quiet,
+                stop: &never,
+            },
+        )
+        .unwrap();
+        let mut r = csv::Reader::from_path(dir.join("foam.csv")).unwrap();
+        let head = r.headers().unwrap().clone();
+        let col = |name: &str| head.iter().position(|h| h == name).unwrap();
+        let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+        assert_eq!(rows.len(), 3, "snapshots at MCS 0, 200, 400");
+        let num = |row: &csv::StringRecord, name: &str| row[col(name)].parse::<f64>().unwrap();
+        let bubbles: Vec<f64> = rows.iter().map(|x| num(x, "bubbles")).collect();
+        assert!(
+            bubbles[0] > bubbles[1] && bubbles[1] > bubbles[2],
+            "{bubbles:?}"
+        );
+        for x in &rows {
+            assert!(num(x, "mean_sides") <= 6.0 + 1e-12);
+        }
+        assert!(num(&rows[1], "von_neumann_k") > 0.0);
+        n0s.push(num(&rows[1], "von_neumann_n0"));
+    }
+    let m = n0s.iter().sum::<f64>() / 4.0;
+    let se = (n0s.iter().map(|x| (x - m).powi(2)).sum::<f64>() / 3.0 / 4.0).sqrt();
+    assert!(
+        (m - 6.0).abs() < 0.3 && (m - 6.0).abs() < 3.0 * se.max(0.02),
+        "n0 {n0s:?}"
+    );
+}

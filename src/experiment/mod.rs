@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod checkpoint;
+pub mod foam;
 pub mod output;
 pub mod record;
 
@@ -248,6 +249,7 @@ fn drive(dir: &RunDir, mut exp: Experiment, earlier_seconds: f64, hooks: Hooks) 
     }
     dir.write_snapshot(&exp)?;
     dir.write_timeseries(&exp.rows)?;
+    foam::write(dir.path(), &config)?;
     let summary = Summary::from_rows(&config, &exp.rows).expect("a run has an MCS 0 row");
     dir.write_summary(&summary)?;
     let meta = Meta::new(&config, &exp, seconds(&started), exp.sim.stats.attempts);

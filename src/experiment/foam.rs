@@ -1,0 +1,154 @@
+//! `foam.csv`: the foam's statistics at every snapshot, from the snapshot lattices themselves
+//! (so a resumed run writes the same file as one never stopped): bubble count, area moments,
+//! the side distribution of the bulk bubbles, Aboav–Weaire, and von Neumann's law between each
+//! snapshot and the one before.
+
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::config::Config;
+use crate::error::{FrothError, Result};
+use crate::io::npy::{read_labels, Labels};
+use crate::io::{csv_bytes, write_atomic};
+use crate::measure::topology::{aboav_weaire, side_stats, topology, von_neumann, Topology};
+
+/// Bubbles smaller than this (in sites) at either snapshot stay out of the von Neumann fit:
+/// their rate is set by the lattice more than by their sides.
+pub const VON_NEUMANN_MIN_AREA: f64 = 10.0;
+
+/// One row of `foam.csv`. Topological columns are over the bulk bubbles (not touching a wall
+/// or the cavity/medium); empty where undefined.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FoamRow {
+    pub mcs: u64,
+    /// Live bubbles, and those in the bulk.
+    pub bubbles: usize,
+    pub bulk_bubbles: usize,
+    /// ⟨A⟩ and ⟨A²⟩/⟨A⟩² over every live bubble.
+    pub mean_area: Option<f64>,
+    pub area_moment_ratio: Option<f64>,
+    pub mean_sides: Option<f64>,
+    pub mu2: Option<f64>,
+    pub p3: f64,
+    pub p4: f64,
+    pub p5: f64,
+    pub p6: f64,
+    pub p7: f64,
+    pub p8: f64,
+    pub p9: f64,
+    /// p(n) for n < 3 or n > 9.
+    pub p_other: f64,
+    /// n·m(n) = slope·n + intercept.
+    pub aboav_slope: Option<f64>,
+    pub aboav_intercept: Option<f64>,
+    /// dA/dt = k (n − n₀) from the previous snapshot to this one.
+    pub von_neumann_k: Option<f64>,
+    pub von_neumann_k_stderr: Option<f64>,
+    pub von_neumann_n0: Option<f64>,
+    pub von_neumann_n0_stderr: Option<f64>,
+    pub von_neumann_bubbles: usize,
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+fn topology_of(config: &Config, labels: &Labels) -> Result<Topology> {
+    let sim = crate::init::assemble(config, labels, None, 0)?;
+    Ok(topology(&sim.grid, &sim.cells))
+}
+
+/// The rows for snapshots (MCS, lattice) in increasing MCS.
+pub fn foam_rows(config: &Config, snapshots: &[(u64, Labels)]) -> Result<Vec<FoamRow>> {
+    let mut rows = Vec::with_capacity(snapshots.len());
+    let mut previous: Option<(u64, Topology)> = None;
+    for (mcs, labels) in snapshots {
+        let t = topology_of(config, labels)?;
+        // A snapshot's id 0 is the cavity/medium, every other id a bubble.
+        let live: Vec<f64> = t.area[1..]
+            .iter()
+            .filter(|&&a| a > 0)
+            .map(|&a| a as f64)
+            .collect();
+        let bulk = t.bulk();
+        let sides: Vec<u32> = bulk.iter().map(|&i| t.sides(i)).collect();
+        let stats = side_stats(&sides);
+        let p = |n: u32| {
+            stats
+                .as_ref()
+                .and_then(|s| s.p.iter().find(|e| e.0 == n))
+                .map_or(0.0, |e| e.1)
+        };
+        let (_, aw) = aboav_weaire(&t);
+        let vn = previous.as_ref().and_then(|(m0, t0)| {
+            let before: Vec<(u32, f64, u32)> = t0
+                .bulk()
+                .iter()
+                .map(|&i| (i, t0.area[i as usize] as f64, t0.sides(i)))
+                .collect();
+            let after = |id: u32| t.area.get(id as usize).map_or(0.0, |&a| a as f64);
+            von_neumann(&before, &after, (*mcs - *m0) as f64, VON_NEUMANN_MIN_AREA)
+        });
+        let n = live.len() as f64;
+        let mean = live.iter().sum::<f64>() / n;
+        let second = live.iter().map(|a| a * a).sum::<f64>() / n;
+        rows.push(FoamRow {
+            mcs: *mcs,
+            bubbles: live.len(),
+            bulk_bubbles: bulk.len(),
+            mean_area: finite(mean),
+            area_moment_ratio: finite(second / (mean * mean)),
+            mean_sides: stats.as_ref().map(|s| s.mean),
+            mu2: stats.as_ref().map(|s| s.mu2),
+            p3: p(3),
+            p4: p(4),
+            p5: p(5),
+            p6: p(6),
+            p7: p(7),
+            p8: p(8),
+            p9: p(9),
+            p_other: stats.as_ref().map_or(0.0, |s| {
+                s.p.iter()
+                    .filter(|e| !(3..=9).contains(&e.0))
+                    .map(|e| e.1)
+                    .sum()
+            }),
+            aboav_slope: aw.map(|f| f.slope),
+            aboav_intercept: aw.map(|f| f.intercept),
+            von_neumann_k: vn.map(|v| v.k),
+            von_neumann_k_stderr: vn.and_then(|v| finite(v.k_stderr)),
+            von_neumann_n0: vn.and_then(|v| finite(v.n0)),
+            von_neumann_n0_stderr: vn.and_then(|v| finite(v.n0_stderr)),
+            von_neumann_bubbles: vn.map_or(0, |v| v.bubbles),
+        });
+        previous = Some((*mcs, t));
+    }
+    Ok(rows)
+}
+
+/// Writes `foam.csv` in the run directory `root` from its `snapshots/lattice_<mcs>.npy`.
+pub fn write(root: &Path, config: &Config) -> Result<()> {
+    let dir = root.join("snapshots");
+    let entries = std::fs::read_dir(&dir)
+        .map_err(|e| FrothError::io(format!("cannot list {}", dir.display()), e))?;
+    let mut found: Vec<(u64, std::path::PathBuf)> = entries
+        .filter_map(|e| e.ok())
+        .filter_map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let mcs = name
+                .strip_prefix("lattice_")?
+                .strip_suffix(".npy")?
+                .parse::<u64>()
+                .ok()?;
+            Some((mcs, e.path()))
+        })
+        .collect();
+    found.sort();
+    let snapshots = found
+        .into_iter()
+        .map(|(mcs, p)| Ok((mcs, read_labels(&p)?)))
+        .collect::<Result<Vec<_>>>()?;
+    let rows = foam_rows(config, &snapshots)?;
+    write_atomic(&root.join("foam.csv"), &csv_bytes(&rows)?)
+}
