@@ -36,9 +36,18 @@ fn fit_rewrites_the_summary_from_the_run_files() {
     ] {
         assert!(before.get(key).is_some(), "summary lacks {key}");
     }
-    // Refitting unchanged files gives the same summary.
+    // Refitting unchanged files gives the same summary, and a run without foam.csv (an older
+    // one) gains the one it would have written.
+    let foam = std::fs::read(run.join("foam.csv")).unwrap();
+    assert_eq!(
+        String::from_utf8_lossy(&foam).lines().count(),
+        1 + 5,
+        "MCS 0 and 4 cycles"
+    );
+    std::fs::remove_file(run.join("foam.csv")).unwrap();
     assert!(froth(&["fit", run.to_str().unwrap()]).status.success());
     assert_eq!(read(), before);
+    assert_eq!(std::fs::read(run.join("foam.csv")).unwrap(), foam);
     // The default fit follows `analysis.fit_points`.
     let path = run.join("config.toml");
     let text = std::fs::read_to_string(&path).unwrap();

@@ -182,7 +182,8 @@ pub fn read_rows(root: &Path) -> Result<Vec<Row>> {
 }
 
 /// Recomputes the fits of the finished run in `root` from its `config.toml` and
-/// `timeseries.csv` and rewrites its `summary.json` (`froth fit`).
+/// `timeseries.csv` and rewrites its `summary.json` (`froth fit`); `foam.csv` too, from the
+/// snapshots (older runs gain it).
 pub fn refit(root: &Path) -> Result<Summary> {
     let dir = RunDir::open(root)?;
     let config = Config::from_file(&root.join("config.toml"))?;
@@ -192,6 +193,9 @@ pub fn refit(root: &Path) -> Result<Summary> {
         message: "no rows".into(),
     })?;
     dir.write_summary(&summary)?;
+    if root.join("snapshots").is_dir() {
+        super::foam::write(root, &config)?;
+    }
     Ok(summary)
 }
 
