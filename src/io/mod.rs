@@ -22,6 +22,25 @@ pub fn csv_bytes<T: Serialize>(rows: &[T]) -> Result<Vec<u8>> {
         .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e.to_string())))
 }
 
+/// A number as a CSV field: empty when missing or not finite (a vanished cavity's e, the
+/// standard error of a single run).
+pub fn csv_number(v: Option<f64>) -> String {
+    v.filter(|x| x.is_finite())
+        .map_or_else(String::new, |x| format!("{x}"))
+}
+
+/// CSV bytes of a header line and rows of already formatted fields.
+pub fn csv_records<H: AsRef<[u8]>>(header: &[H], rows: &[Vec<String>]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let err = |e: csv::Error| FrothError::io("cannot encode csv", std::io::Error::other(e));
+    w.write_record(header).map_err(err)?;
+    for r in rows {
+        w.write_record(r).map_err(err)?;
+    }
+    w.into_inner()
+        .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e.to_string())))
+}
+
 /// Pretty JSON bytes with a final newline.
 pub fn json_bytes<T: Serialize>(value: &T) -> Result<Vec<u8>> {
     let mut v = serde_json::to_vec_pretty(value)

@@ -6,8 +6,8 @@ use std::path::Path;
 use super::data::{log_e, mean_series, msd, stat, t1_per_cycle, Group};
 use super::plan::{Point, Scale};
 use crate::config::CavityShape;
-use crate::error::{FrothError, Result};
-use crate::io::write_atomic;
+use crate::error::Result;
+use crate::io::{csv_number, csv_records, write_atomic};
 use crate::plot::{Chart, Figure, Series, Style};
 
 /// Figures this module draws, by number (1 is the foam cycle, drawn elsewhere).
@@ -66,24 +66,11 @@ fn find(groups: &[Group], f: impl Fn(&Point) -> bool) -> Option<&Group> {
 }
 
 fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<()> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let err = |e: csv::Error| FrothError::io("cannot encode csv", std::io::Error::other(e));
-    w.write_record(header).map_err(err)?;
-    for r in rows {
-        w.write_record(r).map_err(err)?;
-    }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e.to_string())))?;
-    write_atomic(path, &bytes)
+    write_atomic(path, &csv_records(header, rows)?)
 }
 
 fn f(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v}")
-    } else {
-        String::new()
-    }
+    csv_number(Some(v))
 }
 
 /// A time-series panel: one series per group, mean ± SE of `series` over its runs, and the

@@ -326,8 +326,7 @@ pub fn decide(cells: &[Cell], crit: &Criterion, angles: &[f64]) -> Decision {
 
 /// `regime_candidates.csv`: every candidate at every angle, as judged, best first per angle.
 pub fn csv(d: &Decision) -> crate::error::Result<Vec<u8>> {
-    use crate::error::FrothError;
-    let err = |e: csv::Error| FrothError::io("cannot encode csv", std::io::Error::other(e));
+    // NaN (no data) is an empty field; an infinite separation (zero errors) is written out.
     let num = |x: f64| {
         if x.is_nan() {
             String::new()
@@ -335,8 +334,7 @@ pub fn csv(d: &Decision) -> crate::error::Result<Vec<u8>> {
             format!("{x}")
         }
     };
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
+    let header = [
         "angle_deg",
         "rank",
         "start",
@@ -349,12 +347,12 @@ pub fn csv(d: &Decision) -> crate::error::Result<Vec<u8>> {
         "qualifies",
         "chosen",
         "shortfalls",
-    ])
-    .map_err(err)?;
+    ];
+    let mut rows = Vec::new();
     for a in &d.angles {
         for (rank, c) in a.candidates.iter().enumerate() {
             let chosen = a.chosen.as_ref() == Some(c);
-            w.write_record([
+            rows.push(vec![
                 format!("{}", a.angle),
                 (rank + 1).to_string(),
                 start_name(c.start).to_string(),
@@ -371,10 +369,8 @@ pub fn csv(d: &Decision) -> crate::error::Result<Vec<u8>> {
                     .map(|s| s.to_string())
                     .collect::<Vec<_>>()
                     .join("; "),
-            ])
-            .map_err(err)?;
+            ]);
         }
     }
-    w.into_inner()
-        .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e.to_string())))
+    crate::io::csv_records(&header, &rows)
 }

@@ -7,8 +7,8 @@ use super::criterion::{separation, Decision};
 use super::plan::Scale;
 use super::table::{find, start_name, Cell, MapPoint};
 use crate::config::Arrangement;
-use crate::error::{FrothError, Result};
-use crate::io::write_atomic;
+use crate::error::Result;
+use crate::io::{csv_records, write_atomic};
 use crate::plot::heatmap::{HeatMap, Panel, Scale as ColorScale};
 use crate::sweep::GroupStats;
 
@@ -97,16 +97,10 @@ fn write_map(
     };
     let stem = dir.join(&m.stem);
     map.write(&stem)?;
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let err = |e: csv::Error| FrothError::io("cannot encode csv", std::io::Error::other(e));
-    w.write_record(["start", "lambda", "temperature", "value", "stderr"])
-        .map_err(err)?;
-    for r in rows_csv {
-        w.write_record(r).map_err(err)?;
-    }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e.to_string())))?;
+    let bytes = csv_records(
+        &["start", "lambda", "temperature", "value", "stderr"],
+        &rows_csv,
+    )?;
     let csv_path = stem.with_extension("csv");
     write_atomic(&csv_path, &bytes)?;
     Ok(vec![

@@ -6,6 +6,7 @@ use std::path::Path;
 use crate::config::{Arrangement, Config, InitSource};
 use crate::error::{FrothError, Result};
 use crate::experiment::Summary;
+use crate::io::{csv_number, csv_records};
 use crate::sweep::GroupStats;
 
 /// One point of the map.
@@ -207,16 +208,9 @@ pub fn area_spread_of_cells_csv(path: &Path, target: f64) -> Result<f64> {
     Ok((ratios.iter().map(|r| (r - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt())
 }
 
-fn num(v: Option<f64>) -> String {
-    v.filter(|x| x.is_finite())
-        .map_or_else(String::new, |x| format!("{x}"))
-}
-
 /// `map.csv`: one row per cell.
 pub fn csv(cells: &[Cell]) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let err = |e: csv::Error| FrothError::io("cannot encode csv", std::io::Error::other(e));
-    w.write_record([
+    let header = [
         "start",
         "lambda",
         "temperature",
@@ -233,32 +227,33 @@ pub fn csv(cells: &[Cell]) -> Result<Vec<u8>> {
         "area_over_target_spread",
         "cavity_vanished",
         "failed_start",
-    ])
-    .map_err(err)?;
-    for c in cells {
-        let p = c.point;
-        w.write_record([
-            start_name(p.start).to_string(),
-            format!("{}", p.lambda),
-            format!("{}", p.temperature),
-            format!("{}", p.angle),
-            c.runs.to_string(),
-            c.drop.map_or(0, |g| g.n).to_string(),
-            num(c.drop.map(|g| g.mean)),
-            num(c.drop.map(|g| g.stderr)),
-            num(c.r2.map(|g| g.mean)),
-            num(c.t1.map(|g| g.mean)),
-            c.fragmented_runs.to_string(),
-            c.fragmented_max.to_string(),
-            num(c.area_mean.map(|g| g.mean)),
-            num(c.area_spread.map(|g| g.mean)),
-            c.vanished.to_string(),
-            c.failed_runs.to_string(),
-        ])
-        .map_err(err)?;
-    }
-    w.into_inner()
-        .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e.to_string())))
+    ];
+    let num = csv_number;
+    let rows: Vec<Vec<String>> = cells
+        .iter()
+        .map(|c| {
+            let p = c.point;
+            vec![
+                start_name(p.start).to_string(),
+                format!("{}", p.lambda),
+                format!("{}", p.temperature),
+                format!("{}", p.angle),
+                c.runs.to_string(),
+                c.drop.map_or(0, |g| g.n).to_string(),
+                num(c.drop.map(|g| g.mean)),
+                num(c.drop.map(|g| g.stderr)),
+                num(c.r2.map(|g| g.mean)),
+                num(c.t1.map(|g| g.mean)),
+                c.fragmented_runs.to_string(),
+                c.fragmented_max.to_string(),
+                num(c.area_mean.map(|g| g.mean)),
+                num(c.area_spread.map(|g| g.mean)),
+                c.vanished.to_string(),
+                c.failed_runs.to_string(),
+            ]
+        })
+        .collect();
+    csv_records(&header, &rows)
 }
 
 /// Reads back a `map.csv` written by [`csv`]: the cells with their means, standard errors and

@@ -9,7 +9,7 @@ use super::RunSpec;
 use crate::error::{FrothError, Result};
 use crate::experiment::output::{is_complete, read_summary};
 use crate::experiment::Summary;
-use crate::io::write_atomic;
+use crate::io::{csv_number, csv_records, write_atomic};
 
 /// A complete run's headline numbers.
 #[derive(Debug, Clone)]
@@ -95,24 +95,6 @@ impl GroupStats {
     }
 }
 
-/// A CSV cell: empty for a missing or non-finite value (a vanished cavity's e, the standard
-/// error of a single run).
-fn cell(v: Option<f64>) -> String {
-    v.filter(|x| x.is_finite())
-        .map_or_else(String::new, |x| format!("{x}"))
-}
-
-fn csv_text(header: &[String], rows: &[Vec<String>]) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let err = |e: csv::Error| FrothError::io("cannot encode csv", std::io::Error::other(e));
-    w.write_record(header).map_err(err)?;
-    for r in rows {
-        w.write_record(r).map_err(err)?;
-    }
-    w.into_inner()
-        .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e.to_string())))
-}
-
 /// Reads every complete run of `runs` under `out`; the others are left out.
 pub fn collect(runs: &[RunSpec], out: &Path) -> Result<Vec<RunRecord>> {
     let mut records = Vec::new();
@@ -147,10 +129,10 @@ pub fn aggregate(runs: &[RunSpec], keys: &[String], out: &Path) -> Result<Vec<Ru
             r.run.config.seed.to_string(),
         ];
         row.extend(param_values(&r.run, keys));
-        row.extend(quantities(&r.summary).into_iter().map(cell));
+        row.extend(quantities(&r.summary).into_iter().map(csv_number));
         rows.push(row);
     }
-    write_atomic(&out.join("sweep.csv"), &csv_text(&header, &rows)?)?;
+    write_atomic(&out.join("sweep.csv"), &csv_records(&header, &rows)?)?;
 
     let mut gheader: Vec<String> = vec!["point".into()];
     gheader.extend(keys.iter().cloned());
@@ -171,12 +153,12 @@ pub fn aggregate(runs: &[RunSpec], keys: &[String], out: &Path) -> Result<Vec<Ru
         row.push(members.len().to_string());
         for (k, _) in names.iter().enumerate() {
             let g = GroupStats::of(members.iter().filter_map(|m| quantities(&m.summary)[k]));
-            row.push(cell(g.map(|g| g.mean)));
-            row.push(cell(g.map(|g| g.stderr)));
+            row.push(csv_number(g.map(|g| g.mean)));
+            row.push(csv_number(g.map(|g| g.stderr)));
         }
         grows.push(row);
     }
-    write_atomic(&out.join("groups.csv"), &csv_text(&gheader, &grows)?)?;
+    write_atomic(&out.join("groups.csv"), &csv_records(&gheader, &grows)?)?;
     Ok(records)
 }
 
