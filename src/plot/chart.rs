@@ -5,9 +5,8 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{ensure_font, FAMILY};
-use crate::error::{FrothError, Result};
-use crate::io::{image::encode_png, write_atomic};
+use super::{write_svg_and_png, FAMILY};
+use crate::error::Result;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -256,30 +255,11 @@ impl Figure {
 
     /// Writes `<stem>.svg` and `<stem>.png`.
     pub fn write(&self, stem: &Path) -> Result<()> {
-        ensure_font();
-        let (w, h) = self.size();
-        let fail = |m: String| {
-            FrothError::io(
-                format!("cannot draw {}", stem.display()),
-                std::io::Error::other(m),
-            )
-        };
-        let mut svg = String::new();
-        draw_figure(
-            SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area(),
-            self,
-        )
-        .map_err(fail)?;
-        write_atomic(&stem.with_extension("svg"), svg.as_bytes())?;
-        let mut rgb = vec![255u8; (w * h * 3) as usize];
-        draw_figure(
-            BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(),
-            self,
-        )
-        .map_err(fail)?;
-        write_atomic(
-            &stem.with_extension("png"),
-            &encode_png(w as usize, h as usize, &rgb)?,
+        write_svg_and_png(
+            stem,
+            self.size(),
+            |a| draw_figure(a, self),
+            |a| draw_figure(a, self),
         )
     }
 }

@@ -6,9 +6,8 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{ensure_font, FAMILY};
-use crate::error::{FrothError, Result};
-use crate::io::{image::encode_png, write_atomic};
+use super::{write_svg_and_png, FAMILY};
+use crate::error::Result;
 
 /// How values map to colours.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -191,7 +190,7 @@ fn draw_panel<DB: DrawingBackend>(
         .map_err(|e| err(&e))?;
     }
     // Colour bar: 40 steps from the bottom of the scale to the top.
-    let (w, h) = bar.dim_in_pixel();
+    let (_, h) = bar.dim_in_pixel();
     let (top, bottom) = (40i32, h as i32 - 56);
     let (lo, hi) = map.scale.range();
     let steps = 40;
@@ -221,7 +220,6 @@ fn draw_panel<DB: DrawingBackend>(
         (FAMILY, 12).into_font().color(&BLACK),
     ))
     .map_err(|e| err(&e))?;
-    let _ = w;
     Ok(())
 }
 
@@ -240,33 +238,10 @@ fn draw<DB: DrawingBackend>(
 impl HeatMap {
     /// Writes `<stem>.svg` and `<stem>.png`.
     pub fn write(&self, stem: &Path) -> Result<()> {
-        ensure_font();
-        let (w, h) = (
+        let size = (
             self.panel_size.0 * self.panels.len().max(1) as u32,
             self.panel_size.1,
         );
-        let fail = |m: String| {
-            FrothError::io(
-                format!("cannot draw {}", stem.display()),
-                std::io::Error::other(m),
-            )
-        };
-        let mut svg = String::new();
-        draw(
-            SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area(),
-            self,
-        )
-        .map_err(fail)?;
-        write_atomic(&stem.with_extension("svg"), svg.as_bytes())?;
-        let mut rgb = vec![255u8; (w * h * 3) as usize];
-        draw(
-            BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(),
-            self,
-        )
-        .map_err(fail)?;
-        write_atomic(
-            &stem.with_extension("png"),
-            &encode_png(w as usize, h as usize, &rgb)?,
-        )
+        write_svg_and_png(stem, size, |a| draw(a, self), |a| draw(a, self))
     }
 }

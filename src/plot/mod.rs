@@ -5,7 +5,14 @@ pub mod chart;
 pub mod foam;
 pub mod heatmap;
 
+use std::path::Path;
 use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::{BitMapBackend, DrawingArea, IntoDrawingArea, SVGBackend};
+
+use crate::error::{FrothError, Result};
+use crate::io::{image::encode_png, write_atomic};
 
 pub use chart::{Chart, Figure, Series, Style};
 
@@ -23,4 +30,30 @@ pub fn ensure_font() {
         // the program wrong, so it is not an error path.
         let _ = plotters::style::register_font(FAMILY, plotters::style::FontStyle::Normal, FONT);
     });
+}
+
+/// Draws a figure of `size` pixels twice, into `<stem>.svg` and `<stem>.png`: `svg` and `png`
+/// are the same generic drawing function, one per backend.
+pub(crate) fn write_svg_and_png(
+    stem: &Path,
+    (w, h): (u32, u32),
+    svg: impl for<'b> FnOnce(DrawingArea<SVGBackend<'b>, Shift>) -> std::result::Result<(), String>,
+    png: impl for<'b> FnOnce(DrawingArea<BitMapBackend<'b>, Shift>) -> std::result::Result<(), String>,
+) -> Result<()> {
+    ensure_font();
+    let fail = |m: String| {
+        FrothError::io(
+            format!("cannot draw {}", stem.display()),
+            std::io::Error::other(m),
+        )
+    };
+    let mut text = String::new();
+    svg(SVGBackend::with_string(&mut text, (w, h)).into_drawing_area()).map_err(fail)?;
+    write_atomic(&stem.with_extension("svg"), text.as_bytes())?;
+    let mut rgb = vec![255u8; (w * h * 3) as usize];
+    png(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area()).map_err(fail)?;
+    write_atomic(
+        &stem.with_extension("png"),
+        &encode_png(w as usize, h as usize, &rgb)?,
+    )
 }
