@@ -232,7 +232,7 @@ fn neighbour_verdicts(
         all.extend(runs.iter().cloned());
         sets.push((label, nb, points, runs));
     }
-    let report = sweep::exec::execute_all(
+    let mut report = sweep::exec::execute_all(
         &all,
         &root,
         Shard::WHOLE,
@@ -245,13 +245,7 @@ fn neighbour_verdicts(
     }
     // A run whose foam cannot be built at a neighbour (too soft a λ for the start-up checks) is
     // missing data there, not a failure of the report; anything else is.
-    let mut failed: Vec<String> = Vec::new();
-    for (name, e) in report.failed {
-        if !e.is_bad_input() {
-            return Err(e);
-        }
-        failed.push(name);
-    }
+    let failed = report.take_bad_input_failures()?;
     let mut out = Vec::new();
     for (label, nb, points, runs) in sets {
         let groups = data::load(&points, &runs, &root)?;

@@ -162,32 +162,31 @@ pub fn refine_points(scale: &Scale, coarse: &[Cell]) -> Vec<(MapPoint, usize)> {
         .collect()
 }
 
-/// What one stage's execution did: runs interrupted, and the names of those that could not
-/// start (bad input: the foam the point asks for cannot be built), which are data here.
-struct StageReport {
+/// What one stage did: runs interrupted (then no outcomes), or the outcome of every run, those
+/// that could not start (bad input: the foam the point asks for cannot be built) included, as
+/// data.
+struct Stage {
     interrupted: usize,
-    failed: Vec<String>,
+    outcomes: Vec<(MapPoint, RunOutcome)>,
 }
 
 fn run_stage(
     runs: &[RunSpec],
     root: &Path,
-    shard: Shard,
     jobs: usize,
     stop: &AtomicBool,
     on_done: &(dyn Fn(&RunSpec, usize, usize, f64) + Sync),
-) -> Result<StageReport> {
-    let report = sweep::exec::execute_all(runs, root, shard, jobs, stop, on_done)?;
-    let mut failed = Vec::new();
-    for (name, e) in report.failed {
-        if !e.is_bad_input() {
-            return Err(e);
-        }
-        failed.push(name);
-    }
-    Ok(StageReport {
+) -> Result<Stage> {
+    let mut report = sweep::exec::execute_all(runs, root, Shard::WHOLE, jobs, stop, on_done)?;
+    let failed = report.take_bad_input_failures()?;
+    let outcomes = if report.interrupted > 0 {
+        Vec::new()
+    } else {
+        load(runs, root, &failed)?
+    };
+    Ok(Stage {
         interrupted: report.interrupted,
-        failed,
+        outcomes,
     })
 }
 
@@ -212,43 +211,27 @@ pub fn calibrate(
             on_run(&format!("{stage} {}", r.name), k, n, secs)
         }
     };
-    let report = run_stage(
-        &coarse,
-        &coarse_root,
-        Shard::WHOLE,
-        opts.jobs,
-        stop,
-        &tell("map"),
-    )?;
+    let stage = run_stage(&coarse, &coarse_root, opts.jobs, stop, &tell("map"))?;
     let mut outcome = CalibrateOutcome {
         files: Vec::new(),
         coarse_runs: coarse.len(),
         refine_runs: 0,
-        interrupted: report.interrupted,
+        interrupted: stage.interrupted,
         decision: None,
     };
-    if report.interrupted > 0 {
+    if stage.interrupted > 0 {
         return Ok(outcome);
     }
-    let coarse_outcomes = load(&coarse, &coarse_root, &report.failed)?;
-    let coarse_cells = table::cells(&coarse_outcomes);
-    let refine_points = refine_points(&scale, &coarse_cells);
+    let mut all = stage.outcomes;
+    let refine_points = refine_points(&scale, &table::cells(&all));
     let refine = scale.refine_runs(&refine_points)?;
     outcome.refine_runs = refine.len();
-    let report = run_stage(
-        &refine,
-        &refine_root,
-        Shard::WHOLE,
-        opts.jobs,
-        stop,
-        &tell("refine"),
-    )?;
-    if report.interrupted > 0 {
-        outcome.interrupted = report.interrupted;
+    let stage = run_stage(&refine, &refine_root, opts.jobs, stop, &tell("refine"))?;
+    if stage.interrupted > 0 {
+        outcome.interrupted = stage.interrupted;
         return Ok(outcome);
     }
-    let mut all = coarse_outcomes;
-    all.extend(load(&refine, &refine_root, &report.failed)?);
+    all.extend(stage.outcomes);
     let mut refined = refine_points;
     let mut cells = table::cells(&all);
     let mut decision = criterion::decide(&cells, &scale.criterion, &scale.sheared_angles());
@@ -273,19 +256,18 @@ pub fn calibrate(
             break;
         }
         let runs = scale.refine_runs(&extra)?;
-        let report = run_stage(
+        let stage = run_stage(
             &runs,
             &refine_root,
-            Shard::WHOLE,
             opts.jobs,
             stop,
             &tell("around the pick"),
         )?;
-        if report.interrupted > 0 {
-            outcome.interrupted = report.interrupted;
+        if stage.interrupted > 0 {
+            outcome.interrupted = stage.interrupted;
             return Ok(outcome);
         }
-        all.extend(load(&runs, &refine_root, &report.failed)?);
+        all.extend(stage.outcomes);
         outcome.refine_runs += runs.len();
         refined.extend(extra);
         cells = table::cells(&all);

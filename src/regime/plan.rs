@@ -5,7 +5,7 @@ use std::fmt::Write;
 
 use super::criterion::{Criterion, Shortfall};
 use super::table::{start_name, Cell, MapPoint};
-use crate::config::{Arrangement, Config, InitSource};
+use crate::config::{Arrangement, InitSource};
 use crate::error::Result;
 use crate::sweep::{RunSpec, SweepSpec};
 
@@ -127,17 +127,6 @@ impl Scale {
     /// Stage 1's runs.
     pub fn coarse_runs(&self) -> Result<Vec<RunSpec>> {
         SweepSpec::from_toml_str(&self.coarse_sweep_toml(), "regime map (stage 1)", None)?.runs()
-    }
-
-    /// The config of `p` at this scale: stage 1's base with the point's values.
-    pub fn config(&self, p: MapPoint) -> Result<Config> {
-        let runs = self.coarse_runs()?;
-        let mut c = runs[0].config.clone();
-        c.foam.init = InitSource::Generated(p.start);
-        c.model.lambda_bubble = p.lambda;
-        c.protocol.temperature = p.temperature;
-        c.protocol.max_angle_deg = p.angle;
-        Ok(c)
     }
 
     /// A stable index of `p` among every point stage 2 could add (temperatures in quarter steps,

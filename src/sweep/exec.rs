@@ -53,6 +53,22 @@ fn check_same_config(dir: &Path, run: &RunSpec) -> Result<()> {
     Ok(())
 }
 
+impl ExecReport {
+    /// Takes the failed runs out of the report: the names of those that failed on bad input
+    /// (a foam that cannot be built at its point, say), which a caller may count as data; any
+    /// other failure (I/O) is returned as the error.
+    pub fn take_bad_input_failures(&mut self) -> Result<Vec<String>> {
+        let mut names = Vec::new();
+        for (name, e) in std::mem::take(&mut self.failed) {
+            if !e.is_bad_input() {
+                return Err(e);
+            }
+            names.push(name);
+        }
+        Ok(names)
+    }
+}
+
 enum Done {
     Skipped,
     Finished,
