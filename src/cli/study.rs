@@ -83,14 +83,7 @@ pub(super) fn paper(
     jobs: Option<usize>,
 ) -> Result<i32> {
     let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
-    let mut command = String::from("froth paper");
-    if quick {
-        command.push_str(" --quick");
-    }
-    command.push_str(&format!(" --out {}", out.display()));
-    if let Some(r) = &runs {
-        command.push_str(&format!(" --runs {}", r.display()));
-    }
+    let command = command_line("paper", quick, &out, runs.as_deref());
     let opts = froth::paper::PaperOptions {
         quick,
         figure,
@@ -125,14 +118,7 @@ pub(super) fn calibrate(
     jobs: Option<usize>,
 ) -> Result<i32> {
     let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
-    let mut command = String::from("froth calibrate");
-    if quick {
-        command.push_str(" --quick");
-    }
-    command.push_str(&format!(" --out {}", out.display()));
-    if let Some(r) = &runs {
-        command.push_str(&format!(" --runs {}", r.display()));
-    }
+    let command = command_line("calibrate", quick, &out, runs.as_deref());
     let opts = froth::regime::CalibrateOptions {
         quick,
         out,
@@ -161,6 +147,19 @@ pub(super) fn calibrate(
         opts.out.display()
     );
     Ok(0)
+}
+
+/// How a report names the command that made it (the flags that decide its content).
+fn command_line(name: &str, quick: bool, out: &Path, runs: Option<&Path>) -> String {
+    let mut command = format!("froth {name}");
+    if quick {
+        command.push_str(" --quick");
+    }
+    command.push_str(&format!(" --out {}", out.display()));
+    if let Some(r) = runs {
+        command.push_str(&format!(" --runs {}", r.display()));
+    }
+    command
 }
 
 pub(super) fn fmt_opt(v: Option<f64>) -> String {
