@@ -168,3 +168,39 @@ fn dispersity_spreads_the_seeded_sizes() {
     );
     assert!((0.3..0.8).contains(&poly), "CV {poly:.3}");
 }
+
+/// The bucket search of the (power-)Voronoi labelling finds the same nearest seed as checking
+/// every seed, with weights as large as the dispersity gives and without.
+#[test]
+fn weighted_voronoi_labels_match_brute_force() {
+    use froth::init::seeds::{lognormal_weights, nearest_seed_labels, voronoi_seeds};
+    use rand::SeedableRng;
+    let (w, h) = (90usize, 70usize);
+    for (k, periodic_y) in [(1u64, true), (2, false)] {
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(k);
+        let seeds = voronoi_seeds(80, w, h, periodic_y, &mut rng);
+        let weights = lognormal_weights(seeds.len(), w * h, 1.5, &mut rng);
+        let mask = vec![false; w * h];
+        for wt in [None, Some(weights.as_slice())] {
+            let got = nearest_seed_labels(&seeds, wt, w, h, periodic_y, &mask, 0, 1);
+            for y in 0..h {
+                for x in 0..w {
+                    let p = (x as f64 + 0.5, y as f64 + 0.5);
+                    let power = |i: usize| {
+                        let mut dx = (p.0 - seeds[i].0).abs();
+                        dx = dx.min(w as f64 - dx);
+                        let mut dy = (p.1 - seeds[i].1).abs();
+                        if periodic_y {
+                            dy = dy.min(h as f64 - dy);
+                        }
+                        dx * dx + dy * dy - wt.map_or(0.0, |v| v[i])
+                    };
+                    let best = (0..seeds.len())
+                        .min_by(|&a, &b| power(a).total_cmp(&power(b)).then(a.cmp(&b)))
+                        .unwrap();
+                    assert_eq!(got[y * w + x], best as u32 + 1, "site ({x}, {y})");
+                }
+            }
+        }
+    }
+}

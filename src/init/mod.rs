@@ -167,13 +167,19 @@ pub fn seeded_labels(config: &Config, arrangement: Arrangement) -> Result<Labels
     });
     order.truncate(n_bubbles);
     let kept: Vec<(f64, f64)> = order.iter().map(|&i| all[i]).collect();
-    let mut ids = match &weights {
-        None => seeds::nearest_seed_labels(&kept, w, h, periodic_y, &mask, 0, 1),
-        Some(wt) => {
-            let kept_w: Vec<f64> = order.iter().map(|&i| wt[i]).collect();
-            seeds::power_labels(&kept, &kept_w, w, h, periodic_y, &mask, 0, 1)
-        }
-    };
+    let kept_weights: Option<Vec<f64>> = weights
+        .as_ref()
+        .map(|wt| order.iter().map(|&i| wt[i]).collect());
+    let mut ids = seeds::nearest_seed_labels(
+        &kept,
+        kept_weights.as_deref(),
+        w,
+        h,
+        periodic_y,
+        &mask,
+        0,
+        1,
+    );
     renumber_in_scan_order(&mut ids);
     Ok(Labels {
         width: w,

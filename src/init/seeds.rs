@@ -69,9 +69,13 @@ fn distance2(p: (f64, f64), q: (f64, f64), w: f64, h: f64, periodic_y: bool) -> 
 }
 
 /// Labels every unmasked site with `first_id + index` of its nearest seed (site centres at
-/// half-integers). Masked sites get `masked_id`. Uses a bucket grid searched ring by ring.
+/// half-integers). Masked sites get `masked_id`. With `weights`, nearest by power distance
+/// |p − s|² − weight (a Laguerre diagram: heavier seeds take larger cells, each convex, so
+/// connected, or empty). Ties go to the lower index. Uses a bucket grid searched ring by ring.
+#[allow(clippy::too_many_arguments)]
 pub fn nearest_seed_labels(
     seeds: &[(f64, f64)],
+    weights: Option<&[f64]>,
     width: usize,
     height: usize,
     periodic_y: bool,
@@ -91,6 +95,9 @@ pub fn nearest_seed_labels(
         buckets[by * nbx + bx].push(i as u32);
     }
     let max_ring = nbx.max(nby);
+    let weight = |s: u32| weights.map_or(0.0, |w| w[s as usize]);
+    // No seed beyond a ring can undercut its distance by more than the largest weight.
+    let max_weight = weights.map_or(0.0, |w| w.iter().copied().fold(0.0, f64::max));
     let mut labels = vec![masked_id; width * height];
     for y in 0..height {
         for x in 0..width {
@@ -119,7 +126,7 @@ pub fn nearest_seed_labels(
                             continue;
                         };
                         for &s in &buckets[cy * nbx + cx] {
-                            let d = distance2(p, seeds[s as usize], w, h, periodic_y);
+                            let d = distance2(p, seeds[s as usize], w, h, periodic_y) - weight(s);
                             if d < best.0 || (d == best.0 && s < best.1) {
                                 best = (d, s);
                             }
@@ -128,7 +135,7 @@ pub fn nearest_seed_labels(
                 }
                 // Everything beyond this ring is at least `ring` buckets away.
                 let reach = ring as f64 * bw.min(bh);
-                if best.1 != u32::MAX && best.0 <= reach * reach {
+                if best.1 != u32::MAX && best.0 <= reach * reach - max_weight {
                     break;
                 }
             }
@@ -157,39 +164,4 @@ pub fn lognormal_weights(
             size / std::f64::consts::PI
         })
         .collect()
-}
-
-/// As [`nearest_seed_labels`], but by power distance |p − s|² − weight (a Laguerre diagram):
-/// heavier seeds take larger cells, each cell convex (so connected) or empty. Brute force over
-/// all seeds per site, so meant for starts, not for lattices of millions of bubbles.
-#[allow(clippy::too_many_arguments)]
-pub fn power_labels(
-    seeds: &[(f64, f64)],
-    weights: &[f64],
-    width: usize,
-    height: usize,
-    periodic_y: bool,
-    mask: &[bool],
-    masked_id: u32,
-    first_id: u32,
-) -> Vec<u32> {
-    let (w, h) = (width as f64, height as f64);
-    let mut labels = vec![masked_id; width * height];
-    for y in 0..height {
-        for x in 0..width {
-            if mask[y * width + x] {
-                continue;
-            }
-            let p = (x as f64 + 0.5, y as f64 + 0.5);
-            let mut best = (f64::INFINITY, 0u32);
-            for (i, (&s, &wt)) in seeds.iter().zip(weights).enumerate() {
-                let d = distance2(p, s, w, h, periodic_y) - wt;
-                if d < best.0 {
-                    best = (d, i as u32);
-                }
-            }
-            labels[y * width + x] = first_id + best.1;
-        }
-    }
-    labels
 }
