@@ -18,6 +18,9 @@ pub enum FrothError {
     /// The initial foam cannot be built as configured.
     #[error("initial foam: {0}")]
     Init(String),
+    /// Another process holds the run directory's lock.
+    #[error("{}: another froth process works on this run ({holder}); left untouched", path.display())]
+    Busy { path: PathBuf, holder: String },
     /// The machine failed us: disk full, permission denied…
     #[error("{context}: {source}")]
     Io {
@@ -30,7 +33,7 @@ pub enum FrothError {
 impl FrothError {
     /// True when the user can fix this by changing their input.
     pub fn is_bad_input(&self) -> bool {
-        !matches!(self, FrothError::Io { .. })
+        !matches!(self, FrothError::Io { .. } | FrothError::Busy { .. })
     }
 
     pub fn io(context: impl Into<String>, source: std::io::Error) -> Self {

@@ -23,8 +23,10 @@ pub mod plot;
 pub mod regime;
 pub mod rng;
 pub mod shear;
+pub mod stop;
 pub mod sweep;
 
 pub use config::Config;
 pub use engine::Simulation;
 pub use error::{FrothError, Result};
+pub use stop::Stop;

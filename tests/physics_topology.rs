@@ -188,14 +188,14 @@ fn power_laws_give_their_exponent() {
 #[test]
 fn a_coarsening_foam_obeys_von_neumann() {
     use froth::experiment::{self, Hooks};
-    use std::sync::atomic::AtomicBool;
+    use froth::Stop;
     let tmp = tempfile::tempdir().unwrap();
     let mut n0s = Vec::new();
     for seed in 1..=4u64 {
         let text = format!("seed = {seed}\n[model]\nboundary_y = \"periodic\"\nlambda_bubble = 0.0\n[foam]\ninit = \"voronoi\"\nbubbles_x = 12\nbubbles_y = 12\nbubble_area = 200\n[cavity]\narea_ratio = 0.0\n[protocol]\nmax_angle_deg = 0.0\ntemperature = 0.0\ncycles = 2\nhot_mcs = 25\ncold_mcs = 25\n");
         let cfg = froth::Config::from_toml_str(&text, "t.toml", None).unwrap();
         let dir = tmp.path().join(format!("run{seed}"));
-        let never = AtomicBool::new(false);
+        let never = Stop::new();
         let mut quiet = |_: &experiment::Progress| {};
         experiment::run(
             &cfg,

@@ -187,12 +187,12 @@ fn resume_refuses_what_is_not_a_run_or_was_edited() {
 #[test]
 fn per_bubble_targets_survive_checkpoint_and_resume() {
     use froth::experiment::{self, Hooks, Outcome};
-    use std::sync::atomic::AtomicBool;
+    use froth::Stop;
     let text = "[foam]\nbubbles_x = 8\nbubbles_y = 8\nbubble_area = 40\ntargets = \"as_seeded\"\n[cavity]\narea_ratio = 4.0\n[protocol]\ncycles = 3\nhot_mcs = 10\ncold_mcs = 10\n[output]\ncheckpoint_every = 1\n";
     let cfg = froth::Config::from_toml_str(text, "t.toml", None).unwrap();
     let tmp = tempfile::tempdir().unwrap();
     let whole = tmp.path().join("whole");
-    let never = AtomicBool::new(false);
+    let never = Stop::new();
     let mut quiet = |_: &experiment::Progress| {};
     experiment::run(
         &cfg,
@@ -205,10 +205,10 @@ fn per_bubble_targets_survive_checkpoint_and_resume() {
     .unwrap();
     // Stop after the first sub-step, then resume until done.
     let split = tmp.path().join("split");
-    let stop = AtomicBool::new(false);
+    let stop = Stop::new();
     let mut stop_after_one = |p: &experiment::Progress| {
         if p.substep >= 1 {
-            stop.store(true, std::sync::atomic::Ordering::SeqCst);
+            stop.request();
         }
     };
     let first = experiment::run(

@@ -3,7 +3,7 @@
 
 use std::collections::BTreeSet;
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
+use froth::Stop;
 
 use froth::experiment::output::is_complete;
 use froth::sweep::{aggregate, execute, merge_shards, Shard, SweepSpec};
@@ -96,7 +96,7 @@ fn complete_names(out: &Path) -> BTreeSet<String> {
 fn shards_partition_the_sweep_and_merge_into_the_whole() {
     let s = spec();
     let runs = s.runs().unwrap();
-    let stop = AtomicBool::new(false);
+    let stop = Stop::new();
     let tmp = tempfile::tempdir().unwrap();
     let mut seen = BTreeSet::new();
     let mut shard_dirs = Vec::new();
@@ -141,7 +141,7 @@ fn shards_partition_the_sweep_and_merge_into_the_whole() {
 #[test]
 fn a_rerun_skips_complete_runs_and_finishes_the_rest_identically() {
     let runs = spec().runs().unwrap();
-    let stop = AtomicBool::new(false);
+    let stop = Stop::new();
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("out");
     let first = execute(&runs, &out, Shard::WHOLE, 2, &stop, &|_, _, _, _| {}).unwrap();

@@ -4,6 +4,7 @@
 
 mod bench;
 mod run;
+mod signals;
 mod study;
 
 use std::path::PathBuf;
@@ -22,6 +23,10 @@ const VERSION: &str = env!("FROTH_VERSION_STRING");
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// After SIGINT, SIGTERM or SIGHUP, seconds a run may take to finish its sub-step before
+    /// it stops at the end of its MCS instead; then it checkpoints and exits 128 + the signal.
+    #[arg(long, global = true, value_name = "SECONDS", default_value_t = signals::DEFAULT_GRACE_SECONDS)]
+    pub grace: f64,
 }
 
 #[derive(Subcommand, Debug)]
@@ -141,6 +146,19 @@ pub enum Command {
 
 /// Runs the parsed command line; returns the process exit code.
 pub fn execute(cli: Cli) -> Result<i32> {
+    if !(cli.grace.is_finite() && cli.grace >= 0.0) {
+        return Err(FrothError::config(
+            "command line",
+            "--grace",
+            format!("{} is not a number of seconds ≥ 0", cli.grace),
+        ));
+    }
+    if matches!(
+        cli.command,
+        Command::Run { .. } | Command::Sweep { .. } | Command::Paper { .. } | Command::Calibrate { .. }
+    ) {
+        signals::install(std::time::Duration::from_secs_f64(cli.grace));
+    }
     match cli.command {
         Command::Config => {
             print!("{}", render_toml(&Config::default()));
@@ -252,9 +270,15 @@ pub fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
-/// The exit code for an error: 2 for bad input, 1 for everything else.
+/// Exit code when another process holds the run's lock (sysexits' EX_TEMPFAIL: try later).
+pub const BUSY: i32 = 75;
+
+/// The exit code for an error: 2 for bad input, 75 for a run another process holds, 1 for
+/// everything else.
 pub fn exit_code(e: &FrothError) -> i32 {
-    if e.is_bad_input() {
+    if matches!(e, FrothError::Busy { .. }) {
+        BUSY
+    } else if e.is_bad_input() {
         2
     } else {
         1

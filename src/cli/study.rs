@@ -1,13 +1,12 @@
 //! `froth sweep`, `froth paper` and `froth fit`.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::Ordering;
 
 use froth::experiment;
 use froth::Result;
 
 use super::default_jobs;
-use super::run::{INTERRUPTED, STOP};
+use super::signals::{interrupted_code, STOP};
 
 pub(super) fn sweep_command(
     file: &Path,
@@ -31,7 +30,6 @@ pub(super) fn sweep_command(
             .map_or_else(|| "sweep".into(), |s| s.to_string_lossy().into_owned());
         PathBuf::from("sweeps").join(stem)
     });
-    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
     let mut code = 0;
     if !merge.is_empty() {
         let shards: Vec<&Path> = merge.iter().map(PathBuf::as_path).collect();
@@ -55,7 +53,7 @@ pub(super) fn sweep_command(
             report.failed.len()
         );
         if report.interrupted > 0 {
-            code = INTERRUPTED;
+            code = interrupted_code();
         } else if !report.failed.is_empty() {
             code = if report.failed.iter().all(|(_, e)| e.is_bad_input()) {
                 2
@@ -82,7 +80,6 @@ pub(super) fn paper(
     runs: Option<PathBuf>,
     jobs: Option<usize>,
 ) -> Result<i32> {
-    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
     let command = command_line("paper", quick, &out, runs.as_deref());
     let opts = froth::paper::PaperOptions {
         quick,
@@ -98,7 +95,7 @@ pub(super) fn paper(
     })?;
     if outcome.interrupted > 0 {
         eprintln!("interrupted; run the same command again to continue");
-        return Ok(INTERRUPTED);
+        return Ok(interrupted_code());
     }
     eprintln!(
         "{} runs in {:.0} s; {} files written in {:.0} s total under {}",
@@ -117,7 +114,6 @@ pub(super) fn calibrate(
     runs: Option<PathBuf>,
     jobs: Option<usize>,
 ) -> Result<i32> {
-    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
     let command = command_line("calibrate", quick, &out, runs.as_deref());
     let opts = froth::regime::CalibrateOptions {
         quick,
@@ -132,7 +128,7 @@ pub(super) fn calibrate(
     })?;
     if outcome.interrupted > 0 {
         eprintln!("interrupted; run the same command again to continue");
-        return Ok(INTERRUPTED);
+        return Ok(interrupted_code());
     }
     match outcome.decision.as_ref().and_then(|d| d.pick()) {
         Some(c) => eprintln!("choice: {}", c.label()),

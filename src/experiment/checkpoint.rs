@@ -1,15 +1,17 @@
 //! Checkpoints: everything needed to continue an experiment exactly where it stopped.
 //!
-//! Layout: the magic `FROTHCK1`, a little-endian u64 length and a JSON header (protocol
-//! position, RNG state, counters, rows so far), a u64 site count and the interior ids as
-//! little-endian u32, then an FNV-1a 64 checksum of all preceding bytes.
+//! Layout: the magic `FROTHCK2`, a little-endian u64 length and a JSON header (protocol
+//! position, RNG state, counters, the length `timeseries.csv` had), a u64 site count and the
+//! interior ids as little-endian u32, then an FNV-1a 64 checksum of all preceding bytes. Its
+//! size does not grow with the run: the rows stay in `timeseries.csv`, which a resume cuts back
+//! to the recorded length. Checkpoints of older froth (`FROTHCK1`, rows inside) still resume.
 
 use std::path::Path;
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
-use super::{Experiment, Recorder, Row};
+use super::{Experiment, Recorder, Row, SubstepPosition, Timeseries};
 use crate::config::{render_toml, Config};
 use crate::engine::MoveStats;
 use crate::error::{FrothError, Result};
@@ -18,7 +20,9 @@ use crate::io::npy::Labels;
 use crate::io::write_atomic;
 use crate::shear::ShearState;
 
-const MAGIC: &[u8; 8] = b"FROTHCK1";
+const MAGIC: &[u8; 8] = b"FROTHCK2";
+/// Checkpoints written before the timeseries was appended: they carry the rows themselves.
+const MAGIC_V1: &[u8; 8] = b"FROTHCK1";
 
 /// Name of the checkpoint file inside a run directory.
 pub const FILE_NAME: &str = "checkpoint.bin";
@@ -33,13 +37,20 @@ struct Header {
     n_cells: usize,
     targets: Vec<f64>,
     substeps_done: u64,
+    /// Position inside the next sub-step (a run stopped part-way through one).
+    #[serde(default)]
+    position: SubstepPosition,
     mcs: u64,
     rng: Xoshiro256PlusPlus,
     stats: MoveStats,
     shear: ShearState,
     recorder: Recorder,
-    /// Rows so far as CSV (CSV keeps NaN, JSON would not).
-    rows_csv: String,
+    /// Bytes of `timeseries.csv` (header and every row so far) when the checkpoint was taken.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    timeseries_bytes: Option<u64>,
+    /// Older checkpoints: the rows so far as CSV.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    rows_csv: Option<String>,
     /// Seconds of dynamics in earlier sessions, for the speed figures of `meta.json`.
     dynamics_seconds: f64,
 }
@@ -50,11 +61,10 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-/// Encodes the experiment's state.
-pub fn encode(exp: &Experiment, dynamics_seconds: f64) -> Result<Vec<u8>> {
+/// Encodes the experiment's state, with `timeseries_bytes` the length of its (synced)
+/// `timeseries.csv`.
+pub fn encode(exp: &Experiment, timeseries_bytes: u64, dynamics_seconds: f64) -> Result<Vec<u8>> {
     let sim = &exp.sim;
-    let rows_csv =
-        String::from_utf8(crate::io::csv_bytes(&exp.rows)?).expect("csv output is UTF-8");
     let header = Header {
         froth_version: env!("CARGO_PKG_VERSION").to_string(),
         config_toml: render_toml(&exp.config),
@@ -63,12 +73,14 @@ pub fn encode(exp: &Experiment, dynamics_seconds: f64) -> Result<Vec<u8>> {
         n_cells: sim.cells.len(),
         targets: sim.cells.targets().to_vec(),
         substeps_done: exp.substeps_done,
+        position: exp.position,
         mcs: sim.mcs,
         rng: sim.rng.clone(),
         stats: sim.stats,
         shear: exp.shear.clone(),
         recorder: exp.recorder.clone(),
-        rows_csv,
+        timeseries_bytes: Some(timeseries_bytes),
+        rows_csv: None,
         dynamics_seconds,
     };
     let json = serde_json::to_vec(&header)
@@ -87,9 +99,13 @@ pub fn encode(exp: &Experiment, dynamics_seconds: f64) -> Result<Vec<u8>> {
     Ok(out)
 }
 
-/// Writes the checkpoint of `exp` into `dir` atomically.
-pub fn save(dir: &Path, exp: &Experiment, dynamics_seconds: f64) -> Result<()> {
-    write_atomic(&dir.join(FILE_NAME), &encode(exp, dynamics_seconds)?)
+/// Writes the checkpoint of `exp` into `dir` atomically; `timeseries_bytes` is the length of
+/// its `timeseries.csv`, which must already be synced.
+pub fn save(dir: &Path, exp: &Experiment, timeseries_bytes: u64, dynamics_seconds: f64) -> Result<()> {
+    write_atomic(
+        &dir.join(FILE_NAME),
+        &encode(exp, timeseries_bytes, dynamics_seconds)?,
+    )
 }
 
 fn take<'a>(bytes: &mut &'a [u8], n: usize, what: &str) -> std::result::Result<&'a [u8], String> {
@@ -115,7 +131,7 @@ pub struct Decoded {
 
 /// Decodes checkpoint bytes; every inconsistency is an error message, never a panic.
 pub fn decode(bytes: &[u8]) -> std::result::Result<Decoded, String> {
-    if bytes.len() < 8 + 8 + 8 + 8 || &bytes[..8] != MAGIC {
+    if bytes.len() < 8 + 8 + 8 + 8 || (&bytes[..8] != MAGIC && &bytes[..8] != MAGIC_V1) {
         return Err("not a froth checkpoint (bad magic or too short)".into());
     }
     let (body, sum) = bytes.split_at(bytes.len() - 8);
@@ -156,18 +172,31 @@ pub fn decode(bytes: &[u8]) -> std::result::Result<Decoded, String> {
             header.n_cells
         ));
     }
+    if header.timeseries_bytes.is_none() && header.rows_csv.is_none() {
+        return Err("the checkpoint records neither the timeseries length nor its rows".into());
+    }
     if header.targets.len() != header.n_cells || header.shear.shifts().len() != header.height {
         return Err("cell table or shear state does not match the lattice".into());
     }
     Ok(Decoded { header, ids })
 }
 
-/// Rebuilds the experiment of `config` from a checkpoint file.
-pub fn load(path: &Path, config: &Config) -> Result<(Experiment, f64)> {
+/// What a checkpoint gives back: the experiment, its reopened timeseries, and the seconds of
+/// dynamics in earlier sessions.
+pub struct Resumed {
+    pub experiment: Experiment,
+    pub timeseries: Timeseries,
+    pub dynamics_seconds: f64,
+}
+
+/// Rebuilds the experiment of `config` from the checkpoint file at `path`, in the run directory
+/// that holds it; its `timeseries.csv` is cut back to the checkpoint's length.
+pub fn load(path: &Path, config: &Config) -> Result<Resumed> {
     let bad = |message: String| FrothError::Input {
         path: path.to_path_buf(),
         message,
     };
+    let root = path.parent().unwrap_or(Path::new("."));
     let bytes = std::fs::read(path).map_err(|e| bad(format!("cannot read checkpoint: {e}")))?;
     let Decoded { header: h, ids } = decode(&bytes).map_err(bad)?;
     if h.config_toml != render_toml(config) {
@@ -189,18 +218,29 @@ pub fn load(path: &Path, config: &Config) -> Result<(Experiment, f64)> {
     sim.stats = h.stats;
     sim.mcs = h.mcs;
     sim.resync_energy();
-    let mut reader = csv::Reader::from_reader(h.rows_csv.as_bytes());
-    let rows: Vec<Row> = reader
-        .deserialize()
-        .collect::<std::result::Result<_, _>>()
-        .map_err(|e| bad(format!("unreadable rows in checkpoint: {e}")))?;
-    let exp = Experiment {
+    let (timeseries, rows) = match h.timeseries_bytes {
+        Some(len) => Timeseries::reopen(root, len)?,
+        None => {
+            let csv = h.rows_csv.unwrap_or_default();
+            let rows: Vec<Row> = csv::Reader::from_reader(csv.as_bytes())
+                .deserialize()
+                .collect::<std::result::Result<_, _>>()
+                .map_err(|e| bad(format!("unreadable rows in checkpoint: {e}")))?;
+            (Timeseries::create(root, &rows)?, rows)
+        }
+    };
+    let experiment = Experiment {
         config: config.clone(),
         sim,
         shear: h.shear,
         recorder: h.recorder,
         rows,
         substeps_done: h.substeps_done,
+        position: h.position,
     };
-    Ok((exp, h.dynamics_seconds))
+    Ok(Resumed {
+        experiment,
+        timeseries,
+        dynamics_seconds: h.dynamics_seconds,
+    })
 }

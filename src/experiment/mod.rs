@@ -4,20 +4,23 @@
 pub mod analysis;
 pub mod checkpoint;
 pub mod foam;
+pub mod lock;
 pub mod output;
 pub mod record;
 
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
 
 use crate::config::Config;
 use crate::engine::Simulation;
 use crate::error::Result;
 use crate::init;
 use crate::shear::{cycle_legs, increment_strain, ShearState};
+use crate::stop::Stop;
 
-pub use output::{Meta, RunDir, Summary};
+pub use output::{Meta, RunDir, Summary, Timeseries};
 pub use record::{Phase, Recorder, Row};
 
 /// What a progress display is told after every sub-step.
@@ -40,6 +43,7 @@ pub struct Experiment {
     pub recorder: Recorder,
     pub rows: Vec<Row>,
     substeps_done: u64,
+    position: SubstepPosition,
 }
 
 impl Experiment {
@@ -56,6 +60,7 @@ impl Experiment {
             recorder,
             rows: vec![row],
             substeps_done: 0,
+            position: SubstepPosition::default(),
         })
     }
 
@@ -71,41 +76,15 @@ impl Experiment {
         self.substeps_done >= self.total_substeps()
     }
 
-    /// Runs `n` MCS at `temperature`, adding `measure_every` rows inside the sub-step and
-    /// showing the simulation to `observer` every `observe_every` MCS (0: never).
-    fn relax_phase(
-        &mut self,
-        n: u64,
-        temperature: f64,
-        phase: Phase,
-        ends_substep: bool,
-        observe_every: u64,
-        observer: &mut dyn FnMut(&Simulation, f64),
-    ) {
-        let every = self.config.output.measure_every;
-        for i in 0..n {
-            self.sim.run_mcs(1, temperature);
-            if observe_every > 0 && self.sim.mcs.is_multiple_of(observe_every) {
-                observer(&self.sim, self.shear.angle_deg());
-            }
-            let last = ends_substep && i + 1 == n;
-            if every > 0 && self.sim.mcs.is_multiple_of(every) && !last {
-                let row = self.recorder.measure(
-                    &mut self.sim,
-                    self.substeps_done,
-                    phase,
-                    self.shear.angle_deg(),
-                    self.config.protocol.temperature,
-                );
-                self.rows.push(row);
-            }
-        }
-    }
-
     fn slide(&mut self, gamma: f64) {
         let shifts = self.shear.slide_to(&mut self.sim.grid, gamma);
         self.recorder.follow_slide(&shifts);
         self.sim.resync_energy();
+    }
+
+    /// Where the run stands inside the current sub-step (all zero between sub-steps).
+    pub fn position(&self) -> SubstepPosition {
+        self.position
     }
 
     /// One sub-step: the slide (in `incremental` pieces), each piece followed by its share of
@@ -117,28 +96,67 @@ impl Experiment {
     /// [`step`](Self::step), showing the simulation and the shear angle to `observer` after
     /// each slide and every `every` MCS (for animations; measurements are unchanged).
     pub fn step_observed(&mut self, every: u64, observer: &mut dyn FnMut(&Simulation, f64)) {
+        let done = self.advance(every, observer, &|| false);
+        debug_assert!(done, "a sub-step without a pause completes");
+    }
+
+    /// Runs the current sub-step on from where it stands, checking `pause` after every MCS;
+    /// returns `true` once the sub-step is complete (measured), `false` when `pause` stopped it
+    /// part-way. A paused sub-step continues exactly where it left off — from this state or
+    /// from its checkpoint — so pausing never changes the trajectory.
+    pub fn advance(
+        &mut self,
+        every: u64,
+        observer: &mut dyn FnMut(&Simulation, f64),
+        pause: &dyn Fn() -> bool,
+    ) -> bool {
         let p = self.config.protocol.clone();
         let (from, to) = cycle_legs(p.max_angle_deg)[(self.substeps_done % 4) as usize];
         let n = p.incremental;
+        let measure_every = self.config.output.measure_every;
+        let mut before_piece = 0;
         for k in 1..=n {
-            self.slide(increment_strain(from, to, k, n));
-            if every > 0 {
-                observer(&self.sim, self.shear.angle_deg());
+            if self.position.pieces_slid < k {
+                self.slide(increment_strain(from, to, k, n));
+                self.position.pieces_slid = k;
+                if every > 0 {
+                    observer(&self.sim, self.shear.angle_deg());
+                }
             }
             let hot = p.hot_mcs * k / n - p.hot_mcs * (k - 1) / n;
             let cold = p.cold_mcs * k / n - p.cold_mcs * (k - 1) / n;
-            let last = k == n;
-            self.relax_phase(
-                hot,
-                p.temperature,
-                Phase::Hot,
-                last && cold == 0,
-                every,
-                observer,
-            );
-            self.relax_phase(cold, 0.0, Phase::Cold, last, every, observer);
+            let piece = hot + cold;
+            for i in self.position.mcs_done.saturating_sub(before_piece)..piece {
+                let (temperature, phase) = if i < hot {
+                    (p.temperature, Phase::Hot)
+                } else {
+                    (0.0, Phase::Cold)
+                };
+                self.sim.run_mcs(1, temperature);
+                self.position.mcs_done += 1;
+                if every > 0 && self.sim.mcs.is_multiple_of(every) {
+                    observer(&self.sim, self.shear.angle_deg());
+                }
+                // The sub-step's last MCS is measured below, as the sub-step's own row.
+                let last = k == n && i + 1 == piece;
+                if measure_every > 0 && self.sim.mcs.is_multiple_of(measure_every) && !last {
+                    let row = self.recorder.measure(
+                        &mut self.sim,
+                        self.substeps_done,
+                        phase,
+                        self.shear.angle_deg(),
+                        p.temperature,
+                    );
+                    self.rows.push(row);
+                }
+                if !last && pause() {
+                    return false;
+                }
+            }
+            before_piece += piece;
         }
         self.substeps_done += 1;
+        self.position = SubstepPosition::default();
         let phase = if p.cold_mcs > 0 {
             Phase::Cold
         } else {
@@ -152,23 +170,35 @@ impl Experiment {
             p.temperature,
         );
         self.rows.push(row);
+        true
     }
+}
+
+/// How far the current sub-step has got: slide pieces applied and MCS run since it began.
+/// Checkpoints record it, so a run stopped inside a long sub-step continues from that MCS.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SubstepPosition {
+    pub pieces_slid: u64,
+    pub mcs_done: u64,
 }
 
 /// What a run is told from outside while it goes: where to report progress, when to stop.
 pub struct Hooks<'a> {
     pub on_progress: &'a mut dyn FnMut(&Progress),
-    /// Set (e.g. by Ctrl-C) to finish the current sub-step, checkpoint and return.
-    pub stop: &'a AtomicBool,
+    /// Set (e.g. by a signal) to checkpoint and return: at the end of the sub-step, or of the
+    /// MCS when urgent.
+    pub stop: &'a Stop,
 }
 
 /// How a run ended.
 #[derive(Debug, Clone)]
 pub enum Outcome {
     Complete(Box<Summary>),
-    /// Stopped on request after this many sub-steps; a checkpoint was written.
+    /// Stopped on request after this many sub-steps (and `mcs_into_substep` MCS of the next);
+    /// a checkpoint was written.
     Interrupted {
         substeps_done: u64,
+        mcs_into_substep: u64,
     },
     /// `--resume` found the run already complete.
     AlreadyComplete,
@@ -178,56 +208,80 @@ pub enum Outcome {
 /// directory is created, so a config that cannot be run leaves nothing behind.
 pub fn run(config: &Config, out: &Path, hooks: Hooks) -> Result<Outcome> {
     let exp = Experiment::new(config)?;
-    let dir = RunDir::create(out)?;
-    dir.write_config(config)?;
+    start(RunDir::create(out)?, exp, hooks)
+}
+
+/// Starts `exp` in the fresh (locked, empty) run directory `dir`.
+pub fn start(dir: RunDir, exp: Experiment, hooks: Hooks) -> Result<Outcome> {
+    dir.write_config(&exp.config)?;
     dir.write_snapshot(&exp)?;
-    checkpoint::save(dir.path(), &exp, 0.0)?;
-    drive(&dir, exp, 0.0, hooks)
+    let mut series = Timeseries::create(dir.path(), &exp.rows)?;
+    checkpoint::save(dir.path(), &exp, series.len(), 0.0)?;
+    drive(&dir, exp, &mut series, 0.0, hooks)
 }
 
 /// Continues the run in `out` from its checkpoint (or from the start if it was killed before
 /// the first one); the finished run is identical to one never interrupted.
 pub fn resume(out: &Path, hooks: Hooks) -> Result<Outcome> {
-    let dir = RunDir::open(out)?;
+    resume_dir(RunDir::open(out)?, hooks)
+}
+
+/// [`resume`] in an opened (locked) run directory.
+pub fn resume_dir(dir: RunDir, hooks: Hooks) -> Result<Outcome> {
     if dir.is_complete() {
         return Ok(Outcome::AlreadyComplete);
     }
+    let out = dir.path();
     let config = Config::from_file(&out.join("config.toml"))?;
     let ck = out.join(checkpoint::FILE_NAME);
-    let (exp, seconds) = if ck.exists() {
-        checkpoint::load(&ck, &config)?
+    let (exp, mut series, seconds) = if ck.exists() {
+        let resumed = checkpoint::load(&ck, &config)?;
+        (resumed.experiment, resumed.timeseries, resumed.dynamics_seconds)
     } else {
         let exp = Experiment::new(&config)?;
         dir.write_snapshot(&exp)?;
-        (exp, 0.0)
+        let series = Timeseries::create(out, &exp.rows)?;
+        (exp, series, 0.0)
     };
-    drive(&dir, exp, seconds, hooks)
+    drive(&dir, exp, &mut series, seconds, hooks)
 }
 
-fn drive(dir: &RunDir, mut exp: Experiment, earlier_seconds: f64, hooks: Hooks) -> Result<Outcome> {
+fn drive(
+    dir: &RunDir,
+    mut exp: Experiment,
+    series: &mut Timeseries,
+    earlier_seconds: f64,
+    hooks: Hooks,
+) -> Result<Outcome> {
     let config = exp.config.clone();
     let started = Instant::now();
     let snapshot_every = config.output.snapshot_every;
     let checkpoint_every = config.output.checkpoint_every;
     let attempts_at_start = exp.sim.stats.attempts;
     let seconds = |started: &Instant| earlier_seconds + started.elapsed().as_secs_f64();
+    let stop = hooks.stop;
     while !exp.finished() {
-        exp.step();
+        let whole = exp.advance(0, &mut |_, _| {}, &|| stop.urgent());
+        series.append(&exp.rows)?;
         let done = exp.substeps_done();
         let cycle = done / 4;
-        if done.is_multiple_of(4)
+        if whole
+            && done.is_multiple_of(4)
             && snapshot_every > 0
             && cycle.is_multiple_of(snapshot_every)
             && !exp.finished()
         {
             dir.write_snapshot(&exp)?;
         }
-        let stop = hooks.stop.load(Ordering::SeqCst);
-        if (checkpoint_every > 0 && done.is_multiple_of(checkpoint_every) && !exp.finished())
-            || stop
+        let stopping = stop.requested() && !exp.finished();
+        if stopping
+            || (whole
+                && checkpoint_every > 0
+                && done.is_multiple_of(checkpoint_every)
+                && !exp.finished())
         {
-            dir.write_timeseries(&exp.rows)?;
-            checkpoint::save(dir.path(), &exp, seconds(&started))?;
+            series.sync()?;
+            checkpoint::save(dir.path(), &exp, series.len(), seconds(&started))?;
         }
         let elapsed = started.elapsed().as_secs_f64().max(1e-9);
         (hooks.on_progress)(&Progress {
@@ -241,14 +295,15 @@ fn drive(dir: &RunDir, mut exp: Experiment, earlier_seconds: f64, hooks: Hooks) 
                 / exp.sim.grid.sites() as f64
                 / elapsed,
         });
-        if stop && !exp.finished() {
+        if stopping {
             return Ok(Outcome::Interrupted {
                 substeps_done: done,
+                mcs_into_substep: exp.position().mcs_done,
             });
         }
     }
     dir.write_snapshot(&exp)?;
-    dir.write_timeseries(&exp.rows)?;
+    series.sync()?;
     foam::write(dir.path(), &config)?;
     let summary = Summary::from_rows(&config, &exp.rows).expect("a run has an MCS 0 row");
     dir.write_summary(&summary)?;

@@ -1,11 +1,14 @@
 //! The run directory and what is written into it. Every file is written atomically; `meta.json`
 //! is written last and marks the run complete.
 
+use std::fs::{File, OpenOptions};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
 use super::analysis::{analyse, Analysis};
+use super::lock::{self, RunLock};
 use super::{Experiment, Row};
 use crate::config::{render_toml, Config};
 use crate::error::{FrothError, Result};
@@ -18,44 +21,61 @@ pub const GIT_REVISION: Option<&str> = option_env!("FROTH_GIT_REVISION");
 
 pub struct RunDir {
     root: PathBuf,
+    /// Held for as long as this process works on the run.
+    lock: RunLock,
 }
 
 impl RunDir {
-    /// Creates the directory (and `snapshots/`); refuses one that holds files already.
+    /// Creates the directory (and `snapshots/`) and locks it; refuses one that holds files
+    /// already, or that another process has locked.
     pub fn create(root: &Path) -> Result<Self> {
         if root.exists() {
-            let non_empty = std::fs::read_dir(root)
-                .map_err(|e| FrothError::io(format!("cannot read {}", root.display()), e))?
-                .next()
-                .is_some();
-            if non_empty {
-                return Err(FrothError::Input {
-                    path: root.to_path_buf(),
-                    message: "output directory exists and is not empty; choose another --out or remove it".into(),
-                });
-            }
+            check_empty(root, false)?;
         }
+        std::fs::create_dir_all(root)
+            .map_err(|e| FrothError::io(format!("cannot create {}", root.display()), e))?;
+        let lock = RunLock::acquire(root)?;
+        Self::create_locked(root, lock)
+    }
+
+    /// [`create`](Self::create) in the existing directory `root`, whose lock the caller holds.
+    pub fn create_locked(root: &Path, lock: RunLock) -> Result<Self> {
+        check_empty(root, true)?;
         let snapshots = root.join("snapshots");
         std::fs::create_dir_all(&snapshots)
             .map_err(|e| FrothError::io(format!("cannot create {}", snapshots.display()), e))?;
         Ok(Self {
             root: root.to_path_buf(),
+            lock,
         })
     }
 
-    /// An existing run directory, for `--resume`; temporaries of a killed writer are removed.
+    /// An existing run directory, for `--resume`, locked; temporaries of a killed writer are
+    /// removed.
     pub fn open(root: &Path) -> Result<Self> {
         if !root.join("config.toml").is_file() {
-            return Err(FrothError::Input {
-                path: root.to_path_buf(),
-                message: "not a froth run directory (no config.toml)".into(),
-            });
+            return Err(not_a_run(root));
+        }
+        let lock = RunLock::acquire(root)?;
+        Self::open_locked(root, lock)
+    }
+
+    /// [`open`](Self::open) with the lock already held by the caller.
+    pub fn open_locked(root: &Path, lock: RunLock) -> Result<Self> {
+        if !root.join("config.toml").is_file() {
+            return Err(not_a_run(root));
         }
         remove_temporaries(root);
         remove_temporaries(&root.join("snapshots"));
         Ok(Self {
             root: root.to_path_buf(),
+            lock,
         })
+    }
+
+    /// The lock this directory is held by.
+    pub fn lock(&self) -> &RunLock {
+        &self.lock
     }
 
     /// True once `meta.json` says the run finished.
@@ -77,10 +97,6 @@ impl RunDir {
             &self.root.join("config.toml"),
             render_toml(config).as_bytes(),
         )
-    }
-
-    pub fn write_timeseries(&self, rows: &[Row]) -> Result<()> {
-        write_atomic(&self.root.join("timeseries.csv"), &csv_bytes(rows)?)
     }
 
     pub fn write_summary(&self, summary: &Summary) -> Result<()> {
@@ -110,6 +126,141 @@ impl RunDir {
             &foam_png(&sim.grid, &sim.cells, exp.config.output.png_scale as usize)?,
         )
     }
+}
+
+/// `timeseries.csv` of a running experiment, appended a row at a time so that checkpoints cost
+/// the same however long the run is: each row is written as it is made (a reader sees it at
+/// once), the file is synced at checkpoints, and a checkpoint records the file's length then.
+/// A resume cuts the file back to that length: rows written after the checkpoint are made
+/// again, byte for byte.
+pub struct Timeseries {
+    path: PathBuf,
+    file: File,
+    /// Bytes in the file, all of them whole rows.
+    len: u64,
+    /// Rows of the experiment already in the file.
+    rows: usize,
+}
+
+impl Timeseries {
+    /// A new `timeseries.csv` in `root` holding the header and `rows`; any old one is replaced.
+    pub fn create(root: &Path, rows: &[Row]) -> Result<Self> {
+        let path = root.join(TIMESERIES);
+        let bytes = csv_bytes(rows)?;
+        write_atomic(&path, &bytes)?;
+        let file = OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .map_err(|e| FrothError::io(format!("cannot open {}", path.display()), e))?;
+        Ok(Self {
+            path,
+            file,
+            len: bytes.len() as u64,
+            rows: rows.len(),
+        })
+    }
+
+    /// Reopens the `timeseries.csv` of `root` at a checkpoint that recorded `len` bytes: the
+    /// file is cut back to them, and its rows are returned.
+    pub fn reopen(root: &Path, len: u64) -> Result<(Self, Vec<Row>)> {
+        let path = root.join(TIMESERIES);
+        let bad = |message: String| FrothError::Input {
+            path: path.clone(),
+            message,
+        };
+        let file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(&path)
+            .map_err(|e| bad(format!("cannot open the run's timeseries: {e}")))?;
+        let actual = file
+            .metadata()
+            .map_err(|e| FrothError::io(format!("cannot read {}", path.display()), e))?
+            .len();
+        if actual < len {
+            return Err(bad(format!(
+                "holds {actual} bytes, but the checkpoint was taken at {len}: the file was cut short after the checkpoint, so the run cannot continue"
+            )));
+        }
+        let io = |e| FrothError::io(format!("cannot cut {} back to its checkpoint", path.display()), e);
+        file.set_len(len).map_err(io)?;
+        file.sync_all().map_err(io)?;
+        let rows = read_rows(root)?;
+        let file = OpenOptions::new().append(true).open(&path).map_err(io)?;
+        let series = Self {
+            path,
+            file,
+            len,
+            rows: rows.len(),
+        };
+        Ok((series, rows))
+    }
+
+    /// Writes the rows of `rows` not yet in the file (those past the last call's).
+    pub fn append(&mut self, rows: &[Row]) -> Result<()> {
+        if rows.len() <= self.rows {
+            return Ok(());
+        }
+        let mut w = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(Vec::new());
+        for r in &rows[self.rows..] {
+            w.serialize(r)
+                .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e)))?;
+        }
+        let bytes = w
+            .into_inner()
+            .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e.to_string())))?;
+        self.file
+            .write_all(&bytes)
+            .map_err(|e| FrothError::io(format!("cannot write {}", self.path.display()), e))?;
+        self.len += bytes.len() as u64;
+        self.rows = rows.len();
+        Ok(())
+    }
+
+    /// Makes every row written so far durable (before a checkpoint claims them).
+    pub fn sync(&mut self) -> Result<()> {
+        self.file
+            .sync_data()
+            .map_err(|e| FrothError::io(format!("cannot sync {}", self.path.display()), e))
+    }
+
+    /// Bytes in the file.
+    pub fn len(&self) -> u64 {
+        self.len
+    }
+
+    /// Whether the file is empty (it never is: it starts with its header).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+}
+
+/// Name of the timeseries file inside a run directory.
+pub const TIMESERIES: &str = "timeseries.csv";
+
+fn not_a_run(root: &Path) -> FrothError {
+    FrothError::Input {
+        path: root.to_path_buf(),
+        message: "not a froth run directory (no config.toml)".into(),
+    }
+}
+
+/// A new run needs an empty directory (but for its lock, when `locked`).
+fn check_empty(root: &Path, locked: bool) -> Result<()> {
+    let occupied = std::fs::read_dir(root)
+        .map_err(|e| FrothError::io(format!("cannot read {}", root.display()), e))?
+        .flatten()
+        .any(|e| !(locked && e.file_name() == lock::FILE_NAME));
+    if occupied {
+        return Err(FrothError::Input {
+            path: root.to_path_buf(),
+            message: "output directory exists and is not empty; choose another --out or remove it"
+                .into(),
+        });
+    }
+    Ok(())
 }
 
 /// Whether the run directory `root` holds a finished run (its `meta.json` says complete).
@@ -168,7 +319,7 @@ fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<f6
 
 /// Reads a run directory's `timeseries.csv`.
 pub fn read_rows(root: &Path) -> Result<Vec<Row>> {
-    let path = root.join("timeseries.csv");
+    let path = root.join(TIMESERIES);
     let bad = |message: String| FrothError::Input {
         path: path.clone(),
         message,

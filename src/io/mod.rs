@@ -1,6 +1,7 @@
 //! Files in and out: atomic writes, numpy label fields, foam pictures, tables.
 
 pub mod atomic;
+pub mod clock;
 pub mod image;
 pub mod npy;
 pub mod png_labels;

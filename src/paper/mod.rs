@@ -8,7 +8,7 @@ pub mod plan;
 pub mod report;
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
+use crate::stop::Stop;
 use std::time::Instant;
 
 use crate::config::{CavityShape, Config};
@@ -63,7 +63,7 @@ fn cycle_config(scale: &Scale, base: &Config) -> Config {
 /// Makes the figures (and, for all of them, the report).
 pub fn paper(
     opts: &PaperOptions,
-    stop: &AtomicBool,
+    stop: &Stop,
     on_run: &(dyn Fn(&str, usize, usize, f64) + Sync),
 ) -> Result<PaperOutcome> {
     if let Some(n) = opts.figure {
@@ -204,7 +204,7 @@ fn neighbour_verdicts(
     base: &Config,
     runs_dir: &Path,
     opts: &PaperOptions,
-    stop: &AtomicBool,
+    stop: &Stop,
     on_run: &(dyn Fn(&str, usize, usize, f64) + Sync),
 ) -> Result<Option<Vec<report::Neighbour>>> {
     let root = runs_dir.join("neighbours");

@@ -12,7 +12,7 @@ pub mod report;
 pub mod table;
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
+use crate::stop::Stop;
 use std::time::Instant;
 
 use crate::config::Arrangement;
@@ -174,7 +174,7 @@ fn run_stage(
     runs: &[RunSpec],
     root: &Path,
     jobs: usize,
-    stop: &AtomicBool,
+    stop: &Stop,
     on_done: &(dyn Fn(&RunSpec, usize, usize, f64) + Sync),
 ) -> Result<Stage> {
     let mut report = sweep::exec::execute_all(runs, root, Shard::WHOLE, jobs, stop, on_done)?;
@@ -193,7 +193,7 @@ fn run_stage(
 /// Runs both stages, decides, draws and writes the report.
 pub fn calibrate(
     opts: &CalibrateOptions,
-    stop: &AtomicBool,
+    stop: &Stop,
     on_run: &(dyn Fn(&str, usize, usize, f64) + Sync),
 ) -> Result<CalibrateOutcome> {
     let scale = if opts.quick {

@@ -2,7 +2,7 @@
 //! unfinished ones resumed, so an interrupted sweep continues where it stopped.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -10,7 +10,9 @@ use rayon::prelude::*;
 use super::{RunSpec, Shard};
 use crate::config::{render_toml, Config};
 use crate::error::{FrothError, Result};
-use crate::experiment::{self, output::is_complete, Hooks, Outcome};
+use crate::experiment::lock::{self, RunLock};
+use crate::experiment::{self, output::is_complete, Hooks, Outcome, RunDir};
+use crate::stop::Stop;
 
 /// What a call of [`execute`] did.
 #[derive(Debug, Default)]
@@ -21,6 +23,8 @@ pub struct ExecReport {
     pub finished: usize,
     /// Runs stopped by the stop flag (checkpointed; run again to continue).
     pub interrupted: usize,
+    /// Runs another process was working on (name, its lock's note): left alone.
+    pub busy: Vec<(String, String)>,
     /// Names of the runs done, in sweep order.
     pub done: Vec<String>,
     /// Runs that failed (name, error), in sweep order; only [`execute_all`] returns them.
@@ -73,10 +77,19 @@ enum Done {
     Skipped,
     Finished,
     Interrupted,
+    /// Another process holds the run's lock (its note).
+    Busy(String),
 }
 
-fn one(out: &Path, run: &RunSpec, stop: &AtomicBool) -> Result<Done> {
+fn one(out: &Path, run: &RunSpec, stop: &Stop) -> Result<Done> {
     let dir = run_dir(out, run);
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| FrothError::io(format!("cannot create {}", dir.display()), e))?;
+    // Nothing in the directory is looked at, let alone changed, before its lock is ours.
+    let lock = match RunLock::try_acquire(&dir)? {
+        Ok(lock) => lock,
+        Err(holder) => return Ok(Done::Busy(holder.0)),
+    };
     let mut quiet = |_: &experiment::Progress| {};
     let hooks = Hooks {
         on_progress: &mut quiet,
@@ -87,19 +100,42 @@ fn one(out: &Path, run: &RunSpec, stop: &AtomicBool) -> Result<Done> {
         if is_complete(&dir) {
             return Ok(Done::Skipped);
         }
-        experiment::resume(&dir, hooks)?
+        experiment::resume_dir(RunDir::open_locked(&dir, lock)?, hooks)?
     } else {
         // Killed before its config was written: nothing in it is worth keeping.
-        if dir.exists() {
-            std::fs::remove_dir_all(&dir)
-                .map_err(|e| FrothError::io(format!("cannot clear {}", dir.display()), e))?;
-        }
-        experiment::run(&run.config, &dir, hooks)?
+        clear_except_lock(&dir)?;
+        let exp = match experiment::Experiment::new(&run.config) {
+            Ok(exp) => exp,
+            Err(e) => {
+                // A foam that cannot start leaves no directory behind, as `froth run` does.
+                drop(lock);
+                let _ = std::fs::remove_dir(&dir);
+                return Err(e);
+            }
+        };
+        experiment::start(RunDir::create_locked(&dir, lock)?, exp, hooks)?
     };
     Ok(match outcome {
         Outcome::Complete(_) | Outcome::AlreadyComplete => Done::Finished,
         Outcome::Interrupted { .. } => Done::Interrupted,
     })
+}
+
+fn clear_except_lock(dir: &Path) -> Result<()> {
+    let io = |e| FrothError::io(format!("cannot clear {}", dir.display()), e);
+    for entry in std::fs::read_dir(dir).map_err(io)? {
+        let entry = entry.map_err(io)?;
+        if entry.file_name() == lock::FILE_NAME {
+            continue;
+        }
+        let path = entry.path();
+        if entry.file_type().map_err(io)?.is_dir() {
+            std::fs::remove_dir_all(&path).map_err(io)?;
+        } else {
+            std::fs::remove_file(&path).map_err(io)?;
+        }
+    }
+    Ok(())
 }
 
 /// Runs the runs of `shard` on `jobs` threads into `out/runs/<name>`. `on_done` is told each
@@ -110,7 +146,7 @@ pub fn execute(
     out: &Path,
     shard: Shard,
     jobs: usize,
-    stop: &AtomicBool,
+    stop: &Stop,
     on_done: &(dyn Fn(&RunSpec, usize, usize, f64) + Sync),
 ) -> Result<ExecReport> {
     let mut report = execute_all(runs, out, shard, jobs, stop, on_done)?;
@@ -139,7 +175,7 @@ pub fn execute_all(
     out: &Path,
     shard: Shard,
     jobs: usize,
-    stop: &AtomicBool,
+    stop: &Stop,
     on_done: &(dyn Fn(&RunSpec, usize, usize, f64) + Sync),
 ) -> Result<ExecReport> {
     std::fs::create_dir_all(out.join("runs"))
@@ -155,7 +191,7 @@ pub fn execute_all(
         mine.par_iter()
             .with_max_len(1)
             .map(|run| {
-                if stop.load(Ordering::SeqCst) {
+                if stop.requested() {
                     return (run.name.clone(), Ok(Done::Interrupted));
                 }
                 let started = Instant::now();
@@ -180,6 +216,7 @@ pub fn execute_all(
                 report.done.push(name);
             }
             Ok(Done::Interrupted) => report.interrupted += 1,
+            Ok(Done::Busy(holder)) => report.busy.push((name, holder)),
             Err(e) => report.failed.push((name, e)),
         }
     }
