@@ -1,9 +1,9 @@
 //! Sweeps: grid expansion, seeds, resume after interruption, and shards that add up to the
 //! whole sweep with no run twice.
 
+use froth::Stop;
 use std::collections::BTreeSet;
 use std::path::Path;
-use froth::Stop;
 
 use froth::experiment::output::is_complete;
 use froth::sweep::{aggregate, execute, merge_shards, Shard, SweepSpec};

@@ -61,15 +61,20 @@ pub enum Command {
         /// Parallel runs (default: all cores).
         #[arg(long)]
         jobs: Option<usize>,
-        /// Only the I-th of N round-robin slices of the runs (1-based), e.g. for array jobs.
-        #[arg(long, value_name = "I/N")]
-        shard: Option<froth::sweep::Shard>,
+        /// Only the I-th of N round-robin slices of the runs (1-based); `auto` takes I and N
+        /// from the Slurm array task (SLURM_ARRAY_TASK_ID, _MIN, _MAX, _COUNT, _STEP).
+        #[arg(long, value_name = "I/N|auto")]
+        shard: Option<froth::sweep::ShardChoice>,
         /// Copy the complete runs of these shard output directories into --out, then aggregate.
         #[arg(long, value_name = "DIR")]
         merge: Vec<PathBuf>,
-        /// Only write sweep.csv and groups.csv from the runs already complete.
+        /// Only write sweep.csv, groups.csv and sweep.json from the runs already complete.
         #[arg(long)]
         aggregate_only: bool,
+        /// Exit with code 3 when, at the end, some runs of the sweep are not complete (any
+        /// shard's; sweep.json names them).
+        #[arg(long)]
+        require_complete: bool,
         /// Set a config key for every run (repeatable), over the file's `[set]`, e.g.
         /// `--set protocol.cycles=40`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -155,7 +160,10 @@ pub fn execute(cli: Cli) -> Result<i32> {
     }
     if matches!(
         cli.command,
-        Command::Run { .. } | Command::Sweep { .. } | Command::Paper { .. } | Command::Calibrate { .. }
+        Command::Run { .. }
+            | Command::Sweep { .. }
+            | Command::Paper { .. }
+            | Command::Calibrate { .. }
     ) {
         signals::install(std::time::Duration::from_secs_f64(cli.grace));
     }
@@ -199,10 +207,20 @@ pub fn execute(cli: Cli) -> Result<i32> {
             shard,
             merge,
             aggregate_only,
+            require_complete,
             set,
         } => {
             let sets = parse_sets(&set)?;
-            study::sweep_command(&sweep, out, jobs, shard, &merge, aggregate_only, &sets)
+            study::sweep_command(study::SweepArgs {
+                file: sweep,
+                out,
+                jobs,
+                shard,
+                merge,
+                aggregate_only,
+                require_complete,
+                sets,
+            })
         }
         Command::Bench {
             workloads,

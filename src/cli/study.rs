@@ -8,17 +8,35 @@ use froth::Result;
 use super::default_jobs;
 use super::signals::{interrupted_code, STOP};
 
-pub(super) fn sweep_command(
-    file: &Path,
-    out: Option<PathBuf>,
-    jobs: Option<usize>,
-    shard: Option<froth::sweep::Shard>,
-    merge: &[PathBuf],
-    aggregate_only: bool,
-    sets: &[(String, toml::Value)],
-) -> Result<i32> {
+/// Exit code of `froth sweep --require-complete` when runs are missing.
+pub const INCOMPLETE: i32 = 3;
+
+/// `froth sweep`'s arguments, parsed.
+pub(super) struct SweepArgs {
+    pub file: PathBuf,
+    pub out: Option<PathBuf>,
+    pub jobs: Option<usize>,
+    pub shard: Option<froth::sweep::ShardChoice>,
+    pub merge: Vec<PathBuf>,
+    pub aggregate_only: bool,
+    pub require_complete: bool,
+    pub sets: Vec<(String, toml::Value)>,
+}
+
+pub(super) fn sweep_command(args: SweepArgs) -> Result<i32> {
+    let SweepArgs {
+        file,
+        out,
+        jobs,
+        shard,
+        merge,
+        aggregate_only,
+        require_complete,
+        sets,
+    } = args;
+    let (file, merge, sets) = (file.as_path(), merge.as_slice(), sets.as_slice());
     use froth::sweep::exec::execute_all;
-    use froth::sweep::{aggregate, merge_shards, Shard, SweepSpec};
+    use froth::sweep::{aggregate, merge_shards, Completeness, Shard, SweepSpec};
     let mut spec = SweepSpec::from_file(file)?;
     if !sets.is_empty() {
         spec.add_command_line_sets(sets)?;
@@ -30,13 +48,29 @@ pub(super) fn sweep_command(
             .map_or_else(|| "sweep".into(), |s| s.to_string_lossy().into_owned());
         PathBuf::from("sweeps").join(stem)
     });
+    let shard = match shard {
+        Some(choice) => choice
+            .resolve(|name| std::env::var(name).ok())
+            .map_err(|message| froth::FrothError::config("command line", "--shard", message))?,
+        None => Shard::WHOLE,
+    };
+    if aggregate_only && !out.join("runs").is_dir() {
+        return Err(froth::FrothError::Input {
+            path: out,
+            message:
+                "no sweep output here (no runs/ directory): run the sweep first, or check --out"
+                    .into(),
+        });
+    }
     let mut code = 0;
     if !merge.is_empty() {
         let shards: Vec<&Path> = merge.iter().map(PathBuf::as_path).collect();
         let n = merge_shards(&runs, &shards, &out)?;
         eprintln!("merged {n} runs into {}", out.display());
     } else if !aggregate_only {
-        let shard = shard.unwrap_or(Shard::WHOLE);
+        if shard != Shard::WHOLE {
+            eprintln!("shard {} of {}", shard.index, shard.count);
+        }
         let jobs = jobs.unwrap_or_else(default_jobs);
         let report = execute_all(&runs, &out, shard, jobs, &STOP, &|run, k, n, secs| {
             eprintln!("[{k}/{n}] {} done in {secs:.1} s", run.name);
@@ -45,12 +79,16 @@ pub(super) fn sweep_command(
         for (name, e) in &report.failed {
             eprintln!("error: run {name}: {e}");
         }
+        for (name, holder) in &report.busy {
+            eprintln!("note: run {name} skipped: another froth process works on it ({holder})");
+        }
         eprintln!(
-            "{} runs finished, {} already complete, {} interrupted, {} failed",
+            "{} runs finished, {} already complete, {} interrupted, {} failed, {} busy elsewhere",
             report.finished,
             report.skipped,
             report.interrupted,
-            report.failed.len()
+            report.failed.len(),
+            report.busy.len()
         );
         if report.interrupted > 0 {
             code = interrupted_code();
@@ -63,13 +101,33 @@ pub(super) fn sweep_command(
         }
     }
     let records = aggregate(&runs, &spec.keys(), &out)?;
+    let completeness = Completeness::of(&runs, &records);
     eprintln!(
-        "{} of {} runs complete; wrote {} and {}",
-        records.len(),
-        runs.len(),
+        "{} of {} runs complete; wrote {}, {} and {}",
+        completeness.runs_complete,
+        completeness.runs_total,
         out.join("sweep.csv").display(),
-        out.join("groups.csv").display()
+        out.join("groups.csv").display(),
+        out.join("sweep.json").display()
     );
+    let missing = &completeness.runs_missing;
+    if !missing.is_empty() {
+        let shown: Vec<&str> = missing.iter().take(8).map(String::as_str).collect();
+        let more = if missing.len() > shown.len() {
+            format!(" and {} more", missing.len() - shown.len())
+        } else {
+            String::new()
+        };
+        eprintln!("missing: {}{more} (listed in sweep.json)", shown.join(", "));
+        if require_complete && code == 0 {
+            eprintln!(
+                "error: --require-complete: {} of {} runs are not complete",
+                missing.len(),
+                completeness.runs_total
+            );
+            code = INCOMPLETE;
+        }
+    }
     Ok(code)
 }
 

@@ -19,6 +19,7 @@ mod stripes;
 pub use boltzmann::Acceptor;
 pub use geometric::Geometric;
 pub use pairs::PairSet;
+pub use skip::SamplerMemory;
 pub use stripes::{stripe_count, MIN_STRIPE_ROWS};
 
 use skip::SkipState;

@@ -177,6 +177,39 @@ impl PairSet {
         (key, (key as u64) << 32 | to as u64)
     }
 
+    /// The members in list order: the order the skip sampler draws from, which depends on the
+    /// history of insertions and removals (a checkpoint keeps it).
+    pub fn order(&self) -> &[u64] {
+        &self.list[..self.len]
+    }
+
+    /// Puts the members into the list order `order`, which must hold exactly the members.
+    pub fn reorder(&mut self, order: &[u64]) -> Result<(), String> {
+        if order.len() != self.len {
+            return Err(format!(
+                "the saved sampler holds {} unlike pairs, the lattice {}",
+                order.len(),
+                self.len
+            ));
+        }
+        let mut seen = vec![false; self.position.len()];
+        for &e in order {
+            let key = (e >> 32) as usize;
+            let member = self
+                .position
+                .get(key)
+                .is_some_and(|&at| at != ABSENT && self.list[at as usize] == e);
+            if !member || std::mem::replace(&mut seen[key], true) {
+                return Err("the saved sampler's pairs are not the lattice's unlike pairs".into());
+            }
+        }
+        for (i, &e) in order.iter().enumerate() {
+            self.list[i] = e;
+            self.position[(e >> 32) as usize] = i as u32;
+        }
+        Ok(())
+    }
+
     /// Adds an edge known not to be a member (after a copy, from the ids that changed).
     #[inline(always)]
     pub fn insert_absent(&mut self, site: usize, k: usize, other: usize) {

@@ -21,7 +21,50 @@ pub(super) struct SkipState {
 /// Draws whose random words are drawn ahead (see `skip_loop`).
 const AHEAD: usize = 8;
 
+/// The part of the skip sampler's state that the lattice does not determine: the order of
+/// its candidate list and its capacity. Both steer the draws, so a checkpoint taken between
+/// two MCS of a run (not just after a slide, which resets the sampler) must keep them for the
+/// resumed run to be the same chain.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SamplerMemory {
+    pub capacity: u64,
+    pub order: Vec<u64>,
+}
+
 impl Simulation {
+    /// The skip sampler's memory, when it has one (it is rebuilt from the lattice otherwise).
+    pub fn sampler_memory(&self) -> Option<SamplerMemory> {
+        self.skip_state.as_ref().map(|s| SamplerMemory {
+            capacity: s.capacity,
+            order: s.pairs.order().to_vec(),
+        })
+    }
+
+    /// Restores what [`sampler_memory`](Self::sampler_memory) returned, on the same lattice.
+    pub fn restore_sampler_memory(&mut self, memory: &SamplerMemory) -> Result<(), String> {
+        let wall = self.cells.wall_id();
+        let mut pairs = PairSet::build(&self.grid, &self.copy_neighborhood, wall);
+        pairs.reorder(&memory.order)?;
+        let total_pairs = (self.grid.sites() * self.copy_offsets.len()) as u64;
+        if memory.capacity > total_pairs / 2 {
+            return Err(format!(
+                "the saved sampler's capacity {} does not fit the lattice",
+                memory.capacity
+            ));
+        }
+        let waits = if memory.capacity > 0 {
+            Geometric::new(2.0 * memory.capacity as f64 / total_pairs as f64)
+        } else {
+            Geometric::default()
+        };
+        self.skip_state = Some(SkipState {
+            pairs,
+            capacity: memory.capacity,
+            waits,
+        });
+        Ok(())
+    }
+
     /// Checks the skip sampler's invariant: its edges are exactly the unlike copy pairs between
     /// interior sites, each unordered pair once. For tests; builds the set if it does not
     /// exist.

@@ -2,7 +2,8 @@
 //!
 //! Layout: the magic `FROTHCK2`, a little-endian u64 length and a JSON header (protocol
 //! position, RNG state, counters, the length `timeseries.csv` had), a u64 site count and the
-//! interior ids as little-endian u32, then an FNV-1a 64 checksum of all preceding bytes. Its
+//! interior ids as little-endian u32, the skip sampler's candidate order as u64s (as many as
+//! the header says; see [`SamplerMemory`]), then an FNV-1a 64 checksum of all preceding bytes. Its
 //! size does not grow with the run: the rows stay in `timeseries.csv`, which a resume cuts back
 //! to the recorded length. Checkpoints of older froth (`FROTHCK1`, rows inside) still resume.
 
@@ -13,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{Experiment, Recorder, Row, SubstepPosition, Timeseries};
 use crate::config::{render_toml, Config};
-use crate::engine::MoveStats;
+use crate::engine::{MoveStats, SamplerMemory};
 use crate::error::{FrothError, Result};
 use crate::init;
 use crate::io::npy::Labels;
@@ -43,6 +44,10 @@ struct Header {
     mcs: u64,
     rng: Xoshiro256PlusPlus,
     stats: MoveStats,
+    /// The skip sampler's capacity and the length of its candidate list (stored after the
+    /// lattice), when it had one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    sampler: Option<SamplerHeader>,
     shear: ShearState,
     recorder: Recorder,
     /// Bytes of `timeseries.csv` (header and every row so far) when the checkpoint was taken.
@@ -55,6 +60,12 @@ struct Header {
     dynamics_seconds: f64,
 }
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+struct SamplerHeader {
+    capacity: u64,
+    pairs: u64,
+}
+
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
         (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
@@ -65,6 +76,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 /// `timeseries.csv`.
 pub fn encode(exp: &Experiment, timeseries_bytes: u64, dynamics_seconds: f64) -> Result<Vec<u8>> {
     let sim = &exp.sim;
+    let memory = sim.sampler_memory();
     let header = Header {
         froth_version: env!("CARGO_PKG_VERSION").to_string(),
         config_toml: render_toml(&exp.config),
@@ -77,6 +89,10 @@ pub fn encode(exp: &Experiment, timeseries_bytes: u64, dynamics_seconds: f64) ->
         mcs: sim.mcs,
         rng: sim.rng.clone(),
         stats: sim.stats,
+        sampler: memory.as_ref().map(|m| SamplerHeader {
+            capacity: m.capacity,
+            pairs: m.order.len() as u64,
+        }),
         shear: exp.shear.clone(),
         recorder: exp.recorder.clone(),
         timeseries_bytes: Some(timeseries_bytes),
@@ -94,6 +110,9 @@ pub fn encode(exp: &Experiment, timeseries_bytes: u64, dynamics_seconds: f64) ->
     for id in ids {
         out.extend_from_slice(&id.to_le_bytes());
     }
+    for e in memory.iter().flat_map(|m| &m.order) {
+        out.extend_from_slice(&e.to_le_bytes());
+    }
     let sum = fnv1a(&out);
     out.extend_from_slice(&sum.to_le_bytes());
     Ok(out)
@@ -101,7 +120,12 @@ pub fn encode(exp: &Experiment, timeseries_bytes: u64, dynamics_seconds: f64) ->
 
 /// Writes the checkpoint of `exp` into `dir` atomically; `timeseries_bytes` is the length of
 /// its `timeseries.csv`, which must already be synced.
-pub fn save(dir: &Path, exp: &Experiment, timeseries_bytes: u64, dynamics_seconds: f64) -> Result<()> {
+pub fn save(
+    dir: &Path,
+    exp: &Experiment,
+    timeseries_bytes: u64,
+    dynamics_seconds: f64,
+) -> Result<()> {
     write_atomic(
         &dir.join(FILE_NAME),
         &encode(exp, timeseries_bytes, dynamics_seconds)?,
@@ -127,6 +151,7 @@ fn take_u64(bytes: &mut &[u8], what: &str) -> std::result::Result<u64, String> {
 pub struct Decoded {
     header: Header,
     ids: Vec<u32>,
+    memory: Option<SamplerMemory>,
 }
 
 /// Decodes checkpoint bytes; every inconsistency is an error message, never a panic.
@@ -159,6 +184,22 @@ pub fn decode(bytes: &[u8]) -> std::result::Result<Decoded, String> {
         n.checked_mul(4).ok_or("site count too large")?,
         "lattice",
     )?;
+    let memory = match header.sampler {
+        None => None,
+        Some(SamplerHeader { capacity, pairs }) => {
+            let n = usize::try_from(pairs).map_err(|_| "sampler too large")?;
+            let raw = take(
+                &mut rest,
+                n.checked_mul(8).ok_or("sampler too large")?,
+                "sampler",
+            )?;
+            let order = raw
+                .chunks_exact(8)
+                .map(|c| u64::from_le_bytes(c.try_into().expect("8 bytes")))
+                .collect();
+            Some(SamplerMemory { capacity, order })
+        }
+    };
     if !rest.is_empty() {
         return Err("trailing bytes after the lattice".into());
     }
@@ -178,7 +219,11 @@ pub fn decode(bytes: &[u8]) -> std::result::Result<Decoded, String> {
     if header.targets.len() != header.n_cells || header.shear.shifts().len() != header.height {
         return Err("cell table or shear state does not match the lattice".into());
     }
-    Ok(Decoded { header, ids })
+    Ok(Decoded {
+        header,
+        ids,
+        memory,
+    })
 }
 
 /// What a checkpoint gives back: the experiment, its reopened timeseries, and the seconds of
@@ -198,7 +243,11 @@ pub fn load(path: &Path, config: &Config) -> Result<Resumed> {
     };
     let root = path.parent().unwrap_or(Path::new("."));
     let bytes = std::fs::read(path).map_err(|e| bad(format!("cannot read checkpoint: {e}")))?;
-    let Decoded { header: h, ids } = decode(&bytes).map_err(bad)?;
+    let Decoded {
+        header: h,
+        ids,
+        memory,
+    } = decode(&bytes).map_err(bad)?;
     if h.config_toml != render_toml(config) {
         return Err(bad(
             "the run's config.toml was changed after the run started; resume needs the original"
@@ -218,6 +267,9 @@ pub fn load(path: &Path, config: &Config) -> Result<Resumed> {
     sim.stats = h.stats;
     sim.mcs = h.mcs;
     sim.resync_energy();
+    if let Some(memory) = &memory {
+        sim.restore_sampler_memory(memory).map_err(bad)?;
+    }
     let (timeseries, rows) = match h.timeseries_bytes {
         Some(len) => Timeseries::reopen(root, len)?,
         None => {

@@ -144,11 +144,16 @@ mod tests {
         assert!(first.stale_holder().is_none());
         let holder = RunLock::try_acquire(tmp.path()).unwrap().unwrap_err();
         assert!(
-            holder.0.starts_with(&format!("pid {} on ", std::process::id())),
+            holder
+                .0
+                .starts_with(&format!("pid {} on ", std::process::id())),
             "{holder:?}"
         );
         drop(first);
-        assert!(!tmp.path().join(FILE_NAME).exists(), "released locks leave no file");
+        assert!(
+            !tmp.path().join(FILE_NAME).exists(),
+            "released locks leave no file"
+        );
         let again = RunLock::try_acquire(tmp.path()).unwrap();
         assert!(again.is_ok());
     }
@@ -156,8 +161,15 @@ mod tests {
     #[test]
     fn a_stale_lock_file_is_taken_over_and_named() {
         let tmp = tempfile::tempdir().unwrap();
-        fs::write(tmp.path().join(FILE_NAME), "pid 999999 on gone since then UTC\n").unwrap();
+        fs::write(
+            tmp.path().join(FILE_NAME),
+            "pid 999999 on gone since then UTC\n",
+        )
+        .unwrap();
         let lock = RunLock::acquire(tmp.path()).unwrap();
-        assert_eq!(lock.stale_holder(), Some("pid 999999 on gone since then UTC"));
+        assert_eq!(
+            lock.stale_holder(),
+            Some("pid 999999 on gone since then UTC")
+        );
     }
 }

@@ -236,7 +236,11 @@ pub fn resume_dir(dir: RunDir, hooks: Hooks) -> Result<Outcome> {
     let ck = out.join(checkpoint::FILE_NAME);
     let (exp, mut series, seconds) = if ck.exists() {
         let resumed = checkpoint::load(&ck, &config)?;
-        (resumed.experiment, resumed.timeseries, resumed.dynamics_seconds)
+        (
+            resumed.experiment,
+            resumed.timeseries,
+            resumed.dynamics_seconds,
+        )
     } else {
         let exp = Experiment::new(&config)?;
         dir.write_snapshot(&exp)?;

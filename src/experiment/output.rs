@@ -182,7 +182,12 @@ impl Timeseries {
                 "holds {actual} bytes, but the checkpoint was taken at {len}: the file was cut short after the checkpoint, so the run cannot continue"
             )));
         }
-        let io = |e| FrothError::io(format!("cannot cut {} back to its checkpoint", path.display()), e);
+        let io = |e| {
+            FrothError::io(
+                format!("cannot cut {} back to its checkpoint", path.display()),
+                e,
+            )
+        };
         file.set_len(len).map_err(io)?;
         file.sync_all().map_err(io)?;
         let rows = read_rows(root)?;
@@ -208,9 +213,9 @@ impl Timeseries {
             w.serialize(r)
                 .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e)))?;
         }
-        let bytes = w
-            .into_inner()
-            .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e.to_string())))?;
+        let bytes = w.into_inner().map_err(|e| {
+            FrothError::io("cannot encode csv", std::io::Error::other(e.to_string()))
+        })?;
         self.file
             .write_all(&bytes)
             .map_err(|e| FrothError::io(format!("cannot write {}", self.path.display()), e))?;

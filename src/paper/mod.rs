@@ -7,8 +7,8 @@ pub mod figures;
 pub mod plan;
 pub mod report;
 
-use std::path::{Path, PathBuf};
 use crate::stop::Stop;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::config::{CavityShape, Config};

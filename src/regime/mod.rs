@@ -11,8 +11,8 @@ pub mod plan;
 pub mod report;
 pub mod table;
 
-use std::path::{Path, PathBuf};
 use crate::stop::Stop;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::config::Arrangement;

@@ -110,9 +110,48 @@ pub fn collect(runs: &[RunSpec], out: &Path) -> Result<Vec<RunRecord>> {
     Ok(records)
 }
 
-/// Writes `sweep.csv` and `groups.csv` into `out` from the complete runs there; returns the
-/// records (runs not complete yet are missing from both files).
+/// `sweep.json`: how many runs the sweep has, how many are complete, which are missing.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Completeness {
+    pub runs_total: usize,
+    pub runs_complete: usize,
+    /// Names of the runs not complete, in sweep order.
+    pub runs_missing: Vec<String>,
+}
+
+impl Completeness {
+    pub fn of(runs: &[RunSpec], records: &[RunRecord]) -> Self {
+        let done: std::collections::HashSet<&str> =
+            records.iter().map(|r| r.run.name.as_str()).collect();
+        Self {
+            runs_total: runs.len(),
+            runs_complete: records.len(),
+            runs_missing: runs
+                .iter()
+                .filter(|r| !done.contains(r.name.as_str()))
+                .map(|r| r.name.clone())
+                .collect(),
+        }
+    }
+}
+
+/// Name of the lock that makes each aggregation (read every run, write the tables) one step.
+const AGGREGATE_LOCK: &str = ".aggregate.lock";
+
+/// Writes `sweep.csv`, `groups.csv` and `sweep.json` into `out` from the complete runs there;
+/// returns the records (runs not complete yet are missing from the tables and named in
+/// `sweep.json`). Processes aggregating the same directory at once (the shards of an array
+/// job) take turns, reading the runs only once their turn has come: whichever writes last has
+/// seen every run complete by then, so the last shard to finish leaves the complete tables.
 pub fn aggregate(runs: &[RunSpec], keys: &[String], out: &Path) -> Result<Vec<RunRecord>> {
+    let lock_path = out.join(AGGREGATE_LOCK);
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lock_path)
+        .and_then(|f| f.lock().map(|()| f))
+        .map_err(|e| FrothError::io(format!("cannot lock {}", lock_path.display()), e))?;
     let records = collect(runs, out)?;
     let names = QUANTITIES;
     let mut header: Vec<String> = ["run", "point", "replicate", "seed"]
@@ -159,6 +198,12 @@ pub fn aggregate(runs: &[RunSpec], keys: &[String], out: &Path) -> Result<Vec<Ru
         grows.push(row);
     }
     write_atomic(&out.join("groups.csv"), &csv_records(&gheader, &grows)?)?;
+    let completeness = Completeness::of(runs, &records);
+    write_atomic(
+        &out.join("sweep.json"),
+        &crate::io::json_bytes(&completeness)?,
+    )?;
+    drop(lock);
     Ok(records)
 }
 

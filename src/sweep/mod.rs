@@ -10,10 +10,12 @@ pub mod spec;
 
 use crate::config::Config;
 
-pub use aggregate::{aggregate, merge_shards, quantities, GroupStats, RunRecord, QUANTITIES};
+pub use aggregate::{
+    aggregate, merge_shards, quantities, Completeness, GroupStats, RunRecord, QUANTITIES,
+};
 pub use exec::{execute, ExecReport};
 pub use grid::{apply_overrides, expand_grid, parse_assignment};
-pub use shard::Shard;
+pub use shard::{Shard, ShardChoice};
 pub use spec::SweepSpec;
 
 /// One run of a sweep: where it lives, which grid point and replicate it is, and its config
