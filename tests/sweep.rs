@@ -182,3 +182,54 @@ fn a_rerun_skips_complete_runs_and_finishes_the_rest_identically() {
     let fourth = execute(&runs, &out, Shard::WHOLE, 1, &stop, &|_, _, _, _| {}).unwrap();
     assert_eq!((fourth.finished, fourth.skipped), (0, 12));
 }
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &to.join(e.file_name()));
+        } else {
+            std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+        }
+    }
+}
+
+/// Shards finish their runs and aggregate at the same moments, in every interleaving the
+/// scheduler picks: the tables left at the end always hold every run, because each
+/// aggregation reads the runs only once it has the directory to itself.
+#[test]
+fn aggregations_racing_each_other_leave_the_complete_tables() {
+    let s = spec();
+    let runs = s.runs().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let full = tmp.path().join("full");
+    execute(&runs, &full, Shard::WHOLE, 2, &Stop::new(), &|_, _, _, _| {}).unwrap();
+    aggregate(&runs, &s.keys(), &full).unwrap();
+    let expected = std::fs::read_to_string(full.join("sweep.csv")).unwrap();
+    for round in 0..10 {
+        let out = tmp.path().join(format!("race{round}"));
+        std::fs::create_dir_all(out.join("runs")).unwrap();
+        std::thread::scope(|scope| {
+            for run in &runs {
+                let (out, full, runs, keys) = (&out, &full, &runs, s.keys());
+                scope.spawn(move || {
+                    // The run completes (appears whole, as a rename) then its shard aggregates.
+                    let staged = out.join(format!(".{}", run.name));
+                    copy_dir(&full.join("runs").join(&run.name), &staged);
+                    std::fs::rename(&staged, out.join("runs").join(&run.name)).unwrap();
+                    aggregate(runs, &keys, out).unwrap();
+                });
+            }
+        });
+        assert_eq!(
+            std::fs::read_to_string(out.join("sweep.csv")).unwrap(),
+            expected,
+            "round {round}: the last aggregation missed a run"
+        );
+        let json: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("sweep.json")).unwrap()).unwrap();
+        assert_eq!(json["runs_complete"], 12);
+        assert_eq!(json["runs_missing"], serde_json::json!([]));
+    }
+}
