@@ -393,3 +393,17 @@ fn shard_auto_takes_the_slurm_array_and_require_complete_names_what_is_missing()
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("no sweep output here"));
 }
+
+#[test]
+fn the_documented_array_script_is_the_tested_one() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let script = std::fs::read_to_string(root.join("examples/slurm/sweep-array.sh")).unwrap();
+    let docs = std::fs::read_to_string(root.join("docs/sweeps.md")).unwrap();
+    assert!(
+        docs.contains(&format!("```sh\n{script}```")),
+        "docs/sweeps.md shows examples/slurm/sweep-array.sh verbatim"
+    );
+    let test = std::fs::read_to_string(root.join("tests/slurm/run.sh")).unwrap();
+    assert!(test.contains("SCRIPT=\"$ROOT/examples/slurm/sweep-array.sh\""));
+    assert!(script.contains("--shard auto") && script.contains("exec froth sweep"));
+}

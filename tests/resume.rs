@@ -17,7 +17,7 @@ fn config(dir: &Path) -> PathBuf {
         &path,
         "seed = 9\n[foam]\nbubbles_x = 16\nbubbles_y = 16\nbubble_area = 40\n[cavity]\narea_ratio = 10.0\n\
          [protocol]\ncycles = 30\nhot_mcs = 25\ncold_mcs = 25\nmax_angle_deg = 18.0\n\
-         [output]\nsnapshot_every = 5\ncheckpoint_every = 1\nmeasure_every = 10\n",
+         [output]\nsnapshot_every = 5\ncheckpoint_every = 1\ncheckpoint_seconds = 0.0\nmeasure_every = 10\n",
     )
     .unwrap();
     path

@@ -204,7 +204,15 @@ fn aggregations_racing_each_other_leave_the_complete_tables() {
     let runs = s.runs().unwrap();
     let tmp = tempfile::tempdir().unwrap();
     let full = tmp.path().join("full");
-    execute(&runs, &full, Shard::WHOLE, 2, &Stop::new(), &|_, _, _, _| {}).unwrap();
+    execute(
+        &runs,
+        &full,
+        Shard::WHOLE,
+        2,
+        &Stop::new(),
+        &|_, _, _, _| {},
+    )
+    .unwrap();
     aggregate(&runs, &s.keys(), &full).unwrap();
     let expected = std::fs::read_to_string(full.join("sweep.csv")).unwrap();
     for round in 0..10 {

@@ -207,6 +207,11 @@ pub struct OutputConfig {
     pub png_scale: u32,
     /// A checkpoint every this many sub-steps (0 = only at the start), for `--resume`.
     pub checkpoint_every: u64,
+    /// Wall-clock seconds a due checkpoint waits after the previous one (0 = none).
+    pub checkpoint_seconds: f64,
+    /// Largest fraction of the run's wall time spent writing checkpoints: a due checkpoint
+    /// is put off while more has been spent (1 = never put off).
+    pub checkpoint_budget: f64,
 }
 
 /// Which lattice positions the default relaxation fit uses.
@@ -330,6 +335,8 @@ impl Default for OutputConfig {
             snapshot_every: 1,
             png_scale: 4,
             checkpoint_every: 4,
+            checkpoint_seconds: 2.0,
+            checkpoint_budget: 0.05,
         }
     }
 }

@@ -150,6 +150,12 @@ png_scale = {ps}
 # Write a checkpoint every this many sub-steps (0 = only at the start); `froth run --resume DIR`
 # continues a killed run from it, bit for bit.
 checkpoint_every = {ce}
+# A due checkpoint waits until this many wall-clock seconds have passed since the previous one
+# (0 = never waits), and while more than `checkpoint_budget` (0 < f ≤ 1) of the run's wall
+# time has gone into checkpoints, so that sub-steps of milliseconds are not slowed by them.
+# Where checkpoints fall plays no part in the trajectory; a signal always writes one.
+checkpoint_seconds = {cs}
+checkpoint_budget = {cb}
 
 [engine]
 # How copy attempts are drawn: "naive" (every attempt draws a site and a copy neighbour; the
@@ -209,6 +215,8 @@ fit_points = {fp}
         se = o.snapshot_every,
         ps = o.png_scale,
         ce = o.checkpoint_every,
+        cs = float(o.checkpoint_seconds),
+        cb = float(o.checkpoint_budget),
         sampler = string(match c.engine.sampler {
             Sampler::Auto => "auto",
             Sampler::Naive => "naive",

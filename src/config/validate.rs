@@ -142,6 +142,13 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
 
     let o = &c.output;
     int_in(file, "output.png_scale", o.png_scale as u64, 1, 32)?;
+    finite_at_least(file, "output.checkpoint_seconds", o.checkpoint_seconds, 0.0)?;
+    check(
+        o.checkpoint_budget.is_finite() && o.checkpoint_budget > 0.0 && o.checkpoint_budget <= 1.0,
+        file,
+        "output.checkpoint_budget",
+        || format!("{} is not a fraction in (0, 1]", o.checkpoint_budget),
+    )?;
 
     let a = &c.analysis;
     check(

@@ -16,6 +16,7 @@ pub(super) struct SkipState {
     pairs: PairSet,
     capacity: u64,
     waits: Geometric,
+    laws: WaitLaws,
 }
 
 /// Draws whose random words are drawn ahead (see `skip_loop`).
@@ -61,6 +62,7 @@ impl Simulation {
             pairs,
             capacity: memory.capacity,
             waits,
+            laws: WaitLaws::default(),
         });
         Ok(())
     }
@@ -112,6 +114,7 @@ impl Simulation {
             pairs: PairSet::build(&self.grid, &self.copy_neighborhood, wall),
             capacity: 0,
             waits: Geometric::default(),
+            laws: WaitLaws::default(),
         })
     }
 
@@ -160,6 +163,7 @@ fn skip_draws<const F: u8>(
         mut pairs,
         mut capacity,
         mut waits,
+        mut laws,
     } = state;
     let masks = NeighbourMasks::new(d.copy_offsets);
     let mut remaining = attempts;
@@ -170,7 +174,13 @@ fn skip_draws<const F: u8>(
     let mut head = 0;
     // The set and so C change only when a copy is accepted: checked then.
     if !pairs.is_empty() {
-        fit_capacity(pairs.len() as u64, &mut capacity, &mut waits, total_pairs);
+        fit_capacity(
+            pairs.len() as u64,
+            &mut capacity,
+            &mut waits,
+            &mut laws,
+            total_pairs,
+        );
         loop {
             let [wait_word, index_word] = ahead[head];
             ahead[head] = d.rng.random();
@@ -193,7 +203,13 @@ fn skip_draws<const F: u8>(
                     if pairs.is_empty() {
                         break;
                     }
-                    fit_capacity(pairs.len() as u64, &mut capacity, &mut waits, total_pairs);
+                    fit_capacity(
+                        pairs.len() as u64,
+                        &mut capacity,
+                        &mut waits,
+                        &mut laws,
+                        total_pairs,
+                    );
                 }
             }
         }
@@ -202,15 +218,60 @@ fn skip_draws<const F: u8>(
         pairs,
         capacity,
         waits,
+        laws,
     }
 }
 
-/// Keeps C within a little slack of the set size `len`, rebuilding the wait law when it moves.
+/// Keeps C within a little slack of the set size `len`, changing the wait law when it moves.
 #[inline(always)]
-fn fit_capacity(len: u64, capacity: &mut u64, waits: &mut Geometric, total_pairs: u64) {
+fn fit_capacity(
+    len: u64,
+    capacity: &mut u64,
+    waits: &mut Geometric,
+    laws: &mut WaitLaws,
+    total_pairs: u64,
+) {
     if len > *capacity || len + len / 32 < *capacity {
-        *capacity = (len + len / 64 + 16).min(total_pairs / 2);
-        *waits = Geometric::new(2.0 * *capacity as f64 / total_pairs as f64);
+        let fitted = (len + len / 64 + 16).min(total_pairs / 2);
+        if fitted != *capacity {
+            laws.switch(capacity, fitted, waits, total_pairs);
+        }
+    }
+}
+
+/// Wait laws of recently used capacities, one slot per capacity modulo `WaitLaws::SLOTS`.
+/// Below about a thousand candidates the capacity moves with almost every accepted copy,
+/// back and forth over a few values, and building a law (two sweeps of its 4096-entry table)
+/// each time took most of a run on a small foam. A law depends only on the capacity (the
+/// lattice fixed), so taking a kept one is exact: the chain is the same.
+#[derive(Debug, Clone, Default)]
+pub(super) struct WaitLaws {
+    slots: Vec<Option<(u64, Geometric)>>,
+}
+
+impl WaitLaws {
+    const SLOTS: usize = 64;
+
+    /// Makes `waits` the law of capacity `to` (kept or built), keeping the one of `capacity`.
+    #[cold]
+    fn switch(&mut self, capacity: &mut u64, to: u64, waits: &mut Geometric, total_pairs: u64) {
+        if self.slots.is_empty() {
+            self.slots.resize_with(Self::SLOTS, || None);
+        }
+        let slot = |c: u64| (c % Self::SLOTS as u64) as usize;
+        let law = match self.slots[slot(to)].take() {
+            Some((c, law)) if c == to => law,
+            other => {
+                self.slots[slot(to)] = other;
+                Geometric::new(2.0 * to as f64 / total_pairs as f64)
+            }
+        };
+        let old = std::mem::replace(waits, law);
+        // Capacity 0 is the unsized start, whose law (p = 1) is no capacity's.
+        if *capacity > 0 {
+            self.slots[slot(*capacity)] = Some((*capacity, old));
+        }
+        *capacity = to;
     }
 }
 

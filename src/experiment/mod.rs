@@ -264,6 +264,16 @@ fn drive(
     let attempts_at_start = exp.sim.stats.attempts;
     let seconds = |started: &Instant| earlier_seconds + started.elapsed().as_secs_f64();
     let stop = hooks.stop;
+    let (budget, pause) = (
+        config.output.checkpoint_budget,
+        config.output.checkpoint_seconds,
+    );
+    // Seconds this session spent writing checkpoints, and when it last wrote one: a due one
+    // waits while the budget is spent or the pause since the last has not passed. (A
+    // checkpoint's fsyncs put the process to sleep; woken, it runs slower for a while, so
+    // checkpoints of every few milliseconds cost far more than their own time.)
+    let mut spent = 0.0;
+    let mut last = Instant::now();
     while !exp.finished() {
         let whole = exp.advance(0, &mut |_, _| {}, &|| stop.urgent());
         series.append(&exp.rows)?;
@@ -278,14 +288,18 @@ fn drive(
             dir.write_snapshot(&exp)?;
         }
         let stopping = stop.requested() && !exp.finished();
-        if stopping
-            || (whole
-                && checkpoint_every > 0
-                && done.is_multiple_of(checkpoint_every)
-                && !exp.finished())
-        {
+        let due = whole
+            && checkpoint_every > 0
+            && done.is_multiple_of(checkpoint_every)
+            && !exp.finished()
+            && spent <= budget * started.elapsed().as_secs_f64()
+            && last.elapsed().as_secs_f64() >= pause;
+        if stopping || due {
+            let writing = Instant::now();
             series.sync()?;
             checkpoint::save(dir.path(), &exp, series.len(), seconds(&started))?;
+            spent += writing.elapsed().as_secs_f64();
+            last = Instant::now();
         }
         let elapsed = started.elapsed().as_secs_f64().max(1e-9);
         (hooks.on_progress)(&Progress {
