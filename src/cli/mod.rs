@@ -117,6 +117,15 @@ pub enum Command {
         #[arg(long)]
         print_sweep: bool,
     },
+    /// Draw a run directory's figures (SVG, PNG, CSV): its timeseries, its snapshots coloured
+    /// by number of sides (and a GIF), and with two snapshots or more the foam's statistics.
+    Plot {
+        /// The run directory (finished or not).
+        dir: PathBuf,
+        /// Where the figures go (default: DIR/plots).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Refit finished runs (relaxation time, diffusion slope) and rewrite their summary.json.
     Fit {
         /// Run directories.
@@ -193,6 +202,12 @@ pub fn execute(cli: Cli) -> Result<i32> {
             ..
         } => study::calibrate(quick, out, runs, jobs),
         Command::Fit { dirs } => study::fit(&dirs),
+        Command::Plot { dir, out } => {
+            let out = out.unwrap_or_else(|| dir.join("plots"));
+            let files = froth::plot::run::plot_run(&dir, &out)?;
+            eprintln!("{} files written under {}", files.len(), out.display());
+            Ok(0)
+        }
         Command::Paper {
             quick,
             figure,

@@ -127,8 +127,9 @@ pub fn foam_rows(config: &Config, snapshots: &[(u64, Labels)]) -> Result<Vec<Foa
     Ok(rows)
 }
 
-/// Writes `foam.csv` in the run directory `root` from its `snapshots/lattice_<mcs>.npy`.
-pub fn write(root: &Path, config: &Config) -> Result<()> {
+/// The snapshot lattices of the run directory `root` (`snapshots/lattice_<mcs>.npy`), in
+/// increasing MCS.
+pub fn snapshot_lattices(root: &Path) -> Result<Vec<(u64, Labels)>> {
     let dir = root.join("snapshots");
     let entries = std::fs::read_dir(&dir)
         .map_err(|e| FrothError::io(format!("cannot list {}", dir.display()), e))?;
@@ -145,10 +146,14 @@ pub fn write(root: &Path, config: &Config) -> Result<()> {
         })
         .collect();
     found.sort();
-    let snapshots = found
+    found
         .into_iter()
         .map(|(mcs, p)| Ok((mcs, read_labels(&p)?)))
-        .collect::<Result<Vec<_>>>()?;
-    let rows = foam_rows(config, &snapshots)?;
+        .collect()
+}
+
+/// Writes `foam.csv` in the run directory `root` from its `snapshots/lattice_<mcs>.npy`.
+pub fn write(root: &Path, config: &Config) -> Result<()> {
+    let rows = foam_rows(config, &snapshot_lattices(root)?)?;
     write_atomic(&root.join("foam.csv"), &csv_bytes(&rows)?)
 }

@@ -17,17 +17,28 @@ fn bubble_rgb(id: u32) -> [u8; 3] {
 
 /// RGB pixels of the foam, `scale` pixels per site, image top = lattice top row.
 pub fn render_rgb(grid: &Grid, cells: &Cells, scale: usize) -> (usize, usize, Vec<u8>) {
+    render_rgb_with(grid, scale, &|id| {
+        if cells.kind(id) == kind::CAVITY {
+            CAVITY_RGB
+        } else {
+            bubble_rgb(id)
+        }
+    })
+}
+
+/// [`render_rgb`] with each cell filled by `fill(id)` (walls between cells drawn dark).
+pub fn render_rgb_with(
+    grid: &Grid,
+    scale: usize,
+    fill: &dyn Fn(u32) -> [u8; 3],
+) -> (usize, usize, Vec<u8>) {
     let (w, h) = (grid.width(), grid.height());
     let (pw, ph) = (w * scale, h * scale);
     let mut px = vec![0u8; pw * ph * 3];
     for y in 0..h {
         for x in 0..w {
             let id = grid.get(x, y);
-            let base = if cells.kind(id) == kind::CAVITY {
-                CAVITY_RGB
-            } else {
-                bubble_rgb(id)
-            };
+            let base = fill(id);
             let right_differs = grid.neighbor(x, y, 1, 0) != id;
             let up_differs = y + 1 < h && grid.get(x, y + 1) != id;
             let row0 = (h - 1 - y) * scale;

@@ -108,6 +108,8 @@ fn time_panel(
         x_label: "MCS".into(),
         y_label: y_label.into(),
         series: out,
+        log_x: false,
+        log_y: false,
     }
 }
 
@@ -260,6 +262,8 @@ pub fn draw(n: u32, groups: &[Group], s: &Scale, t: f64, dir: &Path) -> Result<(
                 x_label: "maximal shear angle θ (degrees)".into(),
                 y_label: "τ_c (MCS)".into(),
                 series,
+                log_x: false,
+                log_y: false,
             })
         }
         4 => {
@@ -303,6 +307,8 @@ pub fn draw(n: u32, groups: &[Group], s: &Scale, t: f64, dir: &Path) -> Result<(
                 x_label: "cavity area / bubble area".into(),
                 y_label: "τ_c (MCS)".into(),
                 series: vec![half, int],
+                log_x: false,
+                log_y: false,
             })
         }
         6 => {
@@ -344,6 +350,8 @@ pub fn draw(n: u32, groups: &[Group], s: &Scale, t: f64, dir: &Path) -> Result<(
                 x_label: "x − x₀ (sites)".into(),
                 y_label: "y − y₀ (sites)".into(),
                 series,
+                log_x: false,
+                log_y: false,
             })
         }
         7 => {
@@ -476,6 +484,8 @@ pub fn draw(n: u32, groups: &[Group], s: &Scale, t: f64, dir: &Path) -> Result<(
                 x_label: "temperature of the hot phase".into(),
                 y_label: "ln e(after transient) − ln e(end)".into(),
                 series,
+                log_x: false,
+                log_y: false,
             })
         }
     };

@@ -37,6 +37,9 @@ pub struct Chart {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
+    /// Logarithmic axes (for values spanning decades); points ≤ 0 are left out of them.
+    pub log_x: bool,
+    pub log_y: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -78,6 +81,48 @@ fn tick(v: &f64) -> String {
     } else {
         format!("{v:.1e}")
     }
+}
+
+/// The label of the tick at log10 value `v`: the value 10^v, to two significant digits.
+fn power_tick(v: f64) -> String {
+    let x = 10f64.powf(v);
+    if (v - v.round()).abs() < 1e-9 && !(-3.0..=5.0).contains(&v.round()) {
+        return format!("1e{}", v.round() as i64);
+    }
+    let digits = (1 - x.log10().floor() as i64).max(0) as usize;
+    let s = format!("{x:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// `chart` with its log axes' values replaced by their log10. An error bar y ± e on a log axis
+/// is drawn symmetric about log10 y, as wide as [log10(y − e), log10(y + e)] (dropped where
+/// y − e ≤ 0). Values ≤ 0 on a log axis become NaN and are not drawn.
+fn in_drawing_space(chart: &Chart) -> Chart {
+    let mut out = chart.clone();
+    if !(chart.log_x || chart.log_y) {
+        return out;
+    }
+    let log = |v: f64| if v > 0.0 { v.log10() } else { f64::NAN };
+    for s in &mut out.series {
+        for p in &mut s.points {
+            if chart.log_x {
+                p.0 = log(p.0);
+            }
+            if chart.log_y {
+                let (lo, hi) = (log(p.1 - p.2), log(p.1 + p.2));
+                if p.2.is_finite() && p.2 > 0.0 && lo.is_finite() {
+                    *p = (p.0, log(p.1), (hi - lo) / 2.0);
+                } else {
+                    *p = (p.0, log(p.1), f64::NAN);
+                }
+            }
+        }
+    }
+    out
 }
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -133,6 +178,9 @@ fn draw_chart<DB: DrawingBackend>(
     chart: &Chart,
 ) -> std::result::Result<(), String> {
     let err = |e: &dyn std::fmt::Debug| format!("{e:?}");
+    // A log axis is drawn as a linear one over log10 of the values, its ticks labelled with
+    // the values themselves.
+    let chart = &in_drawing_space(chart);
     let xs = chart
         .series
         .iter()
@@ -145,6 +193,8 @@ fn draw_chart<DB: DrawingBackend>(
     });
     let (x0, x1) = range(xs);
     let (y0, y1) = range(ys);
+    let x_tick = |v: &f64| if chart.log_x { power_tick(*v) } else { tick(v) };
+    let y_tick = |v: &f64| if chart.log_y { power_tick(*v) } else { tick(v) };
     let mut ctx = ChartBuilder::on(area)
         .caption(&chart.title, (FAMILY, 18))
         .margin(12)
@@ -158,8 +208,8 @@ fn draw_chart<DB: DrawingBackend>(
         .label_style((FAMILY, 13))
         .axis_desc_style((FAMILY, 15))
         .light_line_style(RGBColor(235, 235, 235))
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
+        .x_label_formatter(&x_tick)
+        .y_label_formatter(&y_tick)
         .draw()
         .map_err(|e| err(&e))?;
     let mut any_label = false;
@@ -261,5 +311,44 @@ impl Figure {
             |a| draw_figure(a, self),
             |a| draw_figure(a, self),
         )
+    }
+}
+
+impl Figure {
+    /// The plotted numbers as CSV rows `panel, series, x, y, y_se` (empty where missing).
+    pub fn csv(&self) -> Result<Vec<u8>> {
+        let header = ["panel", "series", "x", "y", "y_se"].map(String::from);
+        let num = |v: f64| crate::io::csv_number(Some(v));
+        let mut rows = Vec::new();
+        for chart in &self.panels {
+            for s in &chart.series {
+                for &(x, y, e) in &s.points {
+                    rows.push(vec![
+                        chart.title.clone(),
+                        s.label.clone(),
+                        num(x),
+                        num(y),
+                        num(e),
+                    ]);
+                }
+            }
+        }
+        crate::io::csv_records(&header, &rows)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::power_tick;
+
+    #[test]
+    fn log_ticks_read_as_values() {
+        assert_eq!(power_tick(2.0), "100");
+        assert_eq!(power_tick(0.0), "1");
+        assert_eq!(power_tick(-1.0), "0.1");
+        assert_eq!(power_tick(0.5), "3.2");
+        assert_eq!(power_tick(2.5), "316");
+        assert_eq!(power_tick(6.0), "1e6");
+        assert_eq!(power_tick(-4.0), "1e-4");
     }
 }

@@ -4,6 +4,7 @@
 pub mod chart;
 pub mod foam;
 pub mod heatmap;
+pub mod run;
 
 use std::path::Path;
 use std::sync::Once;

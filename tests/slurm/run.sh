@@ -57,7 +57,7 @@ NODE=$(echo "$NODE_LINE" | sed -E 's/^NodeName=([^ ]+).*/\1/')
 mkdir -p "$WORK/state" "$WORK/spool" "$WORK/jobs"
 cat > "$WORK/slurm.conf" <<CONF
 ClusterName=froth-test
-SlurmctldHost=$NODE
+SlurmctldHost=$NODE(127.0.0.1)
 SlurmUser=root
 AuthType=auth/munge
 AuthInfo=socket=$SOCKET
@@ -79,7 +79,7 @@ MpiDefault=none
 ReturnToService=2
 KillWait=30
 MinJobAge=5
-$NODE_LINE State=UNKNOWN
+$NODE_LINE NodeAddr=127.0.0.1 State=UNKNOWN
 PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF="$WORK/slurm.conf"
