@@ -109,6 +109,20 @@ fn run_to_end(cfg: &Path, out: &Path) {
     assert_eq!(code, Some(0), "{err}");
 }
 
+/// Starts `froth run [extra] cfg --out out` and returns once its first checkpoint exists.
+fn start_run(cfg: &Path, out: &Path, extra: &[&str]) -> Child {
+    let mut child = froth()
+        .arg("run")
+        .args(extra)
+        .arg(cfg)
+        .arg("--out")
+        .arg(out)
+        .spawn()
+        .unwrap();
+    wait_for(&out.join("checkpoint.bin"), &mut child);
+    child
+}
+
 #[test]
 fn sigterm_inside_a_sub_step_checkpoints_there_and_the_resumed_run_is_identical() {
     let tmp = tempfile::tempdir().unwrap();
@@ -119,14 +133,7 @@ fn sigterm_inside_a_sub_step_checkpoints_there_and_the_resumed_run_is_identical(
     // sub-step; a signal that lands on a sub-step's last MCS is tried again.
     for attempt in 0..3 {
         let out = tmp.path().join(format!("terminated{attempt}"));
-        let mut child = froth()
-            .args(["run", "--grace", "0"])
-            .arg(&cfg)
-            .arg("--out")
-            .arg(&out)
-            .spawn()
-            .unwrap();
-        wait_for(&out.join("checkpoint.bin"), &mut child);
+        let child = start_run(&cfg, &out, &["--grace", "0"]);
         std::thread::sleep(Duration::from_millis(150 + 100 * attempt));
         signal(&child, "TERM");
         let (code, err) = finish(child);
@@ -156,14 +163,7 @@ fn with_a_grace_period_sigterm_waits_for_the_sub_step() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = long_substeps(tmp.path());
     let out = tmp.path().join("graceful");
-    let mut child = froth()
-        .args(["run", "--grace", "600"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&out)
-        .spawn()
-        .unwrap();
-    wait_for(&out.join("checkpoint.bin"), &mut child);
+    let child = start_run(&cfg, &out, &["--grace", "600"]);
     std::thread::sleep(Duration::from_millis(100));
     signal(&child, "HUP");
     let (code, err) = finish(child);
@@ -184,14 +184,7 @@ fn a_second_process_on_a_running_run_leaves_it_alone() {
     let reference = tmp.path().join("reference");
     run_to_end(&cfg, &reference);
     let out = tmp.path().join("busy");
-    let mut first = froth()
-        .arg("run")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&out)
-        .spawn()
-        .unwrap();
-    wait_for(&out.join("checkpoint.bin"), &mut first);
+    let mut first = start_run(&cfg, &out, &[]);
     let second = froth()
         .args(["run", "--resume"])
         .arg(&out)
@@ -227,14 +220,7 @@ fn a_killed_holder_leaves_a_stale_lock_that_resume_takes_over() {
     let reference = tmp.path().join("reference");
     run_to_end(&cfg, &reference);
     let out = tmp.path().join("killed");
-    let mut child = froth()
-        .arg("run")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&out)
-        .spawn()
-        .unwrap();
-    wait_for(&out.join("checkpoint.bin"), &mut child);
+    let mut child = start_run(&cfg, &out, &[]);
     child.kill().unwrap(); // SIGKILL: the lock file stays, the kernel drops the lock
     child.wait().unwrap();
     let note = std::fs::read_to_string(out.join("run.lock")).unwrap();

@@ -3,6 +3,8 @@
 //! one brick split in two (two 5–7 pairs, counted by hand), von Neumann's law and power laws
 //! on exact synthetic data.
 
+mod common;
+
 use froth::engine::Simulation;
 use froth::io::npy::Labels;
 use froth::measure::topology::{
@@ -187,25 +189,13 @@ fn power_laws_give_their_exponent() {
 /// never averages above 6 (Euler, 4-fold vertices only lowering it), and the bubbles decrease.
 #[test]
 fn a_coarsening_foam_obeys_von_neumann() {
-    use froth::experiment::{self, Hooks};
-    use froth::Stop;
     let tmp = tempfile::tempdir().unwrap();
     let mut n0s = Vec::new();
     for seed in 1..=4u64 {
         let text = format!("seed = {seed}\n[model]\nboundary_y = \"periodic\"\nlambda_bubble = 0.0\n[foam]\ninit = \"voronoi\"\nbubbles_x = 12\nbubbles_y = 12\nbubble_area = 200\n[cavity]\narea_ratio = 0.0\n[protocol]\nmax_angle_deg = 0.0\ntemperature = 0.0\ncycles = 2\nhot_mcs = 25\ncold_mcs = 25\n");
         let cfg = froth::Config::from_toml_str(&text, "t.toml", None).unwrap();
         let dir = tmp.path().join(format!("run{seed}"));
-        let never = Stop::new();
-        let mut quiet = |_: &experiment::Progress| {};
-        experiment::run(
-            &cfg,
-            &dir,
-            Hooks {
-                on_progress: &mut quiet,
-                stop: &never,
-            },
-        )
-        .unwrap();
+        common::run_quietly(&cfg, &dir, &froth::Stop::new());
         let mut r = csv::Reader::from_path(dir.join("foam.csv")).unwrap();
         let head = r.headers().unwrap().clone();
         let col = |name: &str| head.iter().position(|h| h == name).unwrap();

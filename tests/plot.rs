@@ -9,6 +9,8 @@ use froth::measure::topology::topology;
 use froth::plot::run::{side_colour, sides_picture};
 use froth::Config;
 
+mod common;
+
 const COARSENING: &str = "seed = 2\n[model]\nboundary_y = \"periodic\"\nlambda_bubble = 0.0\n\
     [foam]\ninit = \"voronoi\"\nbubbles_x = 10\nbubbles_y = 10\nbubble_area = 50\n[cavity]\narea_ratio = 0.0\n\
     [protocol]\nmax_angle_deg = 0.0\ntemperature = 0.0\ncycles = 3\nhot_mcs = 25\ncold_mcs = 25\n\
@@ -94,16 +96,7 @@ fn side_pictures_colour_bubbles_by_their_measured_sides() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = Config::from_toml_str(COARSENING, "c.toml", None).unwrap();
     let run = tmp.path().join("run");
-    let mut quiet = |_: &froth::experiment::Progress| {};
-    froth::experiment::run(
-        &cfg,
-        &run,
-        froth::experiment::Hooks {
-            on_progress: &mut quiet,
-            stop: &froth::Stop::new(),
-        },
-    )
-    .unwrap();
+    common::run_quietly(&cfg, &run, &froth::Stop::new());
     let snapshots = snapshot_lattices(&run).unwrap();
     let (_, labels) = snapshots.last().unwrap();
     let sim = froth::init::assemble(&cfg, labels, None, 0).unwrap();

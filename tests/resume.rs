@@ -5,6 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+mod common;
+
 fn froth() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_froth"));
     c.stdout(Stdio::null()).stderr(Stdio::null());
@@ -193,16 +195,7 @@ fn per_bubble_targets_survive_checkpoint_and_resume() {
     let tmp = tempfile::tempdir().unwrap();
     let whole = tmp.path().join("whole");
     let never = Stop::new();
-    let mut quiet = |_: &experiment::Progress| {};
-    experiment::run(
-        &cfg,
-        &whole,
-        Hooks {
-            on_progress: &mut quiet,
-            stop: &never,
-        },
-    )
-    .unwrap();
+    common::run_quietly(&cfg, &whole, &never);
     // Stop after the first sub-step, then resume until done.
     let split = tmp.path().join("split");
     let stop = Stop::new();
@@ -221,15 +214,7 @@ fn per_bubble_targets_survive_checkpoint_and_resume() {
     )
     .unwrap();
     assert!(matches!(first, Outcome::Interrupted { .. }), "{first:?}");
-    let mut quiet = |_: &experiment::Progress| {};
-    experiment::resume(
-        &split,
-        Hooks {
-            on_progress: &mut quiet,
-            stop: &never,
-        },
-    )
-    .unwrap();
+    common::resume_quietly(&split, &never);
     // The targets are the start areas, and those differ from bubble to bubble.
     let start = std::fs::read_to_string(whole.join("snapshots/cells_0.csv")).unwrap();
     let mut areas: Vec<&str> = start
@@ -256,36 +241,18 @@ fn per_bubble_targets_survive_checkpoint_and_resume() {
 /// inside the sub-step and the skip sampler's memory.
 #[test]
 fn a_run_stopped_after_every_mcs_ends_identical() {
-    use froth::experiment::{self, Hooks, Outcome};
+    use froth::experiment::Outcome;
     let text = "seed = 4\n[foam]\nbubbles_x = 6\nbubbles_y = 6\nbubble_area = 30\n[cavity]\narea_ratio = 3.0\n\
         [protocol]\ncycles = 1\nhot_mcs = 5\ncold_mcs = 4\nincremental = 3\nmax_angle_deg = 18.0\ntemperature = 2.0\n\
         [output]\ncheckpoint_every = 0\nmeasure_every = 4\nsnapshot_every = 1\n";
     let cfg = froth::Config::from_toml_str(text, "t.toml", None).unwrap();
     let tmp = tempfile::tempdir().unwrap();
     let whole = tmp.path().join("whole");
-    let mut quiet = |_: &experiment::Progress| {};
-    let never = froth::Stop::new();
-    experiment::run(
-        &cfg,
-        &whole,
-        Hooks {
-            on_progress: &mut quiet,
-            stop: &never,
-        },
-    )
-    .unwrap();
+    common::run_quietly(&cfg, &whole, &froth::Stop::new());
     let now = froth::Stop::new();
     now.request_now();
     let split = tmp.path().join("split");
-    let mut outcome = experiment::run(
-        &cfg,
-        &split,
-        Hooks {
-            on_progress: &mut quiet,
-            stop: &now,
-        },
-    )
-    .unwrap();
+    let mut outcome = common::run_quietly(&cfg, &split, &now);
     let mut sessions = 1;
     let mut inside = 0;
     while let Outcome::Interrupted {
@@ -293,14 +260,7 @@ fn a_run_stopped_after_every_mcs_ends_identical() {
     } = outcome
     {
         inside += usize::from(mcs_into_substep > 0);
-        outcome = experiment::resume(
-            &split,
-            Hooks {
-                on_progress: &mut quiet,
-                stop: &now,
-            },
-        )
-        .unwrap();
+        outcome = common::resume_quietly(&split, &now);
         sessions += 1;
     }
     assert!(matches!(outcome, Outcome::Complete(_)));

@@ -52,34 +52,7 @@ pub enum Command {
     /// Print the full default config, commented.
     Config,
     /// Run a parameter sweep (grid × replicates) in parallel; resumable, shardable.
-    Sweep {
-        /// Sweep file: `base`, `replicates`, `seed`, `[set]`, `[grid]` (see docs/sweeps.md).
-        sweep: PathBuf,
-        /// Output directory (default: sweeps/<sweep file stem>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Parallel runs (default: all cores).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// Only the I-th of N round-robin slices of the runs (1-based); `auto` takes I and N
-        /// from the Slurm array task (SLURM_ARRAY_TASK_ID, _MIN, _MAX, _COUNT, _STEP).
-        #[arg(long, value_name = "I/N|auto")]
-        shard: Option<froth::sweep::ShardChoice>,
-        /// Copy the complete runs of these shard output directories into --out, then aggregate.
-        #[arg(long, value_name = "DIR")]
-        merge: Vec<PathBuf>,
-        /// Only write sweep.csv, groups.csv and sweep.json from the runs already complete.
-        #[arg(long)]
-        aggregate_only: bool,
-        /// Exit with code 3 when, at the end, some runs of the sweep are not complete (any
-        /// shard's; sweep.json names them).
-        #[arg(long)]
-        require_complete: bool,
-        /// Set a config key for every run (repeatable), over the file's `[set]`, e.g.
-        /// `--set protocol.cycles=40`.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-    },
+    Sweep(study::SweepArgs),
     /// Regenerate the study's figures (SVG, PNG, CSV) and docs-ready reproduction.md.
     Paper {
         /// A reduced version of everything (small foam, few cycles and replicates): ~1 minute.
@@ -215,28 +188,7 @@ pub fn execute(cli: Cli) -> Result<i32> {
             runs,
             jobs,
         } => study::paper(quick, figure, out, runs, jobs),
-        Command::Sweep {
-            sweep,
-            out,
-            jobs,
-            shard,
-            merge,
-            aggregate_only,
-            require_complete,
-            set,
-        } => {
-            let sets = parse_sets(&set)?;
-            study::sweep_command(study::SweepArgs {
-                file: sweep,
-                out,
-                jobs,
-                shard,
-                merge,
-                aggregate_only,
-                require_complete,
-                sets,
-            })
-        }
+        Command::Sweep(args) => study::sweep_command(args),
         Command::Bench {
             workloads,
             mcs,

@@ -11,29 +11,49 @@ use super::signals::{interrupted_code, STOP};
 /// Exit code of `froth sweep --require-complete` when runs are missing.
 pub const INCOMPLETE: i32 = 3;
 
-/// `froth sweep`'s arguments, parsed.
-pub(super) struct SweepArgs {
-    pub file: PathBuf,
+/// `froth sweep`'s arguments.
+#[derive(clap::Args, Debug)]
+pub struct SweepArgs {
+    /// Sweep file: `base`, `replicates`, `seed`, `[set]`, `[grid]` (see docs/sweeps.md).
+    pub sweep: PathBuf,
+    /// Output directory (default: sweeps/<sweep file stem>).
+    #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Parallel runs (default: all cores).
+    #[arg(long)]
     pub jobs: Option<usize>,
+    /// Only the I-th of N round-robin slices of the runs (1-based); `auto` takes I and N
+    /// from the Slurm array task (SLURM_ARRAY_TASK_ID, _MIN, _MAX, _COUNT, _STEP).
+    #[arg(long, value_name = "I/N|auto")]
     pub shard: Option<froth::sweep::ShardChoice>,
+    /// Copy the complete runs of these shard output directories into --out, then aggregate.
+    #[arg(long, value_name = "DIR")]
     pub merge: Vec<PathBuf>,
+    /// Only write sweep.csv, groups.csv and sweep.json from the runs already complete.
+    #[arg(long)]
     pub aggregate_only: bool,
+    /// Exit with code 3 when, at the end, some runs of the sweep are not complete (any
+    /// shard's; sweep.json names them).
+    #[arg(long)]
     pub require_complete: bool,
-    pub sets: Vec<(String, toml::Value)>,
+    /// Set a config key for every run (repeatable), over the file's `[set]`, e.g.
+    /// `--set protocol.cycles=40`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 pub(super) fn sweep_command(args: SweepArgs) -> Result<i32> {
     let SweepArgs {
-        file,
+        sweep: file,
         out,
         jobs,
         shard,
         merge,
         aggregate_only,
         require_complete,
-        sets,
+        set,
     } = args;
+    let sets = super::parse_sets(&set)?;
     let (file, merge, sets) = (file.as_path(), merge.as_slice(), sets.as_slice());
     use froth::sweep::exec::execute_all;
     use froth::sweep::{aggregate, merge_shards, Completeness, Shard, SweepSpec};

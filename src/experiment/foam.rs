@@ -50,6 +50,19 @@ pub struct FoamRow {
     pub von_neumann_bubbles: usize,
 }
 
+/// The bulk bubbles of `t` as (id, area, sides): von Neumann's "before".
+pub fn bulk_bubbles(t: &Topology) -> Vec<(u32, f64, u32)> {
+    t.bulk()
+        .iter()
+        .map(|&i| (i, t.area[i as usize] as f64, t.sides(i)))
+        .collect()
+}
+
+/// The area of cell `id` in `t` (0 when it has none).
+pub fn area_of(t: &Topology, id: u32) -> f64 {
+    t.area.get(id as usize).map_or(0.0, |&a| a as f64)
+}
+
 fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
 }
@@ -82,13 +95,13 @@ pub fn foam_rows(config: &Config, snapshots: &[(u64, Labels)]) -> Result<Vec<Foa
         };
         let (_, aw) = aboav_weaire(&t);
         let vn = previous.as_ref().and_then(|(m0, t0)| {
-            let before: Vec<(u32, f64, u32)> = t0
-                .bulk()
-                .iter()
-                .map(|&i| (i, t0.area[i as usize] as f64, t0.sides(i)))
-                .collect();
-            let after = |id: u32| t.area.get(id as usize).map_or(0.0, |&a| a as f64);
-            von_neumann(&before, &after, (*mcs - *m0) as f64, VON_NEUMANN_MIN_AREA)
+            let after = |id: u32| area_of(&t, id);
+            von_neumann(
+                &bulk_bubbles(t0),
+                &after,
+                (*mcs - *m0) as f64,
+                VON_NEUMANN_MIN_AREA,
+            )
         });
         let n = live.len() as f64;
         let mean = live.iter().sum::<f64>() / n;

@@ -140,14 +140,7 @@ impl Experiment {
                 // The sub-step's last MCS is measured below, as the sub-step's own row.
                 let last = k == n && i + 1 == piece;
                 if measure_every > 0 && self.sim.mcs.is_multiple_of(measure_every) && !last {
-                    let row = self.recorder.measure(
-                        &mut self.sim,
-                        self.substeps_done,
-                        phase,
-                        self.shear.angle_deg(),
-                        p.temperature,
-                    );
-                    self.rows.push(row);
+                    self.measure(phase);
                 }
                 if !last && pause() {
                     return false;
@@ -157,20 +150,24 @@ impl Experiment {
         }
         self.substeps_done += 1;
         self.position = SubstepPosition::default();
-        let phase = if p.cold_mcs > 0 {
+        self.measure(if p.cold_mcs > 0 {
             Phase::Cold
         } else {
             Phase::Hot
-        };
+        });
+        true
+    }
+
+    /// Adds a row measured now, in `phase`.
+    fn measure(&mut self, phase: Phase) {
         let row = self.recorder.measure(
             &mut self.sim,
             self.substeps_done,
             phase,
             self.shear.angle_deg(),
-            p.temperature,
+            self.config.protocol.temperature,
         );
         self.rows.push(row);
-        true
     }
 }
 

@@ -19,7 +19,9 @@ use super::{ensure_font, FAMILY};
 use crate::cells::{kind, Cells};
 use crate::config::{Config, FitPoints};
 use crate::error::{FrothError, Result};
-use crate::experiment::foam::{foam_rows, snapshot_lattices, FoamRow, VON_NEUMANN_MIN_AREA};
+use crate::experiment::foam::{
+    area_of, bulk_bubbles, foam_rows, snapshot_lattices, FoamRow, VON_NEUMANN_MIN_AREA,
+};
 use crate::experiment::output::{read_rows, read_summary};
 use crate::experiment::{Row, Summary};
 use crate::io::image::render_rgb_with;
@@ -301,12 +303,8 @@ fn foam_figure(config: &Config, snapshots: &[(u64, Labels)], foam: &[FoamRow]) -
     let (_, _, t1) = topology_of(config, &snapshots[last].1)?;
     let (_, _, t0) = topology_of(config, &snapshots[last - 1].1)?;
     let dt = (snapshots[last].0 - snapshots[last - 1].0) as f64;
-    let before: Vec<(u32, f64, u32)> = t0
-        .bulk()
-        .iter()
-        .map(|&i| (i, t0.area[i as usize] as f64, t0.sides(i)))
-        .collect();
-    let after = |id: u32| t1.area.get(id as usize).map_or(0.0, |&a| a as f64);
+    let before = bulk_bubbles(&t0);
+    let after = |id: u32| area_of(&t1, id);
     let scatter: Vec<(f64, f64, f64)> = before
         .iter()
         .filter(|&&(id, a0, _)| {

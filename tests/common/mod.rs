@@ -48,3 +48,27 @@ pub fn cells(n: usize, target: f64) -> Cells {
     kinds[0] = kind::CAVITY;
     Cells::new(kinds, vec![target; n])
 }
+
+/// Runs `cfg` into `dir` with no progress display, stopping when `stop` says so.
+pub fn run_quietly(
+    cfg: &Config,
+    dir: &std::path::Path,
+    stop: &froth::Stop,
+) -> froth::experiment::Outcome {
+    let mut quiet = |_: &froth::experiment::Progress| {};
+    let hooks = froth::experiment::Hooks {
+        on_progress: &mut quiet,
+        stop,
+    };
+    froth::experiment::run(cfg, dir, hooks).unwrap()
+}
+
+/// Resumes the run in `dir` with no progress display, stopping when `stop` says so.
+pub fn resume_quietly(dir: &std::path::Path, stop: &froth::Stop) -> froth::experiment::Outcome {
+    let mut quiet = |_: &froth::experiment::Progress| {};
+    let hooks = froth::experiment::Hooks {
+        on_progress: &mut quiet,
+        stop,
+    };
+    froth::experiment::resume(dir, hooks).unwrap()
+}
