@@ -4,37 +4,36 @@
 
 #![cfg(unix)]
 
+mod common;
+
+use common::process::{assert_same_run, finish, froth, run_to_end, start_run, wait_for};
+
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::{Child, Command};
+use std::time::Duration;
 
-fn froth() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_froth"));
-    c.stdout(Stdio::null()).stderr(Stdio::piped());
-    // Tests run inside whatever job the machine gives them: no Slurm array of theirs.
-    for v in [
-        "SLURM_ARRAY_TASK_ID",
-        "SLURM_ARRAY_TASK_COUNT",
-        "SLURM_ARRAY_TASK_MIN",
-        "SLURM_ARRAY_TASK_MAX",
-        "SLURM_ARRAY_TASK_STEP",
-    ] {
-        c.env_remove(v);
-    }
-    c
-}
-
-/// Sub-steps of 800 MCS: long enough that a signal lands inside one.
+/// Sub-steps of 800 MCS: long enough that a signal lands inside one; 4 cycles, so that once
+/// the first cycle's snapshot is there ([`AFTER_CYCLE_ONE`]) three remain to be interrupted.
 fn long_substeps(dir: &Path) -> PathBuf {
     let path = dir.join("long.toml");
     std::fs::write(
         &path,
         "seed = 5\n[foam]\nbubbles_x = 12\nbubbles_y = 12\nbubble_area = 40\n[cavity]\narea_ratio = 6.0\n\
-         [protocol]\ncycles = 2\nhot_mcs = 400\ncold_mcs = 400\nincremental = 3\nmax_angle_deg = 18.0\n\
+         [protocol]\ncycles = 4\nhot_mcs = 400\ncold_mcs = 400\nincremental = 3\nmax_angle_deg = 18.0\n\
          [output]\nsnapshot_every = 1\ncheckpoint_every = 4\nmeasure_every = 50\n",
     )
     .unwrap();
     path
+}
+
+/// The snapshot written after the first cycle of [`long_substeps`] (4 × 800 MCS).
+const AFTER_CYCLE_ONE: &str = "snapshots/lattice_3200.npy";
+
+/// Starts [`long_substeps`] with `extra` arguments and returns once its first cycle is done.
+fn start_long(cfg: &Path, out: &Path, extra: &[&str]) -> Child {
+    let mut child = start_run(cfg, out, extra);
+    wait_for(&out.join(AFTER_CYCLE_ONE), &mut child);
+    child
 }
 
 fn signal(child: &Child, name: &str) {
@@ -43,84 +42,6 @@ fn signal(child: &Child, name: &str) {
         .status()
         .unwrap()
         .success());
-}
-
-fn wait_for(path: &Path, child: &mut Child) {
-    let t = Instant::now();
-    while !path.exists() && t.elapsed() < Duration::from_secs(120) {
-        if child.try_wait().unwrap().is_some() {
-            return;
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
-
-fn finish(child: Child) -> (Option<i32>, String) {
-    let o: Output = child.wait_with_output().unwrap();
-    (
-        o.status.code(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
-
-/// Every file of two finished run directories, but `meta.json` (wall-clock times), is equal.
-fn assert_same_run(a: &Path, b: &Path) {
-    let list = |d: &Path| {
-        let mut v: Vec<String> = std::fs::read_dir(d.join("snapshots"))
-            .unwrap()
-            .map(|e| format!("snapshots/{}", e.unwrap().file_name().to_string_lossy()))
-            .collect();
-        for f in std::fs::read_dir(d).unwrap() {
-            let f = f.unwrap();
-            if f.file_type().unwrap().is_file() {
-                v.push(f.file_name().to_string_lossy().into_owned());
-            }
-        }
-        v.retain(|f| f != "meta.json");
-        v.sort();
-        v
-    };
-    assert_eq!(
-        list(a),
-        list(b),
-        "the same files, no lock or temporaries left"
-    );
-    for f in list(a) {
-        let same = std::fs::read(a.join(&f)).unwrap() == std::fs::read(b.join(&f)).unwrap();
-        assert!(
-            same,
-            "{f} differs between {} and {}",
-            a.display(),
-            b.display()
-        );
-    }
-}
-
-fn run_to_end(cfg: &Path, out: &Path) {
-    let (code, err) = finish(
-        froth()
-            .arg("run")
-            .arg(cfg)
-            .arg("--out")
-            .arg(out)
-            .spawn()
-            .unwrap(),
-    );
-    assert_eq!(code, Some(0), "{err}");
-}
-
-/// Starts `froth run [extra] cfg --out out` and returns once its first checkpoint exists.
-fn start_run(cfg: &Path, out: &Path, extra: &[&str]) -> Child {
-    let mut child = froth()
-        .arg("run")
-        .args(extra)
-        .arg(cfg)
-        .arg("--out")
-        .arg(out)
-        .spawn()
-        .unwrap();
-    wait_for(&out.join("checkpoint.bin"), &mut child);
-    child
 }
 
 #[test]
@@ -133,13 +54,10 @@ fn sigterm_inside_a_sub_step_checkpoints_there_and_the_resumed_run_is_identical(
     // sub-step; a signal that lands on a sub-step's last MCS is tried again.
     for attempt in 0..3 {
         let out = tmp.path().join(format!("terminated{attempt}"));
-        let child = start_run(&cfg, &out, &["--grace", "0"]);
-        std::thread::sleep(Duration::from_millis(150 + 100 * attempt));
+        let child = start_long(&cfg, &out, &["--grace", "0"]);
+        std::thread::sleep(Duration::from_millis(37 * attempt));
         signal(&child, "TERM");
         let (code, err) = finish(child);
-        if code == Some(0) {
-            continue; // finished before the signal on a fast machine
-        }
         assert_eq!(code, Some(143), "128 + SIGTERM: {err}");
         assert!(err.contains("SIGTERM"), "{err}");
         assert!(!out.join("meta.json").exists());
@@ -163,13 +81,9 @@ fn with_a_grace_period_sigterm_waits_for_the_sub_step() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = long_substeps(tmp.path());
     let out = tmp.path().join("graceful");
-    let child = start_run(&cfg, &out, &["--grace", "600"]);
-    std::thread::sleep(Duration::from_millis(100));
+    let child = start_long(&cfg, &out, &["--grace", "600"]);
     signal(&child, "HUP");
     let (code, err) = finish(child);
-    if code == Some(0) {
-        return;
-    }
     assert_eq!(code, Some(129), "128 + SIGHUP: {err}");
     assert!(
         err.contains("interrupted after") && !err.contains("MCS into the next"),
@@ -184,14 +98,18 @@ fn a_second_process_on_a_running_run_leaves_it_alone() {
     let reference = tmp.path().join("reference");
     run_to_end(&cfg, &reference);
     let out = tmp.path().join("busy");
-    let mut first = start_run(&cfg, &out, &[]);
+    let mut first = start_long(&cfg, &out, &[]);
     let second = froth()
         .args(["run", "--resume"])
         .arg(&out)
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&second.stderr);
-    if first.try_wait().unwrap().is_none() {
+    assert!(
+        first.try_wait().unwrap().is_none(),
+        "three cycles were left"
+    );
+    {
         assert_eq!(second.status.code(), Some(75), "{err}");
         assert!(
             err.contains("another froth process works on this run (pid ")
@@ -233,8 +151,8 @@ fn a_killed_holder_leaves_a_stale_lock_that_resume_takes_over() {
     assert_same_run(&reference, &out);
 }
 
-const SWEEP: &str = "replicates = 2\nseed = 3\n[set]\n\"protocol.cycles\" = 2\n\"protocol.hot_mcs\" = 150\n\"protocol.cold_mcs\" = 150\n\
-    foam = { bubbles_x = 8, bubbles_y = 8, bubble_area = 40 }\n\"cavity.area_ratio\" = 4\n\"output.checkpoint_every\" = 1\n\
+const SWEEP: &str = "replicates = 2\nseed = 3\n[set]\n\"protocol.cycles\" = 16\n\"protocol.hot_mcs\" = 150\n\"protocol.cold_mcs\" = 150\n\
+    foam = { bubbles_x = 10, bubbles_y = 10, bubble_area = 40 }\n\"cavity.area_ratio\" = 4\n\"output.checkpoint_every\" = 1\n\"output.snapshot_every\" = 1\n\
     [grid]\n\"protocol.max_angle_deg\" = [9, 18]\n";
 
 fn sweep_file(dir: &Path) -> PathBuf {
@@ -274,16 +192,26 @@ fn sigterm_stops_every_run_of_a_sweep_and_the_rerun_is_identical() {
     let mut child = sweep(&file, &out, &["--jobs", "2", "--grace", "0"])
         .spawn()
         .unwrap();
-    wait_for(&out.join("runs/p000-r01/checkpoint.bin"), &mut child);
-    std::thread::sleep(Duration::from_millis(100));
+    // The first cycle of a run of the first pair is done: 15 of its 16 are left.
+    wait_for(
+        &out.join("runs/p000-r00/snapshots/lattice_1200.npy"),
+        &mut child,
+    );
     signal(&child, "TERM");
     let (code, err) = finish(child);
-    if code != Some(0) {
-        assert_eq!(code, Some(143), "{err}");
-        assert!(err.contains("interrupted"), "{err}");
-        let json = std::fs::read_to_string(out.join("sweep.json")).unwrap();
-        assert!(!json.contains("\"runs_missing\": []"), "{json}");
-    }
+    assert_eq!(code, Some(143), "{err}");
+    assert!(
+        err.contains("2 interrupted"),
+        "both runs in flight stopped: {err}"
+    );
+    let json = std::fs::read_to_string(out.join("sweep.json")).unwrap();
+    assert!(!json.contains("\"runs_missing\": []"), "{json}");
+    let checkpointed = std::fs::read_dir(out.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|d| d.join("checkpoint.bin").exists() && !d.join("meta.json").exists())
+        .count();
+    assert_eq!(checkpointed, 2, "each run in flight left its checkpoint");
     let (code, err) = finish(
         sweep(&file, &out, &["--jobs", "2", "--require-complete"])
             .spawn()

@@ -2,16 +2,12 @@
 //! to a run never interrupted.
 
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Command;
+use std::time::Duration;
 
 mod common;
 
-fn froth() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_froth"));
-    c.stdout(Stdio::null()).stderr(Stdio::null());
-    c
-}
+use common::process::{assert_same_run, froth, run_to_end, start_run};
 
 fn config(dir: &Path) -> PathBuf {
     let path = dir.join("long.toml");
@@ -25,66 +21,6 @@ fn config(dir: &Path) -> PathBuf {
     path
 }
 
-/// Every file of a finished run except `meta.json` (wall-clock times) must match.
-fn assert_same_run(a: &Path, b: &Path) {
-    let list = |d: &Path| {
-        let mut v: Vec<String> = std::fs::read_dir(d.join("snapshots"))
-            .unwrap()
-            .map(|e| format!("snapshots/{}", e.unwrap().file_name().to_string_lossy()))
-            .collect();
-        v.extend(["timeseries.csv", "summary.json", "config.toml"].map(String::from));
-        v.sort();
-        v
-    };
-    assert_eq!(list(a), list(b), "the same files, no stray temporaries");
-    for f in list(a) {
-        assert_eq!(
-            std::fs::read(a.join(&f)).unwrap(),
-            std::fs::read(b.join(&f)).unwrap(),
-            "{f} differs"
-        );
-    }
-    assert!(
-        !b.join("checkpoint.bin").exists(),
-        "a complete run drops its checkpoint"
-    );
-}
-
-fn wait_for(path: &Path, child: &mut Child) {
-    let t = Instant::now();
-    while !path.exists() && t.elapsed() < Duration::from_secs(60) {
-        if child.try_wait().unwrap().is_some() {
-            return;
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
-
-/// Runs `cfg` into `out` uninterrupted.
-fn run_to_end(cfg: &Path, out: &Path) {
-    let status = froth()
-        .arg("run")
-        .arg(cfg)
-        .arg("--out")
-        .arg(out)
-        .status()
-        .unwrap();
-    assert!(status.success());
-}
-
-/// Starts `cfg` into `out` and returns once its first checkpoint exists (or it has ended).
-fn start(cfg: &Path, out: &Path) -> Child {
-    let mut child = froth()
-        .arg("run")
-        .arg(cfg)
-        .arg("--out")
-        .arg(out)
-        .spawn()
-        .unwrap();
-    wait_for(&out.join("checkpoint.bin"), &mut child);
-    child
-}
-
 #[test]
 fn killed_and_resumed_runs_are_byte_identical() {
     let tmp = tempfile::tempdir().unwrap();
@@ -93,7 +29,7 @@ fn killed_and_resumed_runs_are_byte_identical() {
     run_to_end(&cfg, &reference);
 
     let out = tmp.path().join("killed");
-    let mut child = start(&cfg, &out);
+    let mut child = start_run(&cfg, &out, &[]);
     let mut kills = 0;
     for delay_ms in [150, 40, 260, 90, 10] {
         std::thread::sleep(Duration::from_millis(delay_ms));
@@ -127,7 +63,7 @@ fn ctrl_c_checkpoints_and_exits_130_then_resumes_identically() {
     let reference = tmp.path().join("reference");
     run_to_end(&cfg, &reference);
     let out = tmp.path().join("interrupted");
-    let mut child = start(&cfg, &out);
+    let mut child = start_run(&cfg, &out, &[]);
     std::thread::sleep(Duration::from_millis(100));
     let pid = child.id().to_string();
     assert!(Command::new("kill")
@@ -166,7 +102,7 @@ fn resume_refuses_what_is_not_a_run_or_was_edited() {
 
     let cfg = config(tmp.path());
     let out = tmp.path().join("edited");
-    let mut child = start(&cfg, &out);
+    let mut child = start_run(&cfg, &out, &[]);
     child.kill().unwrap();
     child.wait().unwrap();
     let text = std::fs::read_to_string(out.join("config.toml")).unwrap();

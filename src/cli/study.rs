@@ -103,14 +103,15 @@ pub(super) fn sweep_command(args: SweepArgs) -> Result<i32> {
             eprintln!("note: run {name} skipped: another froth process works on it ({holder})");
         }
         eprintln!(
-            "{} runs finished, {} already complete, {} interrupted, {} failed, {} busy elsewhere",
+            "{} runs finished, {} already complete, {} interrupted, {} not started, {} failed, {} busy elsewhere",
             report.finished,
             report.skipped,
             report.interrupted,
+            report.not_started,
             report.failed.len(),
             report.busy.len()
         );
-        if report.interrupted > 0 {
+        if report.stopped() > 0 {
             code = interrupted_code();
         } else if !report.failed.is_empty() {
             code = if report.failed.iter().all(|(_, e)| e.is_bad_input()) {

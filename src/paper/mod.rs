@@ -122,12 +122,12 @@ pub fn paper(
     )?;
     let run_seconds = started.elapsed().as_secs_f64();
     let mut files = Vec::new();
-    if report.interrupted > 0 {
+    if report.stopped() > 0 {
         return Ok(PaperOutcome {
             files,
             run_seconds,
             runs: needed.len(),
-            interrupted: report.interrupted,
+            interrupted: report.stopped(),
         });
     }
     let groups = data::load(&points, &all_runs, &runs_dir)?;
@@ -240,7 +240,7 @@ fn neighbour_verdicts(
         stop,
         &|r, k, n, secs| on_run(&format!("neighbour {}", r.name), k, n, secs),
     )?;
-    if report.interrupted > 0 {
+    if report.stopped() > 0 {
         return Ok(None);
     }
     // A run whose foam cannot be built at a neighbour (too soft a λ for the start-up checks) is

@@ -179,13 +179,13 @@ fn run_stage(
 ) -> Result<Stage> {
     let mut report = sweep::exec::execute_all(runs, root, Shard::WHOLE, jobs, stop, on_done)?;
     let failed = report.take_bad_input_failures()?;
-    let outcomes = if report.interrupted > 0 {
+    let outcomes = if report.stopped() > 0 {
         Vec::new()
     } else {
         load(runs, root, &failed)?
     };
     Ok(Stage {
-        interrupted: report.interrupted,
+        interrupted: report.stopped(),
         outcomes,
     })
 }

@@ -23,6 +23,8 @@ pub struct ExecReport {
     pub finished: usize,
     /// Runs stopped by the stop flag (checkpointed; run again to continue).
     pub interrupted: usize,
+    /// Runs not begun because the stop flag was already set.
+    pub not_started: usize,
     /// Runs another process was working on (name, its lock's note): left alone.
     pub busy: Vec<(String, String)>,
     /// Names of the runs done, in sweep order.
@@ -58,6 +60,11 @@ fn check_same_config(dir: &Path, run: &RunSpec) -> Result<()> {
 }
 
 impl ExecReport {
+    /// Runs a stop request kept from finishing: interrupted, or not begun.
+    pub fn stopped(&self) -> usize {
+        self.interrupted + self.not_started
+    }
+
     /// Takes the failed runs out of the report: the names of those that failed on bad input
     /// (a foam that cannot be built at its point, say), which a caller may count as data; any
     /// other failure (I/O) is returned as the error.
@@ -77,6 +84,7 @@ enum Done {
     Skipped,
     Finished,
     Interrupted,
+    NotStarted,
     /// Another process holds the run's lock (its note).
     Busy(String),
 }
@@ -192,7 +200,7 @@ pub fn execute_all(
             .with_max_len(1)
             .map(|run| {
                 if stop.requested() {
-                    return (run.name.clone(), Ok(Done::Interrupted));
+                    return (run.name.clone(), Ok(Done::NotStarted));
                 }
                 let started = Instant::now();
                 let r = one(out, run, stop);
@@ -216,6 +224,7 @@ pub fn execute_all(
                 report.done.push(name);
             }
             Ok(Done::Interrupted) => report.interrupted += 1,
+            Ok(Done::NotStarted) => report.not_started += 1,
             Ok(Done::Busy(holder)) => report.busy.push((name, holder)),
             Err(e) => report.failed.push((name, e)),
         }

@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod process;
+
 use froth::cells::{kind, Cells};
 use froth::hamiltonian::{Adhesion, AreaConstraint, Hamiltonian};
 use froth::lattice::{BoundaryY, Grid, Neighborhood};
