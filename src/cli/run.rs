@@ -1,4 +1,4 @@
-//! `froth run`: start or resume one experiment, with a progress bar and Ctrl-C handling.
+//! `froth run`: start or resume one experiment, with a progress bar; signals stop it at a checkpoint.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
