@@ -212,6 +212,18 @@ fn a_coarsening_foam_obeys_von_neumann() {
         }
         assert!(num(&rows[1], "von_neumann_k") > 0.0);
         n0s.push(num(&rows[1], "von_neumann_n0"));
+        // The summary carries the same foam: its counts, and a von Neumann fit over both
+        // intervals pooled (more bubbles than either alone, k > 0, n₀ within 0.5 of 6).
+        let summary = froth::experiment::output::read_summary(&dir).unwrap();
+        let foam = summary.foam.expect("a run with snapshots summarises its foam");
+        assert_eq!(foam.snapshots, 3);
+        assert_eq!(foam.bubbles_initial as f64, bubbles[0]);
+        assert_eq!(foam.bubbles_final as f64, bubbles[2]);
+        assert_eq!(foam.mu2_final, Some(num(&rows[2], "mu2")));
+        let per_interval = num(&rows[1], "von_neumann_bubbles") as usize;
+        assert!(foam.von_neumann_points > per_interval, "{foam:?}");
+        assert!(foam.von_neumann_k.unwrap() > 0.0);
+        assert!((foam.von_neumann_n0.unwrap() - 6.0).abs() < 0.5, "{foam:?}");
     }
     let m = n0s.iter().sum::<f64>() / 4.0;
     let se = (n0s.iter().map(|x| (x - m).powi(2)).sum::<f64>() / 3.0 / 4.0).sqrt();

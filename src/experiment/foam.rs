@@ -11,7 +11,10 @@ use crate::config::Config;
 use crate::error::{FrothError, Result};
 use crate::io::npy::{read_labels, Labels};
 use crate::io::{csv_bytes, write_atomic};
-use crate::measure::topology::{aboav_weaire, side_stats, topology, von_neumann, Topology};
+use crate::measure::topology::{
+    aboav_weaire, late_growth, side_stats, topology, von_neumann_fit, von_neumann_points, Growth,
+    Topology, VonNeumann,
+};
 
 /// Bubbles smaller than this (in sites) at either snapshot stay out of the von Neumann fit:
 /// their rate is set by the lattice more than by their sides.
@@ -74,8 +77,73 @@ fn topology_of(config: &Config, labels: &Labels) -> Result<Topology> {
 
 /// The rows for snapshots (MCS, lattice) in increasing MCS.
 pub fn foam_rows(config: &Config, snapshots: &[(u64, Labels)]) -> Result<Vec<FoamRow>> {
+    Ok(foam_analysis(config, snapshots)?.0)
+}
+
+/// The foam's statistics over a whole run, for `summary.json`: first and last counts and
+/// moments, the growth exponents of N and ⟨A⟩ over the late window, and von Neumann's law
+/// fitted once to the (n, dA/dt) of every pair of consecutive snapshots together.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct FoamSummary {
+    pub snapshots: usize,
+    pub bubbles_initial: usize,
+    pub bubbles_final: usize,
+    pub mean_area_final: Option<f64>,
+    pub area_moment_ratio_final: Option<f64>,
+    pub mean_sides_final: Option<f64>,
+    pub mu2_final: Option<f64>,
+    /// N ∝ t^α and ⟨A⟩ ∝ t^α over t ≥ √(t₁·t_last) (MCS), with at least three snapshots there.
+    pub growth_bubbles: Option<Growth>,
+    pub growth_mean_area: Option<Growth>,
+    pub von_neumann_k: Option<f64>,
+    pub von_neumann_k_stderr: Option<f64>,
+    pub von_neumann_n0: Option<f64>,
+    pub von_neumann_n0_stderr: Option<f64>,
+    /// Bubble-intervals fitted, and those left out (vanished, or under
+    /// [`VON_NEUMANN_MIN_AREA`] sites at either end).
+    pub von_neumann_points: usize,
+    pub von_neumann_excluded: usize,
+}
+
+impl FoamSummary {
+    /// The summary of `rows` (as [`foam_rows`] makes them) and the pooled von Neumann fit.
+    fn of(rows: &[FoamRow], pooled: Option<VonNeumann>, excluded: usize) -> Option<Self> {
+        let (first, last) = (rows.first()?, rows.last()?);
+        let t = |r: &FoamRow| r.mcs as f64;
+        let n: Vec<(f64, f64)> = rows.iter().map(|r| (t(r), r.bubbles as f64)).collect();
+        let a: Vec<(f64, f64)> = rows
+            .iter()
+            .filter_map(|r| Some((t(r), r.mean_area?)))
+            .collect();
+        Some(Self {
+            snapshots: rows.len(),
+            bubbles_initial: first.bubbles,
+            bubbles_final: last.bubbles,
+            mean_area_final: last.mean_area,
+            area_moment_ratio_final: last.area_moment_ratio,
+            mean_sides_final: last.mean_sides,
+            mu2_final: last.mu2,
+            growth_bubbles: late_growth(&n),
+            growth_mean_area: late_growth(&a),
+            von_neumann_k: pooled.map(|v| v.k),
+            von_neumann_k_stderr: pooled.and_then(|v| finite(v.k_stderr)),
+            von_neumann_n0: pooled.and_then(|v| finite(v.n0)),
+            von_neumann_n0_stderr: pooled.and_then(|v| finite(v.n0_stderr)),
+            von_neumann_points: pooled.map_or(0, |v| v.bubbles),
+            von_neumann_excluded: excluded,
+        })
+    }
+}
+
+/// [`foam_rows`] and the [`FoamSummary`] of the same snapshots.
+pub fn foam_analysis(
+    config: &Config,
+    snapshots: &[(u64, Labels)],
+) -> Result<(Vec<FoamRow>, Option<FoamSummary>)> {
     let mut rows = Vec::with_capacity(snapshots.len());
     let mut previous: Option<(u64, Topology)> = None;
+    let mut pooled = Vec::new();
+    let mut excluded = 0;
     for (mcs, labels) in snapshots {
         let t = topology_of(config, labels)?;
         // A snapshot's id 0 is the cavity/medium, every other id a bubble.
@@ -96,12 +164,15 @@ pub fn foam_rows(config: &Config, snapshots: &[(u64, Labels)]) -> Result<Vec<Foa
         let (_, aw) = aboav_weaire(&t);
         let vn = previous.as_ref().and_then(|(m0, t0)| {
             let after = |id: u32| area_of(&t, id);
-            von_neumann(
+            let (points, left_out) = von_neumann_points(
                 &bulk_bubbles(t0),
                 &after,
                 (*mcs - *m0) as f64,
                 VON_NEUMANN_MIN_AREA,
-            )
+            );
+            pooled.extend_from_slice(&points);
+            excluded += left_out;
+            von_neumann_fit(&points, left_out)
         });
         let n = live.len() as f64;
         let mean = live.iter().sum::<f64>() / n;
@@ -137,7 +208,8 @@ pub fn foam_rows(config: &Config, snapshots: &[(u64, Labels)]) -> Result<Vec<Foa
         });
         previous = Some((*mcs, t));
     }
-    Ok(rows)
+    let summary = FoamSummary::of(&rows, von_neumann_fit(&pooled, excluded), excluded);
+    Ok((rows, summary))
 }
 
 /// The snapshot lattices of the run directory `root` (`snapshots/lattice_<mcs>.npy`), in
@@ -165,8 +237,10 @@ pub fn snapshot_lattices(root: &Path) -> Result<Vec<(u64, Labels)>> {
         .collect()
 }
 
-/// Writes `foam.csv` in the run directory `root` from its `snapshots/lattice_<mcs>.npy`.
-pub fn write(root: &Path, config: &Config) -> Result<()> {
-    let rows = foam_rows(config, &snapshot_lattices(root)?)?;
-    write_atomic(&root.join("foam.csv"), &csv_bytes(&rows)?)
+/// Writes `foam.csv` in the run directory `root` from its `snapshots/lattice_<mcs>.npy`;
+/// returns the run's [`FoamSummary`] (`None` without snapshots).
+pub fn write(root: &Path, config: &Config) -> Result<Option<FoamSummary>> {
+    let (rows, summary) = foam_analysis(config, &snapshot_lattices(root)?)?;
+    write_atomic(&root.join("foam.csv"), &csv_bytes(&rows)?)?;
+    Ok(summary)
 }

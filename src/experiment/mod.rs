@@ -319,8 +319,9 @@ fn drive(
     }
     dir.write_snapshot(&exp)?;
     series.sync()?;
-    foam::write(dir.path(), &config)?;
-    let summary = Summary::from_rows(&config, &exp.rows).expect("a run has an MCS 0 row");
+    let foam = foam::write(dir.path(), &config)?;
+    let mut summary = Summary::from_rows(&config, &exp.rows).expect("a run has an MCS 0 row");
+    summary.foam = foam;
     dir.write_summary(&summary)?;
     let meta = Meta::new(&config, &exp, seconds(&started), exp.sim.stats.attempts);
     dir.write_meta(&meta)?;

@@ -294,6 +294,9 @@ pub struct Summary {
     pub energy_final: f64,
     #[serde(flatten)]
     pub analysis: Analysis,
+    /// The foam's statistics over the snapshots (as in `foam.csv`); absent in older runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub foam: Option<super::foam::FoamSummary>,
 }
 
 impl Summary {
@@ -313,6 +316,7 @@ impl Summary {
             bubbles_fragmented_final: last.bubbles_fragmented,
             energy_final: last.energy,
             analysis: analyse(config, rows),
+            foam: None,
         })
     }
 }
@@ -344,14 +348,14 @@ pub fn refit(root: &Path) -> Result<Summary> {
     let dir = RunDir::open(root)?;
     let config = Config::from_file(&root.join("config.toml"))?;
     let rows = read_rows(root)?;
-    let summary = Summary::from_rows(&config, &rows).ok_or_else(|| FrothError::Input {
+    let mut summary = Summary::from_rows(&config, &rows).ok_or_else(|| FrothError::Input {
         path: root.join("timeseries.csv"),
         message: "no rows".into(),
     })?;
-    dir.write_summary(&summary)?;
     if root.join("snapshots").is_dir() {
-        super::foam::write(root, &config)?;
+        summary.foam = super::foam::write(root, &config)?;
     }
+    dir.write_summary(&summary)?;
     Ok(summary)
 }
 

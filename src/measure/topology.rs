@@ -183,18 +183,17 @@ pub struct VonNeumann {
     pub excluded: usize,
 }
 
-/// Fits von Neumann's law from `before` (id, area, sides, in the bulk) and the areas `after`
-/// (by id; 0 = vanished) a time `dt` later. Bubbles that vanish, or whose area is below
-/// `min_area` at either time, are excluded: their rate is set by the lattice, not by their
-/// sides. `None` without two distinct side counts among three bubbles.
-pub fn von_neumann(
+/// The points (n, dA/dt) of von Neumann's law from `before` (id, area, sides, in the bulk) and
+/// the areas `after` (by id; 0 = vanished) a time `dt` later, and how many bubbles were left
+/// out: those that vanish, or whose area is below `min_area` at either time (their rate is
+/// set by the lattice, not by their sides).
+pub fn von_neumann_points(
     before: &[(u32, f64, u32)],
     after: &dyn Fn(u32) -> f64,
     dt: f64,
     min_area: f64,
-) -> Option<VonNeumann> {
-    let mut x = Vec::new();
-    let mut y = Vec::new();
+) -> (Vec<(f64, f64)>, usize) {
+    let mut points = Vec::new();
     let mut excluded = 0;
     for &(id, a0, n) in before {
         let a1 = after(id);
@@ -202,9 +201,15 @@ pub fn von_neumann(
             excluded += 1;
             continue;
         }
-        x.push(f64::from(n));
-        y.push((a1 - a0) / dt);
+        points.push((f64::from(n), (a1 - a0) / dt));
     }
+    (points, excluded)
+}
+
+/// Fits dA/dt = k (n − n₀) to `points` (n, dA/dt); `excluded` is carried into the result.
+/// `None` without two distinct side counts among three points.
+pub fn von_neumann_fit(points: &[(f64, f64)], excluded: usize) -> Option<VonNeumann> {
+    let (x, y): (Vec<f64>, Vec<f64>) = points.iter().copied().unzip();
     let f = linear_fit(&x, &y)?;
     if f.slope == 0.0 {
         return None;
@@ -226,6 +231,18 @@ pub fn von_neumann(
     })
 }
 
+/// Von Neumann's law between two measurements: [`von_neumann_points`] then
+/// [`von_neumann_fit`].
+pub fn von_neumann(
+    before: &[(u32, f64, u32)],
+    after: &dyn Fn(u32) -> f64,
+    dt: f64,
+    min_area: f64,
+) -> Option<VonNeumann> {
+    let (points, excluded) = von_neumann_points(before, after, dt, min_area);
+    von_neumann_fit(&points, excluded)
+}
+
 /// The exponent α of y ∝ t^α with its standard error, fitted as a line in log–log over the
 /// points with t > 0 and y > 0.
 pub fn power_law(points: &[(f64, f64)]) -> Option<(f64, f64)> {
@@ -235,4 +252,41 @@ pub fn power_law(points: &[(f64, f64)]) -> Option<(f64, f64)> {
         .map(|p| (p.0.ln(), p.1.ln()))
         .unzip();
     linear_fit(&x, &y).map(|f| (f.slope, f.slope_stderr))
+}
+
+/// A growth law y = c·t^α fitted over the late window.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Growth {
+    pub alpha: f64,
+    pub alpha_stderr: f64,
+    pub prefactor: f64,
+    /// The window: t from the geometric middle of the positive times to the last.
+    pub from: f64,
+    pub to: f64,
+}
+
+/// The power law of (t, y) over its late window (t ≥ √(t_first·t_last) over the points with
+/// t, y > 0); `None` with fewer than three points there.
+pub fn late_growth(points: &[(f64, f64)]) -> Option<Growth> {
+    let positive: Vec<(f64, f64)> = points
+        .iter()
+        .copied()
+        .filter(|p| p.0 > 0.0 && p.1 > 0.0)
+        .collect();
+    let (first, last) = (positive.first()?.0, positive.last()?.0);
+    let from = (first * last).sqrt();
+    let late: Vec<(f64, f64)> = positive.into_iter().filter(|p| p.0 >= from).collect();
+    if late.len() < 3 {
+        return None;
+    }
+    let (alpha, alpha_stderr) = power_law(&late)?;
+    let (x, y): (Vec<f64>, Vec<f64>) = late.iter().map(|p| (p.0.ln(), p.1.ln())).unzip();
+    let fit = linear_fit(&x, &y)?;
+    Some(Growth {
+        alpha,
+        alpha_stderr,
+        prefactor: fit.intercept.exp(),
+        from: late[0].0,
+        to: late[late.len() - 1].0,
+    })
 }

@@ -28,7 +28,7 @@ use crate::io::image::render_rgb_with;
 use crate::io::npy::Labels;
 use crate::io::write_atomic;
 use crate::lattice::Grid;
-use crate::measure::topology::{aboav_weaire, lewis, power_law, topology, von_neumann, Topology};
+use crate::measure::topology::{aboav_weaire, late_growth, lewis, topology, von_neumann, Topology};
 
 /// Writes the figures of the run in `root` into `out`; returns the files written.
 pub fn plot_run(root: &Path, out: &Path) -> Result<Vec<PathBuf>> {
@@ -177,43 +177,6 @@ fn timeseries_figure(config: &Config, rows: &[Row], summary: Option<&Summary>) -
         columns: 3,
         panel_size: (560, 400),
     }
-}
-
-/// A growth law y = c·t^α fitted over the late window.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Growth {
-    pub alpha: f64,
-    pub alpha_stderr: f64,
-    pub prefactor: f64,
-    /// The window: t from the geometric middle of the positive times to the last.
-    pub from: f64,
-    pub to: f64,
-}
-
-/// The power law of (t, y) over its late window (t ≥ √(t_first·t_last) over the points with
-/// t, y > 0); `None` with fewer than three points there.
-pub fn late_growth(points: &[(f64, f64)]) -> Option<Growth> {
-    let positive: Vec<(f64, f64)> = points
-        .iter()
-        .copied()
-        .filter(|p| p.0 > 0.0 && p.1 > 0.0)
-        .collect();
-    let (first, last) = (positive.first()?.0, positive.last()?.0);
-    let from = (first * last).sqrt();
-    let late: Vec<(f64, f64)> = positive.into_iter().filter(|p| p.0 >= from).collect();
-    if late.len() < 3 {
-        return None;
-    }
-    let (alpha, alpha_stderr) = power_law(&late)?;
-    let (x, y): (Vec<f64>, Vec<f64>) = late.iter().map(|p| (p.0.ln(), p.1.ln())).unzip();
-    let fit = crate::fit::linear_fit(&x, &y)?;
-    Some(Growth {
-        alpha,
-        alpha_stderr,
-        prefactor: fit.intercept.exp(),
-        from: late[0].0,
-        to: late[late.len() - 1].0,
-    })
 }
 
 /// [`late_growth`] as a line to draw, labelled with its exponent.
