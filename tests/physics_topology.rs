@@ -215,7 +215,9 @@ fn a_coarsening_foam_obeys_von_neumann() {
         // The summary carries the same foam: its counts, and a von Neumann fit over both
         // intervals pooled (more bubbles than either alone, k > 0, n₀ within 0.5 of 6).
         let summary = froth::experiment::output::read_summary(&dir).unwrap();
-        let foam = summary.foam.expect("a run with snapshots summarises its foam");
+        let foam = summary
+            .foam
+            .expect("a run with snapshots summarises its foam");
         assert_eq!(foam.snapshots, 3);
         assert_eq!(foam.bubbles_initial as f64, bubbles[0]);
         assert_eq!(foam.bubbles_final as f64, bubbles[2]);

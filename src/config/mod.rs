@@ -63,6 +63,8 @@ pub struct ModelConfig {
     pub lambda_bubble: f64,
     /// 0 by default: the cavity area is fixed implicitly by the bubbles' constraints.
     pub lambda_cavity: f64,
+    /// Refuse copies that would break a bubble in two (off: the plain Potts model).
+    pub connectivity: bool,
 }
 
 /// Where the initial foam comes from.
@@ -280,6 +282,7 @@ impl Default for ModelConfig {
             // Chosen with T by `froth calibrate` (docs/regime.md).
             lambda_bubble: 1.0,
             lambda_cavity: 0.0,
+            connectivity: false,
         }
     }
 }

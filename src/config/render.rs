@@ -92,6 +92,10 @@ j_wall = {jw}
 # The default λ, temperature and start were chosen by `froth calibrate` (docs/regime.md).
 lambda_bubble = {lb}
 lambda_cavity = {lc}
+# Refuse any copy that would break a bubble in two (judged on the 8 sites around the copy, as
+# CPM codes do) or add a site touching its bubble only at a corner; the cavity may still split.
+# Off, the plain Potts model: at T = 0 a bubble can pinch off a piece now and then.
+connectivity = {conn}
 
 [foam]
 # "hexagonal", "voronoi" (disordered), {{ from_npy = "labels.npy" }}: an integer [y, x] array,
@@ -191,6 +195,7 @@ fit_points = {fp}
         jw = float(m.j_wall),
         lb = float(m.lambda_bubble),
         lc = float(m.lambda_cavity),
+        conn = m.connectivity,
         init = init,
         bx = f.bubbles_x,
         by = f.bubbles_y,

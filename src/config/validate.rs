@@ -139,6 +139,14 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     }
 
     int_in(file, "engine.threads", c.engine.threads as u64, 0, 1024)?;
+    check(
+        !(c.model.connectivity && c.engine.sampler == crate::engine::Sampler::Stripes),
+        file,
+        "model.connectivity",
+        || {
+            "is honoured by the sequential samplers only; use engine.sampler = \"auto\", \"skip\" or \"naive\"".into()
+        },
+    )?;
 
     let o = &c.output;
     int_in(file, "output.png_scale", o.png_scale as u64, 1, 32)?;

@@ -30,6 +30,8 @@ pub(super) struct Dynamics<'a> {
     pub copy_reach: usize,
     wall: u32,
     freeze_cavity: bool,
+    connectivity: bool,
+    ring: [isize; 8],
     pub rng: Xoshiro256PlusPlus,
     pub stats: MoveStats,
     energy: f64,
@@ -127,6 +129,8 @@ impl Simulation {
             copy_reach: self.copy_reach,
             wall,
             freeze_cavity: self.freeze_cavity,
+            connectivity: self.connectivity,
+            ring: self.ring,
             rng: self.rng.clone(),
             stats: self.stats,
             energy: self.energy,
@@ -205,7 +209,47 @@ impl Dynamics<'_> {
             Some(word) => self.accepts_word(delta, word),
             None => self.acceptor.accepts(delta.value(), &mut self.rng),
         };
-        accepted.then(|| self.apply::<F>(idx, old, new, delta))
+        // Tested after the Metropolis decision, so the random stream is the same with the
+        // constraint as without it until a copy is refused.
+        let allowed = !self.connectivity || self.keeps_connected(idx, old, new);
+        (accepted && allowed).then(|| self.apply::<F>(idx, old, new, delta))
+    }
+
+    /// Whether copying `new` into the site at `idx` (now `old`) keeps both bubbles in one
+    /// piece, judged on the eight sites around it (edge-sharing connectivity, as the foam's
+    /// health and topology count it). `old` stays whole when its edge neighbours around the
+    /// site form one run of the ring (consecutive ring sites share an edge), or none (the site
+    /// was all of it); `new` stays whole when one of the site's edge neighbours is in it. The
+    /// cavity and the medium may split and join freely.
+    #[cold]
+    fn keeps_connected(&self, idx: usize, old: u32, new: u32) -> bool {
+        let at = |k: usize| self.ids[(idx as isize + self.ring[k]) as usize];
+        if self.kinds[new as usize] == kind::BUBBLE && (0..8).step_by(2).all(|k| at(k) != new) {
+            return false;
+        }
+        if self.kinds[old as usize] != kind::BUBBLE {
+            return true;
+        }
+        // Runs of `old` around the ring that hold an edge neighbour (even positions).
+        let member: [bool; 8] = std::array::from_fn(|k| at(k) == old);
+        let Some(gap) = (0..8).find(|&k| !member[k]) else {
+            return true; // surrounded: removing the site leaves the rest joined
+        };
+        let mut runs_with_edge = 0;
+        let mut in_run_with_edge = None;
+        for step in 1..=8 {
+            let k = (gap + step) % 8;
+            match (member[k], in_run_with_edge) {
+                (true, None) => in_run_with_edge = Some(k % 2 == 0),
+                (true, Some(e)) => in_run_with_edge = Some(e || k % 2 == 0),
+                (false, Some(e)) => {
+                    runs_with_edge += usize::from(e);
+                    in_run_with_edge = None;
+                }
+                (false, None) => {}
+            }
+        }
+        runs_with_edge <= 1
     }
 
     /// The current id of the site at storage index `idx`, if copying `new` into it is a move

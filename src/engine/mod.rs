@@ -105,6 +105,12 @@ pub struct Simulation {
     /// Threads of the stripe sampler (0 = all cores).
     pub threads: usize,
     pool: Option<std::sync::Arc<rayon::ThreadPool>>,
+    /// Refuse copies that would break a bubble in two (see [`dynamics`]'s `keeps_connected`);
+    /// the sequential samplers honour it.
+    pub connectivity: bool,
+    /// Storage offsets of the eight sites around a site, in ring order N, NE, E, SE, S, SW,
+    /// W, NW.
+    ring: [isize; 8],
 }
 
 impl Simulation {
@@ -126,6 +132,17 @@ impl Simulation {
         let width_div = FastDiv::new(grid.width());
         let stride_div = FastDiv::new(grid.stride());
         let energy = hamiltonian.total(&grid, &cells);
+        let ring = [
+            (0, 1),
+            (1, 1),
+            (1, 0),
+            (1, -1),
+            (0, -1),
+            (-1, -1),
+            (-1, 0),
+            (-1, 1),
+        ]
+        .map(|(dx, dy)| grid.offset(dx, dy));
         Self {
             grid,
             cells,
@@ -146,6 +163,8 @@ impl Simulation {
             skip_state: None,
             threads: 1,
             pool: None,
+            connectivity: false,
+            ring,
         }
     }
 

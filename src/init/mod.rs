@@ -97,6 +97,7 @@ pub fn assemble(
     let mut sim = Simulation::new(grid, cells, ham, copy, seed);
     sim.sampler = config.engine.sampler;
     sim.threads = config.engine.threads;
+    sim.connectivity = config.model.connectivity;
     Ok(sim)
 }
 
