@@ -37,7 +37,11 @@ fn at_zero_temperature_the_constraint_keeps_every_bubble_whole() {
             &coarsening(seed, true),
             &tmp.path().join(format!("kept{seed}")),
         );
-        assert_eq!((with, most), (0, 0), "seed {seed}: no bubble ever in pieces");
+        assert_eq!(
+            (with, most),
+            (0, 0),
+            "seed {seed}: no bubble ever in pieces"
+        );
         plain_rows += fragments(
             &coarsening(seed, false),
             &tmp.path().join(format!("plain{seed}")),
