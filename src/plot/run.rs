@@ -446,7 +446,8 @@ fn side_pictures(config: &Config, snapshots: &[(u64, Labels)], out: &Path) -> Re
         .map(|(_, l)| l.width.max(l.height))
         .max()
         .unwrap_or(1);
-    let scale = (480 / longest).clamp(1, 4);
+    // Two pixels a site or more draws the walls; lattices over 300 sites wide stay at one.
+    let scale = (600 / longest).clamp(1, 4);
     let mut panels = Vec::new();
     for i in three(snapshots.len()) {
         let (mcs, labels) = &snapshots[i];
