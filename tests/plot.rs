@@ -84,6 +84,27 @@ fn plot_draws_every_figure_of_a_run_with_its_numbers() {
         "no cavity panels without a cavity"
     );
 
+    // A run still going: its last row half written, no summary yet. The whole rows are drawn.
+    std::fs::remove_file(run.join("summary.json")).unwrap();
+    let mut ts = std::fs::read(run.join("timeseries.csv")).unwrap();
+    ts.extend_from_slice(b"4321,3.25,13,co");
+    std::fs::write(run.join("timeseries.csv"), &ts).unwrap();
+    let o = froth(&["plot", "--out"], &tmp.path().join("live"));
+    assert!(
+        !o.status.success(),
+        "--out needs the run directory after it"
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_froth"))
+        .arg("plot")
+        .arg(&run)
+        .arg("--out")
+        .arg(tmp.path().join("live"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let live = std::fs::read_to_string(tmp.path().join("live/timeseries.csv")).unwrap();
+    assert_eq!(live, timeseries, "the same rows as before the partial one");
+
     let o = froth(&["plot"], &tmp.path().join("nowhere"));
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("not a froth run directory"));

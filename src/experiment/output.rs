@@ -328,13 +328,27 @@ fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<f6
 
 /// Reads a run directory's `timeseries.csv`.
 pub fn read_rows(root: &Path) -> Result<Vec<Row>> {
+    read_rows_from(root, false)
+}
+
+/// [`read_rows`] of a run that may still be going: a last row still being written (no line
+/// end yet) is left out.
+pub fn read_whole_rows(root: &Path) -> Result<Vec<Row>> {
+    read_rows_from(root, true)
+}
+
+fn read_rows_from(root: &Path, whole_lines_only: bool) -> Result<Vec<Row>> {
     let path = root.join(TIMESERIES);
     let bad = |message: String| FrothError::Input {
         path: path.clone(),
         message,
     };
-    let mut reader = csv::Reader::from_path(&path).map_err(|e| bad(format!("cannot read: {e}")))?;
-    reader
+    let mut bytes = std::fs::read(&path).map_err(|e| bad(format!("cannot read: {e}")))?;
+    if whole_lines_only {
+        let end = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        bytes.truncate(end);
+    }
+    csv::Reader::from_reader(bytes.as_slice())
         .deserialize()
         .enumerate()
         .map(|(i, r)| r.map_err(|e| bad(format!("row {}: {e}", i + 1))))

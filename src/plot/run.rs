@@ -22,7 +22,7 @@ use crate::error::{FrothError, Result};
 use crate::experiment::foam::{
     area_of, bulk_bubbles, foam_rows, snapshot_lattices, FoamRow, VON_NEUMANN_MIN_AREA,
 };
-use crate::experiment::output::{read_rows, read_summary};
+use crate::experiment::output::{read_summary, read_whole_rows};
 use crate::experiment::{Row, Summary};
 use crate::io::image::render_rgb_with;
 use crate::io::npy::Labels;
@@ -40,7 +40,7 @@ pub fn plot_run(root: &Path, out: &Path) -> Result<Vec<PathBuf>> {
         });
     }
     let config = Config::from_file(&config_path)?;
-    let rows = read_rows(root)?;
+    let rows = read_whole_rows(root)?;
     let summary = read_summary(root).ok();
     std::fs::create_dir_all(out)
         .map_err(|e| FrothError::io(format!("cannot create {}", out.display()), e))?;
