@@ -117,8 +117,8 @@ fn shards_partition_the_sweep_and_merge_into_the_whole() {
     let merged = tmp.path().join("merged");
     let dirs: Vec<&Path> = shard_dirs.iter().map(|p| p.as_path()).collect();
     assert_eq!(merge_shards(&runs, &dirs, &merged).unwrap(), 12);
-    let records = aggregate(&runs, &s.keys(), &merged).unwrap();
-    assert_eq!(records.len(), 12);
+    let completeness = aggregate(&runs, &s.keys(), &merged).unwrap();
+    assert_eq!(completeness.runs_complete, 12);
     let groups = std::fs::read_to_string(merged.join("groups.csv")).unwrap();
     assert_eq!(groups.lines().count(), 1 + 6);
     assert!(groups

@@ -54,12 +54,11 @@ pub(super) fn sweep_command(args: SweepArgs) -> Result<i32> {
         set,
     } = args;
     let sets = super::parse_sets(&set)?;
-    let (file, merge, sets) = (file.as_path(), merge.as_slice(), sets.as_slice());
     use froth::sweep::exec::execute_all;
-    use froth::sweep::{aggregate, merge_shards, Completeness, Shard, SweepSpec};
-    let mut spec = SweepSpec::from_file(file)?;
+    use froth::sweep::{aggregate, merge_shards, Shard, SweepSpec};
+    let mut spec = SweepSpec::from_file(&file)?;
     if !sets.is_empty() {
-        spec.add_command_line_sets(sets)?;
+        spec.add_command_line_sets(&sets)?;
     }
     let runs = spec.runs()?;
     let out = out.unwrap_or_else(|| {
@@ -121,8 +120,7 @@ pub(super) fn sweep_command(args: SweepArgs) -> Result<i32> {
             };
         }
     }
-    let records = aggregate(&runs, &spec.keys(), &out)?;
-    let completeness = Completeness::of(&runs, &records);
+    let completeness = aggregate(&runs, &spec.keys(), &out)?;
     eprintln!(
         "{} of {} runs complete; wrote {}, {} and {}",
         completeness.runs_complete,

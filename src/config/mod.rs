@@ -459,6 +459,12 @@ pub fn containing_dir(path: &Path) -> Option<PathBuf> {
 }
 
 impl Config {
+    /// Whether `text` (a rendered config, `file` naming it in errors) holds this config's
+    /// values, however its comments read (they change with froth's version).
+    pub fn same_values_as(&self, text: &str, file: &str) -> bool {
+        text == render_toml(self) || Self::from_toml_str(text, file, None).is_ok_and(|c| &c == self)
+    }
+
     /// Parses TOML text; `file` names the source in error messages. Relative `from_npy`
     /// paths are resolved against `base_dir`.
     pub fn from_toml_str(text: &str, file: &str, base_dir: Option<&Path>) -> Result<Self> {

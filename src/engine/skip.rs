@@ -54,7 +54,7 @@ impl Simulation {
             ));
         }
         let waits = if memory.capacity > 0 {
-            Geometric::new(2.0 * memory.capacity as f64 / total_pairs as f64)
+            wait_law(memory.capacity, total_pairs)
         } else {
             Geometric::default()
         };
@@ -239,6 +239,12 @@ fn fit_capacity(
     }
 }
 
+/// The law of the no-op attempts skipped per draw over a capacity of `capacity` edges: each
+/// attempt hits one of its 2C directed pairs with p = 2C / (sites · K).
+fn wait_law(capacity: u64, total_pairs: u64) -> Geometric {
+    Geometric::new(2.0 * capacity as f64 / total_pairs as f64)
+}
+
 /// Wait laws of recently used capacities, one slot per capacity modulo `WaitLaws::SLOTS`.
 /// Below about a thousand candidates the capacity moves with almost every accepted copy,
 /// back and forth over a few values, and building a law (two sweeps of its 4096-entry table)
@@ -263,7 +269,7 @@ impl WaitLaws {
             Some((c, law)) if c == to => law,
             other => {
                 self.slots[slot(to)] = other;
-                Geometric::new(2.0 * to as f64 / total_pairs as f64)
+                wait_law(to, total_pairs)
             }
         };
         let old = std::mem::replace(waits, law);

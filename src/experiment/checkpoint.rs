@@ -248,10 +248,7 @@ pub fn load(path: &Path, config: &Config) -> Result<Resumed> {
         ids,
         memory,
     } = decode(&bytes).map_err(bad)?;
-    // The same values, however the text reads (its comments change with froth's version).
-    let same_config = h.config_toml == render_toml(config)
-        || Config::from_toml_str(&h.config_toml, "checkpoint", None).is_ok_and(|c| &c == config);
-    if !same_config {
+    if !config.same_values_as(&h.config_toml, "checkpoint") {
         return Err(bad(
             "the run's config.toml was changed after the run started; resume needs the original"
                 .into(),

@@ -21,8 +21,8 @@ pub const GIT_REVISION: Option<&str> = option_env!("FROTH_GIT_REVISION");
 
 pub struct RunDir {
     root: PathBuf,
-    /// Held for as long as this process works on the run.
-    lock: RunLock,
+    /// Held for as long as this process works on the run (released when dropped).
+    _lock: RunLock,
 }
 
 impl RunDir {
@@ -46,7 +46,7 @@ impl RunDir {
             .map_err(|e| FrothError::io(format!("cannot create {}", snapshots.display()), e))?;
         Ok(Self {
             root: root.to_path_buf(),
-            lock,
+            _lock: lock,
         })
     }
 
@@ -69,13 +69,8 @@ impl RunDir {
         remove_temporaries(&root.join("snapshots"));
         Ok(Self {
             root: root.to_path_buf(),
-            lock,
+            _lock: lock,
         })
-    }
-
-    /// The lock this directory is held by.
-    pub fn lock(&self) -> &RunLock {
-        &self.lock
     }
 
     /// True once `meta.json` says the run finished.
@@ -206,16 +201,7 @@ impl Timeseries {
         if rows.len() <= self.rows {
             return Ok(());
         }
-        let mut w = csv::WriterBuilder::new()
-            .has_headers(false)
-            .from_writer(Vec::new());
-        for r in &rows[self.rows..] {
-            w.serialize(r)
-                .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e)))?;
-        }
-        let bytes = w.into_inner().map_err(|e| {
-            FrothError::io("cannot encode csv", std::io::Error::other(e.to_string()))
-        })?;
+        let bytes = crate::io::csv_bytes_without_header(&rows[self.rows..])?;
         self.file
             .write_all(&bytes)
             .map_err(|e| FrothError::io(format!("cannot write {}", self.path.display()), e))?;

@@ -14,7 +14,18 @@ use crate::error::{FrothError, Result};
 
 /// Serialises rows as CSV bytes with a header line.
 pub fn csv_bytes<T: Serialize>(rows: &[T]) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
+    csv_encode(rows, true)
+}
+
+/// [`csv_bytes`] without the header line: rows to append to a file that has it.
+pub fn csv_bytes_without_header<T: Serialize>(rows: &[T]) -> Result<Vec<u8>> {
+    csv_encode(rows, false)
+}
+
+fn csv_encode<T: Serialize>(rows: &[T], header: bool) -> Result<Vec<u8>> {
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(header)
+        .from_writer(Vec::new());
     for r in rows {
         w.serialize(r)
             .map_err(|e| FrothError::io("cannot encode csv", std::io::Error::other(e)))?;

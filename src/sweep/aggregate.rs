@@ -138,12 +138,12 @@ impl Completeness {
 /// Name of the lock that makes each aggregation (read every run, write the tables) one step.
 const AGGREGATE_LOCK: &str = ".aggregate.lock";
 
-/// Writes `sweep.csv`, `groups.csv` and `sweep.json` into `out` from the complete runs there;
-/// returns the records (runs not complete yet are missing from the tables and named in
-/// `sweep.json`). Processes aggregating the same directory at once (the shards of an array
+/// Writes `sweep.csv`, `groups.csv` and `sweep.json` into `out` from the complete runs there
+/// (runs not complete yet are missing from the tables and named in `sweep.json`); returns
+/// what `sweep.json` says. Processes aggregating the same directory at once (the shards of an array
 /// job) take turns, reading the runs only once their turn has come: whichever writes last has
 /// seen every run complete by then, so the last shard to finish leaves the complete tables.
-pub fn aggregate(runs: &[RunSpec], keys: &[String], out: &Path) -> Result<Vec<RunRecord>> {
+pub fn aggregate(runs: &[RunSpec], keys: &[String], out: &Path) -> Result<Completeness> {
     let lock_path = out.join(AGGREGATE_LOCK);
     let lock = std::fs::OpenOptions::new()
         .create(true)
@@ -204,7 +204,7 @@ pub fn aggregate(runs: &[RunSpec], keys: &[String], out: &Path) -> Result<Vec<Ru
         &crate::io::json_bytes(&completeness)?,
     )?;
     drop(lock);
-    Ok(records)
+    Ok(completeness)
 }
 
 fn param_values(run: &RunSpec, keys: &[String]) -> Vec<String> {

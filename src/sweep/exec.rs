@@ -8,7 +8,6 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::{RunSpec, Shard};
-use crate::config::{render_toml, Config};
 use crate::error::{FrothError, Result};
 use crate::experiment::lock::{self, RunLock};
 use crate::experiment::{self, output::is_complete, Hooks, Outcome, RunDir};
@@ -46,11 +45,10 @@ fn check_same_config(dir: &Path, run: &RunSpec) -> Result<()> {
         path: path.clone(),
         message: format!("cannot read: {e}"),
     })?;
-    // The same values, however the file's comments read (they change with froth's version).
-    let same = text == render_toml(&run.config)
-        || Config::from_toml_str(&text, &path.display().to_string(), None)
-            .is_ok_and(|c| c == run.config);
-    if !same {
+    if !run
+        .config
+        .same_values_as(&text, &path.display().to_string())
+    {
         return Err(FrothError::Input {
             path,
             message: "this run's config differs from what the sweep now asks for (the sweep file changed?); use another --out or remove the run directory".into(),
