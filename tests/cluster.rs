@@ -65,7 +65,7 @@ fn sigterm_inside_a_sub_step_checkpoints_there_and_the_resumed_run_is_identical(
             !out.join("run.lock").exists(),
             "the lock goes with its holder"
         );
-        let inside = err.contains("MCS into the next");
+        let inside = err.contains("MCS into the step then running");
         let (code, err) = finish(froth().args(["run", "--resume"]).arg(&out).spawn().unwrap());
         assert_eq!(code, Some(0), "{err}");
         assert_same_run(&reference, &out);
@@ -86,7 +86,7 @@ fn with_a_grace_period_sigterm_waits_for_the_sub_step() {
     let (code, err) = finish(child);
     assert_eq!(code, Some(129), "128 + SIGHUP: {err}");
     assert!(
-        err.contains("interrupted after") && !err.contains("MCS into the next"),
+        err.contains("interrupted after") && !err.contains("MCS into the step then running"),
         "stopped between sub-steps: {err}"
     );
 }

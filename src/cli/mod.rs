@@ -50,7 +50,11 @@ pub enum Command {
         resume: Option<PathBuf>,
     },
     /// Print the full default config, commented.
-    Config,
+    Config {
+        /// The defaults of another protocol kind (stages: with an example protocol).
+        #[arg(long, value_parser = ["cycles", "coarsening", "stages"])]
+        kind: Option<String>,
+    },
     /// Run a parameter sweep (grid × replicates) in parallel; resumable, shardable.
     Sweep(study::SweepArgs),
     /// Regenerate the study's figures (SVG, PNG, CSV) and docs-ready reproduction.md.
@@ -150,8 +154,12 @@ pub fn execute(cli: Cli) -> Result<i32> {
         signals::install(std::time::Duration::from_secs_f64(cli.grace));
     }
     match cli.command {
-        Command::Config => {
-            print!("{}", render_toml(&Config::default()));
+        Command::Config { kind } => {
+            let kind = froth::config::ProtocolKind::ALL
+                .into_iter()
+                .find(|k| Some(k.name()) == kind.as_deref())
+                .unwrap_or_default();
+            print!("{}", render_toml(&Config::for_kind(kind)));
             Ok(0)
         }
         Command::Calibrate {

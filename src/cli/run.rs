@@ -28,7 +28,8 @@ pub(super) fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
             .ok()
             .map(|c| c.protocol.kind),
     };
-    let coarsening = kind == Some(froth::config::ProtocolKind::Coarsening);
+    // Shear cycles count cycles; the other kinds count measurements.
+    let coarsening = kind.is_some_and(|k| k != froth::config::ProtocolKind::Cycles);
     let unit = if coarsening { "measurement" } else { "cycle" };
     bar.set_style(
         ProgressStyle::with_template(&format!("{{bar:30}} {unit} {{msg}} [{{elapsed_precise}}]"))
@@ -73,7 +74,12 @@ pub(super) fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
                     summary.eccentricity_initial, summary.eccentricity_final
                 )
             };
-            let what = if coarsening {
+            let what = if kind == Some(froth::config::ProtocolKind::Stages) {
+                format!(
+                    "{} MCS, strain {:.4} at the end, {shape}",
+                    summary.mcs, summary.strain_final
+                )
+            } else if coarsening {
                 format!(
                     "{} MCS, {} bubbles left",
                     summary.mcs, summary.bubbles_alive_final
@@ -93,12 +99,12 @@ pub(super) fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
             mcs_into_substep,
         } => {
             let inside = if mcs_into_substep > 0 {
-                format!(" and {mcs_into_substep} MCS into the next")
+                format!(" and {mcs_into_substep} MCS into the step then running")
             } else {
                 String::new()
             };
             eprintln!(
-                "interrupted after {substeps_done} of the run's sub-steps{inside}; checkpoint written. Continue with:\n  froth run --resume {}",
+                "interrupted after {substeps_done} of the run's measurements{inside}; checkpoint written. Continue with:\n  froth run --resume {}",
                 out.display()
             );
             Ok(interrupted_code())

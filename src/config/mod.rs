@@ -11,7 +11,9 @@ use serde::{Deserialize, Serialize};
 pub use crate::engine::Sampler;
 use crate::error::{FrothError, Result};
 pub use crate::lattice::BoundaryY;
+use crate::protocol::Stage;
 
+pub(crate) use render::float as toml_float;
 pub use render::render_toml;
 
 /// The study's default: 20×20 bubbles of 63 sites (a Voronoi foam), a 35-bubble elliptical
@@ -191,6 +193,8 @@ pub enum ProtocolKind {
     Cycles,
     /// A foam left alone at one temperature, measured at `measurements` times up to `mcs`.
     Coarsening,
+    /// The stages of `stages`, as written (see `protocol::stage`).
+    Stages,
 }
 
 /// How a coarsening run's measurement times are spread over its MCS.
@@ -220,6 +224,7 @@ const COARSENING_ONLY_KEYS: &[&str] = &[
     "first_mcs",
     "stop_bubbles",
 ];
+const STAGES_ONLY_KEYS: &[&str] = &["stages", "stop_bubbles"];
 
 impl ProtocolKind {
     /// The kind a written `[protocol]` table asks for (its `kind`, "cycles" when absent or not
@@ -227,30 +232,41 @@ impl ProtocolKind {
     pub fn written(protocol: &toml::Table) -> Self {
         match protocol.get("kind").and_then(|v| v.as_str()) {
             Some("coarsening") => Self::Coarsening,
+            Some("stages") => Self::Stages,
             _ => Self::Cycles,
         }
     }
+
+    pub const ALL: [Self; 3] = [Self::Cycles, Self::Coarsening, Self::Stages];
 
     pub fn name(self) -> &'static str {
         match self {
             Self::Cycles => "cycles",
             Self::Coarsening => "coarsening",
+            Self::Stages => "stages",
         }
     }
 
-    pub fn other(self) -> Self {
-        match self {
-            Self::Cycles => Self::Coarsening,
-            Self::Coarsening => Self::Cycles,
-        }
-    }
-
-    /// The `[protocol]` keys of this kind alone (besides `kind` and `temperature`).
+    /// The `[protocol]` keys of this kind (besides `kind` and `temperature`, which all have).
     pub fn own_keys(self) -> &'static [&'static str] {
         match self {
             Self::Cycles => CYCLES_ONLY_KEYS,
             Self::Coarsening => COARSENING_ONLY_KEYS,
+            Self::Stages => STAGES_ONLY_KEYS,
         }
+    }
+
+    /// The keys other kinds have and this one does not, each with a kind it belongs to.
+    pub fn foreign_keys(self) -> Vec<(&'static str, Self)> {
+        let mut keys = Vec::new();
+        for other in Self::ALL.into_iter().filter(|&k| k != self) {
+            for &key in other.own_keys() {
+                if !self.own_keys().contains(&key) && !keys.iter().any(|(k, _)| *k == key) {
+                    keys.push((key, other));
+                }
+            }
+        }
+        keys
     }
 }
 
@@ -277,8 +293,33 @@ pub struct ProtocolConfig {
     pub spacing: Spacing,
     /// Coarsening, geometric spacing: the first measurement's MCS.
     pub first_mcs: u64,
-    /// Coarsening: stop at the first measurement with at most this many bubbles (0 = never).
+    /// Coarsening and stages: stop at the first measurement with at most this many bubbles
+    /// (0 = never).
     pub stop_bubbles: usize,
+    /// Stages: the protocol as written (`protocol::stage`).
+    #[serde(
+        serialize_with = "serialize_stages",
+        deserialize_with = "deserialize_stages"
+    )]
+    pub stages: Vec<Stage>,
+}
+
+fn serialize_stages<S: serde::Serializer>(
+    stages: &[Stage],
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    // As the TOML array `render_stages` writes, parsed back to a value.
+    let text = crate::protocol::render_stages(stages);
+    let table: toml::Table = toml::from_str(&text).map_err(serde::ser::Error::custom)?;
+    table["stages"].serialize(s)
+}
+
+fn deserialize_stages<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Vec<Stage>, D::Error> {
+    let value = toml::Value::deserialize(d)?;
+    // `from_toml_str` checks the stages first with errors naming the file; this is the rest.
+    crate::protocol::parse_stages(&value, "config").map_err(serde::de::Error::custom)
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -419,6 +460,7 @@ impl Default for ProtocolConfig {
             spacing: Spacing::Geometric,
             first_mcs: 10,
             stop_bubbles: 0,
+            stages: Vec::new(),
         }
     }
 }
@@ -561,8 +603,6 @@ impl Config {
     /// Parses TOML text; `file` names the source in error messages. Relative `from_npy`
     /// paths are resolved against `base_dir`.
     pub fn from_toml_str(text: &str, file: &str, base_dir: Option<&Path>) -> Result<Self> {
-        let mut config: Config =
-            toml::from_str(text).map_err(|e| validate::describe_toml_error(&e, text, file))?;
         // Only the [protocol] table as written (not the whole document: a seed above i64::MAX
         // is a valid u64 but no TOML value).
         #[derive(Deserialize)]
@@ -570,6 +610,12 @@ impl Config {
             protocol: Option<toml::Table>,
         }
         let written: Written =
+            toml::from_str(text).map_err(|e| validate::describe_toml_error(&e, text, file))?;
+        // Stages first: their errors name the stage, which serde's cannot.
+        if let Some(stages) = written.protocol.as_ref().and_then(|p| p.get("stages")) {
+            crate::protocol::parse_stages(stages, file)?;
+        }
+        let mut config: Config =
             toml::from_str(text).map_err(|e| validate::describe_toml_error(&e, text, file))?;
         validate::check_protocol_keys(written.protocol.as_ref(), file)?;
         let path = match &mut config.foam.init {
@@ -598,6 +644,17 @@ impl Config {
             message: format!("cannot read config: {e}"),
         })?;
         Self::from_toml_str(&text, &file, containing_dir(path).as_deref())
+    }
+
+    /// The defaults with `protocol.kind = kind`; a stage protocol gets an example
+    /// ([`crate::protocol::presets::example_stages`]).
+    pub fn for_kind(kind: ProtocolKind) -> Self {
+        let mut c = Self::default();
+        c.protocol.kind = kind;
+        if kind == ProtocolKind::Stages {
+            c.protocol.stages = crate::protocol::presets::example_stages();
+        }
+        c
     }
 
     /// Checks every value against its allowed range.

@@ -9,7 +9,7 @@ use super::{
 };
 
 /// A TOML float literal that parses back to exactly `v`.
-fn float(v: f64) -> String {
+pub(crate) fn float(v: f64) -> String {
     let s = format!("{v:?}");
     if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
         s
@@ -229,9 +229,10 @@ fn protocol_section(p: &ProtocolConfig) -> String {
     match p.kind {
         ProtocolKind::Cycles => format!(
             r#"[protocol]
-# "cycles" (the study: shear cycles with hot and cold relaxation) or "coarsening" (no shear,
+# "cycles" (the study: shear cycles with hot and cold relaxation), "coarsening" (no shear,
 # one temperature, measurements spread over the run; its keys: mcs, measurements, spacing,
-# first_mcs, stop_bubbles).
+# first_mcs, stop_bubbles) or "stages" (a protocol written as stages: slide, hold, shear,
+# oscillate, measure, snapshot, repeat; `froth config --kind stages` shows them).
 kind = "cycles"
 # A cycle is 4 sub-steps, 0 → +θ → 0 → −θ → 0; rows slide linearly from the bottom
 # (moving, displacement height·tanθ) to the top (fixed). θ must be in [0, 45). 0 = thermal control.
@@ -254,9 +255,9 @@ incremental = {inc}
         ),
         ProtocolKind::Coarsening => format!(
             r#"[protocol]
-# "coarsening": the foam left alone at one temperature, no shear (docs/coarsening.md), or
+# "coarsening": the foam left alone at one temperature, no shear (docs/coarsening.md);
 # "cycles" (the study's shear cycles; its keys: max_angle_deg, cycles, hot_mcs, cold_mcs,
-# incremental).
+# incremental) or "stages" (a protocol written as stages; `froth config --kind stages`).
 kind = "coarsening"
 # Every MCS at this temperature (0 accepts exactly the copies with ΔH ≤ 0).
 temperature = {temp}
@@ -280,6 +281,34 @@ stop_bubbles = {stop}
             }),
             first = p.first_mcs,
             stop = p.stop_bubbles,
+        ),
+        ProtocolKind::Stages => format!(
+            r#"[protocol]
+# "stages": the stages below, run in order (docs/protocols.md); or "cycles" (the study's shear
+# cycles) or "coarsening".
+kind = "stages"
+# The temperature of every stage that gives none.
+temperature = {temp}
+# Stop at the first measurement with at most this many bubbles left (0 = never).
+stop_bubbles = {stop}
+# Each stage is {{ do = "...", its keys }}:
+#   slide      one of to_deg, by_deg (angles, strain = tan θ), to_strain, by_strain; steps = 1
+#              equal increments of strain; mcs = 0 MCS after each increment; temperature;
+#              measure_every
+#   hold       mcs, temperature, measure_every
+#   shear      steady shear: rate (strain added before every MCS; x is periodic, so the strain
+#              is unbounded), mcs, temperature, measure_every
+#   oscillate  strain γ₀ + amplitude·sin(2π t / period_mcs) before MCS t of the stage (γ₀ its
+#              starting strain); mcs or periods; temperature, measure_every
+#   measure    a timeseries row (and bubble tracks) now
+#   snapshot   the lattice, cells and picture now (output.snapshot_every is not used)
+#   repeat     times, stages = [ ... ]: those stages over and over
+# measure_every = k: a row every k MCS of the stage, its last MCS included (0 = none).
+# The strain γ = tan θ: the bottom row is displaced by height·γ, the top row stays.
+{stages}"#,
+            temp = float(p.temperature),
+            stop = p.stop_bubbles,
+            stages = crate::protocol::render_stages(&p.stages),
         ),
     }
 }

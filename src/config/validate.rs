@@ -148,18 +148,13 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
             if p.spacing == super::Spacing::Geometric {
                 int_in(file, "protocol.first_mcs", p.first_mcs, 1, p.mcs)?;
             }
-            check(
-                p.stop_bubbles < c.foam.seed_count(),
-                file,
-                "protocol.stop_bubbles",
-                || {
-                    format!(
-                        "must be below the {} bubbles the foam starts with (0 = run to protocol.mcs), got {}",
-                        c.foam.seed_count(),
-                        p.stop_bubbles
-                    )
-                },
-            )?;
+            check_stop_bubbles(c, file)?;
+        }
+        super::ProtocolKind::Stages => {
+            check(!p.stages.is_empty(), file, "protocol.stages", || {
+                "a kind = \"stages\" protocol needs its stages, e.g. stages = [ { do = \"hold\", mcs = 100 }, { do = \"measure\" } ] (see `froth config --kind stages`)".into()
+            })?;
+            check_stop_bubbles(c, file)?;
         }
     }
 
@@ -241,6 +236,22 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     Ok(())
 }
 
+fn check_stop_bubbles(c: &Config, file: &str) -> Result<()> {
+    let p = &c.protocol;
+    check(
+        p.stop_bubbles < c.foam.seed_count(),
+        file,
+        "protocol.stop_bubbles",
+        || {
+            format!(
+                "must be below the {} bubbles the foam starts with (0 = never stop early), got {}",
+                c.foam.seed_count(),
+                p.stop_bubbles
+            )
+        },
+    )
+}
+
 /// Refuses, in the `[protocol]` table as written, a key that belongs to the other protocol
 /// kind: it would be ignored, and a run that silently ignores a setting is not the one asked for.
 pub(super) fn check_protocol_keys(protocol: Option<&toml::Table>, file: &str) -> Result<()> {
@@ -248,9 +259,12 @@ pub(super) fn check_protocol_keys(protocol: Option<&toml::Table>, file: &str) ->
         return Ok(());
     };
     let kind = super::ProtocolKind::written(protocol);
-    let other = kind.other();
-    match other.own_keys().iter().find(|k| protocol.contains_key(**k)) {
-        Some(key) => Err(FrothError::config(
+    match kind
+        .foreign_keys()
+        .into_iter()
+        .find(|(k, _)| protocol.contains_key(*k))
+    {
+        Some((key, other)) => Err(FrothError::config(
             file,
             &format!("protocol.{key}"),
             format!(

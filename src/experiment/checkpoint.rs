@@ -12,7 +12,7 @@ use std::path::Path;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
-use super::{Experiment, Recorder, Row, SubstepPosition, Timeseries};
+use super::{Experiment, Recorder, Row, StagePosition, Timeseries};
 use crate::config::{render_toml, Config};
 use crate::engine::{MoveStats, SamplerMemory};
 use crate::error::{FrothError, Result};
@@ -37,10 +37,14 @@ struct Header {
     height: usize,
     n_cells: usize,
     targets: Vec<f64>,
+    /// Measurements made (before stages: sub-steps done).
     substeps_done: u64,
-    /// Position inside the next sub-step (a run stopped part-way through one).
-    #[serde(default)]
-    position: SubstepPosition,
+    /// Where the run stands in its program.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    stage: Option<StagePosition>,
+    /// Checkpoints of froth before stages: the position inside the next sub-step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    position: Option<OldPosition>,
     mcs: u64,
     rng: Xoshiro256PlusPlus,
     stats: MoveStats,
@@ -58,6 +62,14 @@ struct Header {
     rows_csv: Option<String>,
     /// Seconds of dynamics in earlier sessions, for the speed figures of `meta.json`.
     dynamics_seconds: f64,
+}
+
+/// How far a sub-step had got, as froth before stages recorded it: slide pieces applied and
+/// MCS run since the sub-step began.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+struct OldPosition {
+    pieces_slid: u64,
+    mcs_done: u64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -85,7 +97,8 @@ pub fn encode(exp: &Experiment, timeseries_bytes: u64, dynamics_seconds: f64) ->
         n_cells: sim.cells.len(),
         targets: sim.cells.targets().to_vec(),
         substeps_done: exp.substeps_done,
-        position: exp.position,
+        stage: Some(exp.position),
+        position: None,
         mcs: sim.mcs,
         rng: sim.rng.clone(),
         stats: sim.stats,
@@ -281,6 +294,24 @@ pub fn load(path: &Path, config: &Config) -> Result<Resumed> {
             (Timeseries::create(root, &rows)?, rows)
         }
     };
+    let position = match h.stage {
+        Some(p) => p,
+        None => {
+            let old = h.position.unwrap_or_default();
+            let (step, mcs) = crate::protocol::presets::position_of_old_checkpoint(
+                &crate::protocol::program(&config.protocol),
+                config.protocol.kind,
+                h.substeps_done,
+                old.pieces_slid,
+                old.mcs_done,
+            );
+            StagePosition {
+                step,
+                mcs,
+                ..StagePosition::default()
+            }
+        }
+    };
     let experiment = Experiment::resumed(
         config,
         sim,
@@ -288,7 +319,7 @@ pub fn load(path: &Path, config: &Config) -> Result<Resumed> {
         h.recorder,
         rows,
         h.substeps_done,
-        h.position,
+        position,
     );
     Ok(Resumed {
         experiment,

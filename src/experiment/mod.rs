@@ -1,6 +1,7 @@
-//! A run's experiment — the study's shear cycles with hot and cold relaxation, or a coarsening
-//! foam left alone — measured into a run directory (`config.toml`, `meta.json`,
-//! `timeseries.csv`, `summary.json`, `foam.csv`, `snapshots/`).
+//! A run's experiment — the driver over its protocol's program of steps (the study's shear
+//! cycles, coarsening, or stages as written; `crate::protocol`) — measured into a run
+//! directory (`config.toml`, `meta.json`, `timeseries.csv`, `summary.json`, `foam.csv`,
+//! `snapshots/`).
 
 pub mod analysis;
 pub mod checkpoint;
@@ -18,7 +19,8 @@ use crate::config::{Config, ProtocolKind};
 use crate::engine::Simulation;
 use crate::error::Result;
 use crate::init;
-use crate::shear::{cycle_legs, increment_strain, ShearState};
+use crate::protocol::{increment, Label, Program, Step};
+use crate::shear::ShearState;
 use crate::stop::Stop;
 
 pub use output::{Meta, RunDir, Summary, Timeseries};
@@ -29,15 +31,31 @@ pub use record::{Phase, Recorder, Row};
 pub struct Progress {
     pub cycle: u64,
     pub cycles: u64,
+    /// Measurements made (shear cycles: sub-steps, four a cycle).
     pub substep: u64,
-    /// Sub-steps of the whole protocol (a coarsening run: its measurements).
+    /// Measurements of the whole protocol.
     pub substeps_total: u64,
     /// Bubbles alive at the last measurement.
     pub bubbles: usize,
     pub mcs: u64,
+    /// MCS of the whole protocol.
+    pub mcs_total: u64,
     pub eccentricity: f64,
     pub attempts_per_second: f64,
     pub mcs_per_second: f64,
+}
+
+/// What [`Experiment::advance`] stopped at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Advance {
+    /// A measurement was made (a measure step, or a stage's `measure_every`).
+    Measured,
+    /// A snapshot step was reached: the caller writes the snapshot.
+    Snapshot,
+    /// `pause` asked to stop; the run continues from here exactly.
+    Paused,
+    /// The protocol is done.
+    Finished,
 }
 
 /// A running experiment: the simulation, the shear position and the measurements so far.
@@ -48,9 +66,10 @@ pub struct Experiment {
     pub recorder: Recorder,
     pub rows: Vec<Row>,
     substeps_done: u64,
-    position: SubstepPosition,
-    /// A coarsening run's measurement MCS (empty for shear cycles).
-    times: Vec<u64>,
+    position: StagePosition,
+    program: Program,
+    /// A measurement found at most `protocol.stop_bubbles` bubbles.
+    stopped: bool,
 }
 
 impl Experiment {
@@ -59,7 +78,13 @@ impl Experiment {
         let mut sim = init::prepare(config)?;
         let shear = ShearState::new(sim.grid.height());
         let mut recorder = Recorder::default();
-        let row = recorder.measure(&mut sim, 0, Phase::Start, 0.0, config.protocol.temperature);
+        let row = recorder.measure(
+            &mut sim,
+            0,
+            Phase::Start,
+            shear.gamma(),
+            config.protocol.temperature,
+        );
         Ok(Self {
             config: config.clone(),
             sim,
@@ -67,8 +92,9 @@ impl Experiment {
             recorder,
             rows: vec![row],
             substeps_done: 0,
-            position: SubstepPosition::default(),
-            times: schedule(config),
+            position: StagePosition::default(),
+            program: crate::protocol::program(&config.protocol),
+            stopped: false,
         })
     }
 
@@ -80,7 +106,7 @@ impl Experiment {
         recorder: Recorder,
         rows: Vec<Row>,
         substeps_done: u64,
-        position: SubstepPosition,
+        position: StagePosition,
     ) -> Self {
         Self {
             config: config.clone(),
@@ -90,7 +116,8 @@ impl Experiment {
             rows,
             substeps_done,
             position,
-            times: schedule(config),
+            program: crate::protocol::program(&config.protocol),
+            stopped: false,
         }
     }
 
@@ -98,25 +125,22 @@ impl Experiment {
         self.substeps_done
     }
 
-    /// Sub-steps of the whole protocol: 4 a cycle, or a coarsening run's measurements.
+    /// Measurements of the whole protocol (shear cycles: 4 a cycle).
     pub fn total_substeps(&self) -> u64 {
-        match self.config.protocol.kind {
-            ProtocolKind::Cycles => 4 * self.config.protocol.cycles,
-            ProtocolKind::Coarsening => self.times.len() as u64,
-        }
+        self.program.measurements()
     }
 
-    /// Done: every sub-step run, or a coarsening run down to `stop_bubbles` bubbles.
+    pub fn program(&self) -> &Program {
+        &self.program
+    }
+
+    /// Done: every step run, or a measurement down to `stop_bubbles` bubbles.
     pub fn finished(&self) -> bool {
-        let stop = self.config.protocol.stop_bubbles;
-        let few = self.config.protocol.kind == ProtocolKind::Coarsening
-            && stop > 0
-            && self.rows.last().is_some_and(|r| r.bubbles_alive <= stop);
-        few || self.substeps_done >= self.total_substeps()
+        self.stopped || self.position.step >= self.program.len()
     }
 
-    /// Whether the sub-step just completed is one to keep a snapshot of: every
-    /// `snapshot_every` cycles, or coarsening measurements.
+    /// Whether the measurement just made is one to keep a snapshot of: every `snapshot_every`
+    /// cycles, or coarsening measurements (a stage protocol has snapshot steps instead).
     pub fn snapshot_due(&self) -> bool {
         let every = self.config.output.snapshot_every;
         let done = self.substeps_done;
@@ -124,22 +148,26 @@ impl Experiment {
             && match self.config.protocol.kind {
                 ProtocolKind::Cycles => done.is_multiple_of(4) && (done / 4).is_multiple_of(every),
                 ProtocolKind::Coarsening => done.is_multiple_of(every),
+                ProtocolKind::Stages => false,
             }
     }
 
-    fn slide(&mut self, gamma: f64) {
+    /// Slides the rows to strain `gamma`. A slide step always brings the energy and the
+    /// sampler up to date; a driven strain only when some row moved.
+    fn slide(&mut self, gamma: f64, always: bool) {
         let shifts = self.shear.slide_to(&mut self.sim.grid, gamma);
-        self.recorder.follow_slide(&shifts);
-        self.sim.resync_energy();
+        if always || shifts.iter().any(|&d| d != 0) {
+            self.recorder.follow_slide(&shifts);
+            self.sim.resync_energy();
+        }
     }
 
-    /// Where the run stands inside the current sub-step (all zero between sub-steps).
-    pub fn position(&self) -> SubstepPosition {
+    /// Where the run stands in its program.
+    pub fn position(&self) -> StagePosition {
         self.position
     }
 
-    /// One sub-step: the slide (in `incremental` pieces), each piece followed by its share of
-    /// hot and cold MCS; ends with a measurement.
+    /// Runs on to the next measurement (or the end), snapshot steps passed over.
     pub fn step(&mut self) {
         self.step_observed(0, &mut |_, _| {});
     }
@@ -147,124 +175,212 @@ impl Experiment {
     /// [`step`](Self::step), showing the simulation and the shear angle to `observer` after
     /// each slide and every `every` MCS (for animations; measurements are unchanged).
     pub fn step_observed(&mut self, every: u64, observer: &mut dyn FnMut(&Simulation, f64)) {
-        let done = self.advance(every, observer, &|| false);
-        debug_assert!(done, "a sub-step without a pause completes");
+        while let Advance::Snapshot = self.advance(every, observer, &|| false) {}
     }
 
-    /// Runs the current sub-step on from where it stands, checking `pause` after every MCS;
-    /// returns `true` once the sub-step is complete (measured), `false` when `pause` stopped it
-    /// part-way. A paused sub-step continues exactly where it left off — from this state or
-    /// from its checkpoint — so pausing never changes the trajectory.
+    /// Runs the program on from where it stands, checking `pause` after every MCS, up to the
+    /// next measurement or snapshot step, the end, or a pause. A paused run continues exactly
+    /// where it left off — from this state or from its checkpoint — so pausing never changes
+    /// the trajectory.
     pub fn advance(
         &mut self,
         every: u64,
         observer: &mut dyn FnMut(&Simulation, f64),
         pause: &dyn Fn() -> bool,
-    ) -> bool {
-        if self.config.protocol.kind == ProtocolKind::Coarsening {
-            return self.advance_coarsening(every, observer, pause);
-        }
-        let p = self.config.protocol.clone();
-        let (from, to) = cycle_legs(p.max_angle_deg)[(self.substeps_done % 4) as usize];
-        let n = p.incremental;
-        let measure_every = self.config.output.measure_every;
-        let mut before_piece = 0;
-        for k in 1..=n {
-            if self.position.pieces_slid < k {
-                self.slide(increment_strain(from, to, k, n));
-                self.position.pieces_slid = k;
-                if every > 0 {
-                    observer(&self.sim, self.shear.angle_deg());
-                }
+    ) -> Advance {
+        loop {
+            if self.finished() {
+                return Advance::Finished;
             }
-            let hot = p.hot_mcs * k / n - p.hot_mcs * (k - 1) / n;
-            let cold = p.cold_mcs * k / n - p.cold_mcs * (k - 1) / n;
-            let piece = hot + cold;
-            for i in self.position.mcs_done.saturating_sub(before_piece)..piece {
-                let (temperature, phase) = if i < hot {
-                    (p.temperature, Phase::Hot)
-                } else {
-                    (0.0, Phase::Cold)
-                };
-                self.sim.run_mcs(1, temperature);
-                self.position.mcs_done += 1;
-                if every > 0 && self.sim.mcs.is_multiple_of(every) {
-                    observer(&self.sim, self.shear.angle_deg());
+            let index = self.position.step;
+            let step = self
+                .program
+                .at(index)
+                .expect("a step before the end")
+                .clone();
+            let done = match step {
+                Step::Measure { label } => {
+                    let label = label
+                        .or_else(|| self.program.label_before(index))
+                        .unwrap_or(self.start_label());
+                    self.substeps_done += 1;
+                    self.measure(label, true);
+                    self.next_step();
+                    return Advance::Measured;
                 }
-                // The sub-step's last MCS is measured below, as the sub-step's own row.
-                let last = k == n && i + 1 == piece;
-                if measure_every > 0 && self.sim.mcs.is_multiple_of(measure_every) && !last {
-                    self.measure(phase);
+                Step::Snapshot => {
+                    self.next_step();
+                    return Advance::Snapshot;
                 }
-                if !last && pause() {
-                    return false;
+                Step::Slide {
+                    target,
+                    steps,
+                    mcs,
+                    temperature,
+                    measure_every,
+                    label,
+                } => {
+                    let from = *self.position.from_strain.get_or_insert(self.shear.gamma());
+                    let to = target.strain_from(from);
+                    let total = steps * mcs;
+                    loop {
+                        // Increments owed before the next MCS (all of them when none follow).
+                        let due = self
+                            .position
+                            .mcs
+                            .checked_div(mcs)
+                            .map_or(steps, |done| (done + 1).min(steps));
+                        while self.position.pieces < due {
+                            let k = self.position.pieces + 1;
+                            self.slide(increment(from, to, k, steps), true);
+                            self.position.pieces = k;
+                            if every > 0 {
+                                observer(&self.sim, self.shear.angle_deg());
+                            }
+                        }
+                        if self.position.mcs >= total {
+                            break None;
+                        }
+                        let tick = Tick {
+                            temperature,
+                            label,
+                            measure_every,
+                            total,
+                        };
+                        if let Some(stop) = self.tick(tick, every, observer, pause) {
+                            break Some(stop);
+                        }
+                    }
                 }
+                Step::Run {
+                    mcs,
+                    temperature,
+                    drive,
+                    measure_every,
+                    label,
+                } => {
+                    let from = *self.position.from_strain.get_or_insert(self.shear.gamma());
+                    loop {
+                        if self.position.mcs >= mcs {
+                            break None;
+                        }
+                        if drive != crate::protocol::Drive::Still {
+                            self.slide(drive.strain(from, self.position.mcs + 1), false);
+                        }
+                        let tick = Tick {
+                            temperature,
+                            label,
+                            measure_every,
+                            total: mcs,
+                        };
+                        if let Some(stop) = self.tick(tick, every, observer, pause) {
+                            break Some(stop);
+                        }
+                    }
+                }
+            };
+            match done {
+                None => self.next_step(),
+                Some(stop) => return stop,
             }
-            before_piece += piece;
         }
-        self.substeps_done += 1;
-        self.position = SubstepPosition::default();
-        self.measure(if p.cold_mcs > 0 {
-            Phase::Cold
-        } else {
-            Phase::Hot
-        });
-        true
     }
 
-    /// A coarsening interval: MCS at the one temperature up to the next measurement time.
-    fn advance_coarsening(
+    /// One MCS of the current step, its rows, and a pause check; `Some` to return that.
+    fn tick(
         &mut self,
+        tick: Tick,
         every: u64,
         observer: &mut dyn FnMut(&Simulation, f64),
         pause: &dyn Fn() -> bool,
-    ) -> bool {
-        let target = self.times[self.substeps_done as usize];
-        let temperature = self.config.protocol.temperature;
-        let measure_every = self.config.output.measure_every;
-        while self.sim.mcs < target {
-            self.sim.run_mcs(1, temperature);
-            self.position.mcs_done += 1;
-            if every > 0 && self.sim.mcs.is_multiple_of(every) {
-                observer(&self.sim, 0.0);
-            }
-            if self.sim.mcs < target {
-                if measure_every > 0 && self.sim.mcs.is_multiple_of(measure_every) {
-                    self.measure(Phase::Hold);
-                }
-                if pause() {
-                    return false;
-                }
-            }
+    ) -> Option<Advance> {
+        self.sim.run_mcs(1, tick.temperature);
+        self.position.mcs += 1;
+        let t = self.position.mcs;
+        if every > 0 && self.sim.mcs.is_multiple_of(every) {
+            observer(&self.sim, self.shear.angle_deg());
         }
-        self.substeps_done += 1;
-        self.position = SubstepPosition::default();
-        self.measure(Phase::Hold);
-        true
+        let end = t == tick.total;
+        if tick.measure_every > 0 && t.is_multiple_of(tick.measure_every) {
+            self.substeps_done += 1;
+            self.measure(tick.label, true);
+            if end {
+                self.next_step();
+            }
+            return Some(Advance::Measured);
+        }
+        // A step's last MCS before a measure step is measured by that step, as its own row.
+        let measured_next = end
+            && matches!(
+                self.program.at(self.position.step + 1),
+                Some(Step::Measure { .. })
+            );
+        let every_row = self.config.output.measure_every;
+        if every_row > 0 && self.sim.mcs.is_multiple_of(every_row) && !measured_next {
+            self.measure(tick.label, false);
+        }
+        (!measured_next && pause()).then_some(Advance::Paused)
     }
 
-    /// Adds a row measured now, in `phase`.
-    fn measure(&mut self, phase: Phase) {
+    fn next_step(&mut self) {
+        self.position = StagePosition {
+            step: self.position.step + 1,
+            ..StagePosition::default()
+        };
+    }
+
+    fn start_label(&self) -> Label {
+        Label {
+            phase: Phase::Hold,
+            temperature: self.config.protocol.temperature,
+        }
+    }
+
+    /// Adds a row measured now; a protocol's own measurement (`counted`) may end the run at
+    /// `stop_bubbles`.
+    fn measure(&mut self, label: Label, counted: bool) {
         let row = self.recorder.measure(
             &mut self.sim,
             self.substeps_done,
-            phase,
-            self.shear.angle_deg(),
-            self.config.protocol.temperature,
+            label.phase,
+            self.shear.gamma(),
+            label.temperature,
         );
-        self.rows.push(match self.config.protocol.kind {
-            ProtocolKind::Cycles => row,
-            ProtocolKind::Coarsening => Row { cycle: 0.0, ..row },
-        });
+        let cycle = match self.config.protocol.kind {
+            ProtocolKind::Cycles => row.cycle,
+            ProtocolKind::Coarsening => 0.0,
+            ProtocolKind::Stages => self.program.passes_after(self.position.step) as f64,
+        };
+        let stop = self.config.protocol.stop_bubbles;
+        if counted && self.config.protocol.kind != ProtocolKind::Cycles && stop > 0 {
+            self.stopped |= row.bubbles_alive <= stop;
+        }
+        self.rows.push(Row { cycle, ..row });
     }
 }
 
-/// How far the current sub-step has got: slide pieces applied and MCS run since it began.
-/// Checkpoints record it, so a run stopped inside a long sub-step continues from that MCS.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct SubstepPosition {
-    pub pieces_slid: u64,
-    pub mcs_done: u64,
+/// How the MCS of a step are run and measured.
+#[derive(Debug, Clone, Copy)]
+struct Tick {
+    temperature: f64,
+    label: Label,
+    measure_every: u64,
+    /// MCS of the whole step.
+    total: u64,
+}
+
+/// Where a run stands in its program: the step (its index in the program read out in full)
+/// and how far that step has got. Checkpoints record it, so a run stopped inside a long step
+/// continues from that MCS.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct StagePosition {
+    pub step: u64,
+    /// Increments a slide step has made.
+    pub pieces: u64,
+    /// MCS the step has run.
+    pub mcs: u64,
+    /// The strain the step started at (slides and driven strains are reckoned from it).
+    pub from_strain: Option<f64>,
 }
 
 /// What a run is told from outside while it goes: where to report progress, when to stop.
@@ -279,8 +395,8 @@ pub struct Hooks<'a> {
 #[derive(Debug, Clone)]
 pub enum Outcome {
     Complete(Box<Summary>),
-    /// Stopped on request after this many sub-steps (and `mcs_into_substep` MCS of the next);
-    /// a checkpoint was written.
+    /// Stopped on request after this many measurements (and `mcs_into_substep` MCS into the
+    /// step then running); a checkpoint was written.
     Interrupted {
         substeps_done: u64,
         mcs_into_substep: u64,
@@ -358,27 +474,29 @@ fn drive(
     // checkpoints of every few milliseconds cost far more than their own time.)
     let mut spent = 0.0;
     let last = std::cell::Cell::new(Instant::now());
-    // A long sub-step is checkpointed inside too (a late coarsening interval can run for
-    // hours); where checkpoints fall plays no part in the trajectory.
+    // A long step is checkpointed inside too (a late coarsening interval can run for hours);
+    // where checkpoints fall plays no part in the trajectory.
     let inside = config.output.checkpoint_inside_seconds;
     let inside_due =
         || checkpoint_every > 0 && inside > 0.0 && last.get().elapsed().as_secs_f64() >= inside;
     while !exp.finished() {
-        let whole = exp.advance(0, &mut |_, _| {}, &|| stop.urgent() || inside_due());
+        let advance = exp.advance(0, &mut |_, _| {}, &|| stop.urgent() || inside_due());
         series.append(&exp.rows)?;
         let done = exp.substeps_done();
         let cycle = done / 4;
-        if whole && exp.snapshot_due() && !exp.finished() {
+        let measured = advance == Advance::Measured;
+        let snapshot = advance == Advance::Snapshot || measured && exp.snapshot_due();
+        if snapshot && !exp.finished() {
             dir.write_snapshot(&exp)?;
         }
         let stopping = stop.requested() && !exp.finished();
-        let due = whole
+        let due = measured
             && checkpoint_every > 0
             && done.is_multiple_of(checkpoint_every)
             && !exp.finished()
             && spent <= budget * started.elapsed().as_secs_f64()
             && last.get().elapsed().as_secs_f64() >= pause;
-        if stopping || due || !whole {
+        if stopping || due || advance == Advance::Paused {
             let writing = Instant::now();
             series.sync()?;
             checkpoint::save(dir.path(), &exp, series.len(), seconds(&started))?;
@@ -393,6 +511,7 @@ fn drive(
             substeps_total: exp.total_substeps(),
             bubbles: exp.rows.last().map_or(0, |r| r.bubbles_alive),
             mcs: exp.sim.mcs,
+            mcs_total: exp.program().mcs(),
             eccentricity: exp.rows.last().map_or(f64::NAN, |r| r.eccentricity),
             attempts_per_second: (exp.sim.stats.attempts - attempts_at_start) as f64 / elapsed,
             mcs_per_second: (exp.sim.stats.attempts - attempts_at_start) as f64
@@ -402,7 +521,7 @@ fn drive(
         if stopping {
             return Ok(Outcome::Interrupted {
                 substeps_done: done,
-                mcs_into_substep: exp.position().mcs_done,
+                mcs_into_substep: exp.position().mcs,
             });
         }
     }
@@ -416,12 +535,4 @@ fn drive(
     dir.write_meta(&meta)?;
     dir.remove_checkpoint();
     Ok(Outcome::Complete(Box::new(summary)))
-}
-
-/// A coarsening run's measurement times (none for shear cycles).
-fn schedule(config: &Config) -> Vec<u64> {
-    match config.protocol.kind {
-        ProtocolKind::Cycles => Vec::new(),
-        ProtocolKind::Coarsening => crate::protocol::measurement_times(&config.protocol),
-    }
 }

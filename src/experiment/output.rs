@@ -186,6 +186,15 @@ impl Timeseries {
         file.set_len(len).map_err(io)?;
         file.sync_all().map_err(io)?;
         let rows = read_rows(root)?;
+        // A run begun by an older froth has fewer columns: it goes on with today's, the rows
+        // so far rewritten with them (the new columns at their defaults).
+        let header = |bytes: &[u8]| bytes.split(|&b| b == b'\n').next().map(<[u8]>::to_vec);
+        let mut first = Vec::new();
+        std::io::BufRead::read_until(&mut std::io::BufReader::new(&file), b'\n', &mut first)
+            .map_err(|e| FrothError::io(format!("cannot read {}", path.display()), e))?;
+        if !rows.is_empty() && header(&first) != header(&csv_bytes(&rows[..1])?) {
+            return Ok((Self::create(root, &rows)?, rows));
+        }
         let file = OpenOptions::new().append(true).open(&path).map_err(io)?;
         let series = Self {
             path,
@@ -282,6 +291,9 @@ pub struct Summary {
     pub bubbles_alive_final: usize,
     pub bubbles_fragmented_final: usize,
     pub energy_final: f64,
+    /// The shear strain γ at the end (0 in runs older than the field).
+    #[serde(default)]
+    pub strain_final: f64,
     #[serde(flatten)]
     pub analysis: Analysis,
     /// The foam's statistics over the snapshots (as in `foam.csv`); absent in older runs.
@@ -299,7 +311,7 @@ impl Summary {
             protocol: config.protocol.kind,
             cycles: match config.protocol.kind {
                 crate::config::ProtocolKind::Cycles => config.protocol.cycles,
-                crate::config::ProtocolKind::Coarsening => 0,
+                crate::config::ProtocolKind::Coarsening | crate::config::ProtocolKind::Stages => 0,
             },
             mcs: last.mcs,
             eccentricity_initial: first.eccentricity,
@@ -309,6 +321,7 @@ impl Summary {
             bubbles_alive_final: last.bubbles_alive,
             bubbles_fragmented_final: last.bubbles_fragmented,
             energy_final: last.energy,
+            strain_final: last.strain,
             analysis: analyse(config, rows),
             foam: None,
         })

@@ -12,8 +12,14 @@ pub enum Phase {
     Start,
     Hot,
     Cold,
-    /// A coarsening run's MCS, all at its one temperature.
+    /// A coarsening run's MCS, all at its one temperature, or a hold stage's.
     Hold,
+    /// A slide stage's (its increments and the MCS after them).
+    Slide,
+    /// A steady shear stage's.
+    Shear,
+    /// An oscillatory shear stage's.
+    Oscillate,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -43,6 +49,10 @@ pub struct Row {
     /// neighbours, cavity excluded; see `measure::t1`). Runs older than this column read 0.
     #[serde(default)]
     pub t1: u64,
+    /// Shear strain γ = tan θ of the rows' slide, cumulative: steady shear takes it past any
+    /// angle. Runs older than this column read 0.
+    #[serde(default)]
+    pub strain: f64,
 }
 
 /// Tracks what must stay continuous between measurements (the cavity's unwrapped centre) and
@@ -72,7 +82,7 @@ impl Recorder {
         sim: &mut Simulation,
         substep: u64,
         phase: Phase,
-        shear_angle_deg: f64,
+        strain: f64,
         temperature: f64,
     ) -> Row {
         let tracked = sim.energy();
@@ -104,7 +114,7 @@ impl Recorder {
             cycle: substep as f64 / 4.0,
             substep,
             phase,
-            shear_angle_deg,
+            shear_angle_deg: strain.atan().to_degrees(),
             temperature,
             cavity_area: shape.map_or(0, |s| s.area),
             eccentricity: shape.map_or(f64::NAN, |s| s.eccentricity),
@@ -117,6 +127,7 @@ impl Recorder {
             mean_bubble_area: health.mean_bubble_area,
             acceptance: if da > 0 { dc as f64 / da as f64 } else { 0.0 },
             t1: (lost + gained) as u64,
+            strain,
         }
     }
 }

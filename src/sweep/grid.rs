@@ -115,10 +115,10 @@ pub fn apply_overrides(
         t.insert(last.to_string(), new);
     }
     if let Some(toml::Value::Table(p)) = table.get_mut("protocol") {
-        let foreign = crate::config::ProtocolKind::written(p).other().own_keys();
+        let foreign = crate::config::ProtocolKind::written(p).foreign_keys();
         // A foreign key the sweep set itself stays, to be refused by name.
         let set = |k: &str| overrides.iter().any(|(o, _)| o == &format!("protocol.{k}"));
-        p.retain(|k, _| !foreign.contains(&k) || set(k));
+        p.retain(|k, _| !foreign.iter().any(|(f, _)| *f == k) || set(k));
     }
     let text = toml::to_string(&table).map_err(|e| {
         FrothError::config(
