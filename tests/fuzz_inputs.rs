@@ -27,7 +27,7 @@ fn small_checkpoint() -> Vec<u8> {
     cfg.protocol.cycles = 1;
     let mut exp = Experiment::new(&cfg).unwrap();
     exp.step();
-    checkpoint::encode(&exp, 0, 0.0).unwrap()
+    checkpoint::encode(&exp, 0, Some(0), 0.0).unwrap()
 }
 
 proptest! {

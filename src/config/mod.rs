@@ -341,6 +341,8 @@ pub struct OutputConfig {
     /// A sub-step still going this many wall-clock seconds after the last checkpoint is
     /// checkpointed where it stands (0 = only between sub-steps).
     pub checkpoint_inside_seconds: f64,
+    /// Write every bubble's unwrapped centre at every measurement (`tracks.csv`).
+    pub tracks: bool,
 }
 
 /// Which lattice positions the default relaxation fit uses.
@@ -475,6 +477,7 @@ impl Default for OutputConfig {
             checkpoint_seconds: 2.0,
             checkpoint_budget: 0.05,
             checkpoint_inside_seconds: 60.0,
+            tracks: true,
         }
     }
 }

@@ -151,6 +151,10 @@ checkpoint_budget = {cb}
 # A sub-step still going this many seconds after the last checkpoint (a long coarsening
 # interval, a long hold) is checkpointed where it stands; 0 = only between sub-steps.
 checkpoint_inside_seconds = {cis}
+# Write every bubble's centre — unwrapped across the periodic edges and through the slides —
+# with its affine displacement, area, sides and whether it touches a wall or the cavity, at
+# every measurement: tracks.csv (mcs, id, x, y, affine_x, area, sides, boundary).
+tracks = {tracks}
 
 [engine]
 # How copy attempts are drawn: "naive" (every attempt draws a site and a copy neighbour; the
@@ -208,6 +212,7 @@ fit_points = {fp}
         cs = float(o.checkpoint_seconds),
         cb = float(o.checkpoint_budget),
         cis = float(o.checkpoint_inside_seconds),
+        tracks = o.tracks,
         sampler = string(match c.engine.sampler {
             Sampler::Auto => "auto",
             Sampler::Naive => "naive",

@@ -12,7 +12,7 @@ use std::path::Path;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
-use super::{Experiment, Recorder, Row, StagePosition, Timeseries};
+use super::{Experiment, Logs, Recorder, Row, StagePosition, Timeseries, Tracker, Tracks};
 use crate::config::{render_toml, Config};
 use crate::engine::{MoveStats, SamplerMemory};
 use crate::error::{FrothError, Result};
@@ -57,6 +57,12 @@ struct Header {
     /// Bytes of `timeseries.csv` (header and every row so far) when the checkpoint was taken.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     timeseries_bytes: Option<u64>,
+    /// The bubble tracks' state and the bytes of `tracks.csv` (absent: tracks off, or a
+    /// checkpoint older than tracks).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    tracker: Option<Tracker>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    tracks_bytes: Option<u64>,
     /// Older checkpoints: the rows so far as CSV.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     rows_csv: Option<String>,
@@ -84,9 +90,14 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-/// Encodes the experiment's state, with `timeseries_bytes` the length of its (synced)
-/// `timeseries.csv`.
-pub fn encode(exp: &Experiment, timeseries_bytes: u64, dynamics_seconds: f64) -> Result<Vec<u8>> {
+/// Encodes the experiment's state, with `timeseries_bytes` and `tracks_bytes` the lengths of
+/// its (synced) `timeseries.csv` and `tracks.csv` (`None`: no tracks written).
+pub fn encode(
+    exp: &Experiment,
+    timeseries_bytes: u64,
+    tracks_bytes: Option<u64>,
+    dynamics_seconds: f64,
+) -> Result<Vec<u8>> {
     let sim = &exp.sim;
     let memory = sim.sampler_memory();
     let header = Header {
@@ -109,6 +120,8 @@ pub fn encode(exp: &Experiment, timeseries_bytes: u64, dynamics_seconds: f64) ->
         shear: exp.shear.clone(),
         recorder: exp.recorder.clone(),
         timeseries_bytes: Some(timeseries_bytes),
+        tracker: tracks_bytes.map(|_| exp.tracker.clone()),
+        tracks_bytes,
         rows_csv: None,
         dynamics_seconds,
     };
@@ -131,18 +144,15 @@ pub fn encode(exp: &Experiment, timeseries_bytes: u64, dynamics_seconds: f64) ->
     Ok(out)
 }
 
-/// Writes the checkpoint of `exp` into `dir` atomically; `timeseries_bytes` is the length of
-/// its `timeseries.csv`, which must already be synced.
-pub fn save(
-    dir: &Path,
-    exp: &Experiment,
-    timeseries_bytes: u64,
-    dynamics_seconds: f64,
-) -> Result<()> {
-    write_atomic(
-        &dir.join(FILE_NAME),
-        &encode(exp, timeseries_bytes, dynamics_seconds)?,
-    )
+/// Writes the checkpoint of `exp` into `dir` atomically; its `logs` must already be synced.
+pub fn save(dir: &Path, exp: &Experiment, logs: &Logs, dynamics_seconds: f64) -> Result<()> {
+    let bytes = encode(
+        exp,
+        logs.timeseries.len(),
+        logs.tracks.as_ref().map(Tracks::len),
+        dynamics_seconds,
+    )?;
+    write_atomic(&dir.join(FILE_NAME), &bytes)
 }
 
 fn take<'a>(bytes: &mut &'a [u8], n: usize, what: &str) -> std::result::Result<&'a [u8], String> {
@@ -239,11 +249,11 @@ pub fn decode(bytes: &[u8]) -> std::result::Result<Decoded, String> {
     })
 }
 
-/// What a checkpoint gives back: the experiment, its reopened timeseries, and the seconds of
-/// dynamics in earlier sessions.
+/// What a checkpoint gives back: the experiment, its reopened timeseries and tracks, and the
+/// seconds of dynamics in earlier sessions.
 pub struct Resumed {
     pub experiment: Experiment,
-    pub timeseries: Timeseries,
+    pub logs: Logs,
     pub dynamics_seconds: f64,
 }
 
@@ -312,18 +322,25 @@ pub fn load(path: &Path, config: &Config) -> Result<Resumed> {
             }
         }
     };
+    // Tracks go on from the checkpoint's; a checkpoint from before tracks starts them anew.
+    let (tracks, tracker) = match (config.output.tracks, h.tracks_bytes, h.tracker) {
+        (false, _, _) => (None, Tracker::default()),
+        (true, Some(len), Some(tracker)) => (Some(Tracks::reopen(root, len)?), tracker),
+        (true, _, _) => (Some(Tracks::create(root, &[])?), Tracker::default()),
+    };
     let experiment = Experiment::resumed(
         config,
         sim,
         h.shear,
         h.recorder,
+        tracker,
         rows,
         h.substeps_done,
         position,
     );
     Ok(Resumed {
         experiment,
-        timeseries,
+        logs: Logs { timeseries, tracks },
         dynamics_seconds: h.dynamics_seconds,
     })
 }

@@ -9,6 +9,7 @@ pub mod foam;
 pub mod lock;
 pub mod output;
 pub mod record;
+pub mod tracks;
 
 use std::path::Path;
 use std::time::Instant;
@@ -23,8 +24,9 @@ use crate::protocol::{increment, Label, Program, Step};
 use crate::shear::ShearState;
 use crate::stop::Stop;
 
-pub use output::{Meta, RunDir, Summary, Timeseries};
+pub use output::{Meta, RunDir, Summary, Timeseries, Tracks};
 pub use record::{Phase, Recorder, Row};
+pub use tracks::{TrackPoint, Tracker};
 
 /// What a progress display is told after every sub-step.
 #[derive(Debug, Clone, Copy)]
@@ -70,6 +72,9 @@ pub struct Experiment {
     program: Program,
     /// A measurement found at most `protocol.stop_bubbles` bubbles.
     stopped: bool,
+    pub tracker: Tracker,
+    /// Track points measured and not yet written.
+    tracks: Vec<TrackPoint>,
 }
 
 impl Experiment {
@@ -85,7 +90,7 @@ impl Experiment {
             shear.gamma(),
             config.protocol.temperature,
         );
-        Ok(Self {
+        let mut exp = Self {
             config: config.clone(),
             sim,
             shear,
@@ -95,15 +100,21 @@ impl Experiment {
             position: StagePosition::default(),
             program: crate::protocol::program(&config.protocol),
             stopped: false,
-        })
+            tracker: Tracker::default(),
+            tracks: Vec::new(),
+        };
+        exp.record_tracks();
+        Ok(exp)
     }
 
     /// Rebuilds a running experiment from a checkpoint's parts.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn resumed(
         config: &Config,
         sim: Simulation,
         shear: ShearState,
         recorder: Recorder,
+        tracker: Tracker,
         rows: Vec<Row>,
         substeps_done: u64,
         position: StagePosition,
@@ -118,6 +129,22 @@ impl Experiment {
             position,
             program: crate::protocol::program(&config.protocol),
             stopped: false,
+            tracker,
+            tracks: Vec::new(),
+        }
+    }
+
+    /// Track points measured since the last call (for `tracks.csv`).
+    pub fn take_tracks(&mut self) -> Vec<TrackPoint> {
+        std::mem::take(&mut self.tracks)
+    }
+
+    fn record_tracks(&mut self) {
+        if self.config.output.tracks {
+            let points = self
+                .tracker
+                .record(&self.sim.grid, &self.sim.cells, self.sim.mcs);
+            self.tracks.extend(points);
         }
     }
 
@@ -156,6 +183,10 @@ impl Experiment {
     /// sampler up to date; a driven strain only when some row moved.
     fn slide(&mut self, gamma: f64, always: bool) {
         let shifts = self.shear.slide_to(&mut self.sim.grid, gamma);
+        if self.config.output.tracks {
+            self.tracker
+                .follow_slide(&self.sim.grid, &self.sim.cells, &shifts);
+        }
         if always || shifts.iter().any(|&d| d != 0) {
             self.recorder.follow_slide(&shifts);
             self.sim.resync_energy();
@@ -356,6 +387,9 @@ impl Experiment {
             self.stopped |= row.bubbles_alive <= stop;
         }
         self.rows.push(Row { cycle, ..row });
+        if counted {
+            self.record_tracks();
+        }
     }
 }
 
@@ -413,12 +447,12 @@ pub fn run(config: &Config, out: &Path, hooks: Hooks) -> Result<Outcome> {
 }
 
 /// Starts `exp` in the fresh (locked, empty) run directory `dir`.
-pub fn start(dir: RunDir, exp: Experiment, hooks: Hooks) -> Result<Outcome> {
+pub fn start(dir: RunDir, mut exp: Experiment, hooks: Hooks) -> Result<Outcome> {
     dir.write_config(&exp.config)?;
     dir.write_snapshot(&exp)?;
-    let mut series = Timeseries::create(dir.path(), &exp.rows)?;
-    checkpoint::save(dir.path(), &exp, series.len(), 0.0)?;
-    drive(&dir, exp, &mut series, 0.0, hooks)
+    let mut logs = Logs::create(dir.path(), &mut exp)?;
+    checkpoint::save(dir.path(), &exp, &logs, 0.0)?;
+    drive(&dir, exp, &mut logs, 0.0, hooks)
 }
 
 /// Continues the run in `out` from its checkpoint (or from the start if it was killed before
@@ -435,26 +469,61 @@ pub fn resume_dir(dir: RunDir, hooks: Hooks) -> Result<Outcome> {
     let out = dir.path();
     let config = Config::from_file(&out.join("config.toml"))?;
     let ck = out.join(checkpoint::FILE_NAME);
-    let (exp, mut series, seconds) = if ck.exists() {
+    let (exp, mut logs, seconds) = if ck.exists() {
         let resumed = checkpoint::load(&ck, &config)?;
-        (
-            resumed.experiment,
-            resumed.timeseries,
-            resumed.dynamics_seconds,
-        )
+        (resumed.experiment, resumed.logs, resumed.dynamics_seconds)
     } else {
-        let exp = Experiment::new(&config)?;
+        let mut exp = Experiment::new(&config)?;
         dir.write_snapshot(&exp)?;
-        let series = Timeseries::create(out, &exp.rows)?;
-        (exp, series, 0.0)
+        let logs = Logs::create(out, &mut exp)?;
+        (exp, logs, 0.0)
     };
-    drive(&dir, exp, &mut series, seconds, hooks)
+    drive(&dir, exp, &mut logs, seconds, hooks)
+}
+
+/// The files a running experiment appends to: its timeseries and (unless turned off) its
+/// bubble tracks.
+pub struct Logs {
+    pub timeseries: Timeseries,
+    pub tracks: Option<Tracks>,
+}
+
+impl Logs {
+    /// New files in `root` holding what `exp` has measured so far.
+    pub fn create(root: &Path, exp: &mut Experiment) -> Result<Self> {
+        let timeseries = Timeseries::create(root, &exp.rows)?;
+        let points = exp.take_tracks();
+        let tracks = if exp.config.output.tracks {
+            Some(Tracks::create(root, &points)?)
+        } else {
+            None
+        };
+        Ok(Self { timeseries, tracks })
+    }
+
+    /// Writes what `exp` measured since the last call.
+    pub fn append(&mut self, exp: &mut Experiment) -> Result<()> {
+        self.timeseries.append(&exp.rows)?;
+        let points = exp.take_tracks();
+        if let Some(t) = self.tracks.as_mut() {
+            t.append(&points)?;
+        }
+        Ok(())
+    }
+
+    pub fn sync(&mut self) -> Result<()> {
+        self.timeseries.sync()?;
+        if let Some(t) = self.tracks.as_mut() {
+            t.sync()?;
+        }
+        Ok(())
+    }
 }
 
 fn drive(
     dir: &RunDir,
     mut exp: Experiment,
-    series: &mut Timeseries,
+    logs: &mut Logs,
     earlier_seconds: f64,
     hooks: Hooks,
 ) -> Result<Outcome> {
@@ -481,7 +550,7 @@ fn drive(
         || checkpoint_every > 0 && inside > 0.0 && last.get().elapsed().as_secs_f64() >= inside;
     while !exp.finished() {
         let advance = exp.advance(0, &mut |_, _| {}, &|| stop.urgent() || inside_due());
-        series.append(&exp.rows)?;
+        logs.append(&mut exp)?;
         let done = exp.substeps_done();
         let cycle = done / 4;
         let measured = advance == Advance::Measured;
@@ -498,8 +567,8 @@ fn drive(
             && last.get().elapsed().as_secs_f64() >= pause;
         if stopping || due || advance == Advance::Paused {
             let writing = Instant::now();
-            series.sync()?;
-            checkpoint::save(dir.path(), &exp, series.len(), seconds(&started))?;
+            logs.sync()?;
+            checkpoint::save(dir.path(), &exp, logs, seconds(&started))?;
             spent += writing.elapsed().as_secs_f64();
             last.set(Instant::now());
         }
@@ -526,7 +595,7 @@ fn drive(
         }
     }
     dir.write_snapshot(&exp)?;
-    series.sync()?;
+    logs.sync()?;
     let foam = foam::write(dir.path(), &config)?;
     let mut summary = Summary::from_rows(&config, &exp.rows).expect("a run has an MCS 0 row");
     summary.foam = foam;

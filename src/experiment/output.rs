@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use super::analysis::{analyse, Analysis};
 use super::lock::{self, RunLock};
+use super::tracks::TrackPoint;
 use super::{Experiment, Row};
 use crate::config::{render_toml, Config};
 use crate::error::{FrothError, Result};
@@ -123,26 +124,22 @@ impl RunDir {
     }
 }
 
-/// `timeseries.csv` of a running experiment, appended a row at a time so that checkpoints cost
-/// the same however long the run is: each row is written as it is made (a reader sees it at
-/// once), the file is synced at checkpoints, and a checkpoint records the file's length then.
-/// A resume cuts the file back to that length: rows written after the checkpoint are made
+/// A CSV file of a running experiment, appended as rows are made so that checkpoints cost the
+/// same however long the run is: each row is written as it is made (a reader sees it at once),
+/// the file is synced at checkpoints, and a checkpoint records the file's length then. A
+/// resume cuts the file back to that length: rows written after the checkpoint are made
 /// again, byte for byte.
-pub struct Timeseries {
+pub struct CsvLog {
     path: PathBuf,
     file: File,
     /// Bytes in the file, all of them whole rows.
     len: u64,
-    /// Rows of the experiment already in the file.
-    rows: usize,
 }
 
-impl Timeseries {
-    /// A new `timeseries.csv` in `root` holding the header and `rows`; any old one is replaced.
-    pub fn create(root: &Path, rows: &[Row]) -> Result<Self> {
-        let path = root.join(TIMESERIES);
-        let bytes = csv_bytes(rows)?;
-        write_atomic(&path, &bytes)?;
+impl CsvLog {
+    /// A new file at `path` holding `bytes`; any old one is replaced.
+    pub fn create(path: PathBuf, bytes: &[u8]) -> Result<Self> {
+        write_atomic(&path, bytes)?;
         let file = OpenOptions::new()
             .append(true)
             .open(&path)
@@ -151,14 +148,12 @@ impl Timeseries {
             path,
             file,
             len: bytes.len() as u64,
-            rows: rows.len(),
         })
     }
 
-    /// Reopens the `timeseries.csv` of `root` at a checkpoint that recorded `len` bytes: the
-    /// file is cut back to them, and its rows are returned.
-    pub fn reopen(root: &Path, len: u64) -> Result<(Self, Vec<Row>)> {
-        let path = root.join(TIMESERIES);
+    /// Reopens the file at `path` at a checkpoint that recorded `len` bytes: it is cut back
+    /// to them.
+    pub fn reopen(path: PathBuf, len: u64) -> Result<Self> {
         let bad = |message: String| FrothError::Input {
             path: path.clone(),
             message,
@@ -167,7 +162,7 @@ impl Timeseries {
             .read(true)
             .write(true)
             .open(&path)
-            .map_err(|e| bad(format!("cannot open the run's timeseries: {e}")))?;
+            .map_err(|e| bad(format!("cannot open the run's file: {e}")))?;
         let actual = file
             .metadata()
             .map_err(|e| FrothError::io(format!("cannot read {}", path.display()), e))?
@@ -185,37 +180,15 @@ impl Timeseries {
         };
         file.set_len(len).map_err(io)?;
         file.sync_all().map_err(io)?;
-        let rows = read_rows(root)?;
-        // A run begun by an older froth has fewer columns: it goes on with today's, the rows
-        // so far rewritten with them (the new columns at their defaults).
-        let header = |bytes: &[u8]| bytes.split(|&b| b == b'\n').next().map(<[u8]>::to_vec);
-        let mut first = Vec::new();
-        std::io::BufRead::read_until(&mut std::io::BufReader::new(&file), b'\n', &mut first)
-            .map_err(|e| FrothError::io(format!("cannot read {}", path.display()), e))?;
-        if !rows.is_empty() && header(&first) != header(&csv_bytes(&rows[..1])?) {
-            return Ok((Self::create(root, &rows)?, rows));
-        }
         let file = OpenOptions::new().append(true).open(&path).map_err(io)?;
-        let series = Self {
-            path,
-            file,
-            len,
-            rows: rows.len(),
-        };
-        Ok((series, rows))
+        Ok(Self { path, file, len })
     }
 
-    /// Writes the rows of `rows` not yet in the file (those past the last call's).
-    pub fn append(&mut self, rows: &[Row]) -> Result<()> {
-        if rows.len() <= self.rows {
-            return Ok(());
-        }
-        let bytes = crate::io::csv_bytes_without_header(&rows[self.rows..])?;
+    pub fn append(&mut self, bytes: &[u8]) -> Result<()> {
         self.file
-            .write_all(&bytes)
+            .write_all(bytes)
             .map_err(|e| FrothError::io(format!("cannot write {}", self.path.display()), e))?;
         self.len += bytes.len() as u64;
-        self.rows = rows.len();
         Ok(())
     }
 
@@ -231,10 +204,141 @@ impl Timeseries {
         self.len
     }
 
-    /// Whether the file is empty (it never is: it starts with its header).
+    /// Whether the file is empty (a log starts with its header, so never).
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
+}
+
+/// `timeseries.csv` of a running experiment (a [`CsvLog`] of its rows).
+pub struct Timeseries {
+    log: CsvLog,
+    /// Rows of the experiment already in the file.
+    rows: usize,
+}
+
+impl Timeseries {
+    /// A new `timeseries.csv` in `root` holding the header and `rows`; any old one is replaced.
+    pub fn create(root: &Path, rows: &[Row]) -> Result<Self> {
+        let log = CsvLog::create(root.join(TIMESERIES), &csv_bytes(rows)?)?;
+        Ok(Self {
+            log,
+            rows: rows.len(),
+        })
+    }
+
+    /// Reopens the `timeseries.csv` of `root` at a checkpoint that recorded `len` bytes: the
+    /// file is cut back to them, and its rows are returned.
+    pub fn reopen(root: &Path, len: u64) -> Result<(Self, Vec<Row>)> {
+        let path = root.join(TIMESERIES);
+        let log = CsvLog::reopen(path.clone(), len)?;
+        let rows = read_rows(root)?;
+        // A run begun by an older froth has fewer columns: it goes on with today's, the rows
+        // so far rewritten with them (the new columns at their defaults).
+        let header = |bytes: &[u8]| bytes.split(|&b| b == b'\n').next().map(<[u8]>::to_vec);
+        let mut first = Vec::new();
+        let file = File::open(&path)
+            .map_err(|e| FrothError::io(format!("cannot read {}", path.display()), e))?;
+        std::io::BufRead::read_until(&mut std::io::BufReader::new(file), b'\n', &mut first)
+            .map_err(|e| FrothError::io(format!("cannot read {}", path.display()), e))?;
+        if !rows.is_empty() && header(&first) != header(&csv_bytes(&rows[..1])?) {
+            return Ok((Self::create(root, &rows)?, rows));
+        }
+        let series = Self {
+            log,
+            rows: rows.len(),
+        };
+        Ok((series, rows))
+    }
+
+    /// Writes the rows of `rows` not yet in the file (those past the last call's).
+    pub fn append(&mut self, rows: &[Row]) -> Result<()> {
+        if rows.len() <= self.rows {
+            return Ok(());
+        }
+        let bytes = crate::io::csv_bytes_without_header(&rows[self.rows..])?;
+        self.log.append(&bytes)?;
+        self.rows = rows.len();
+        Ok(())
+    }
+
+    /// Makes every row written so far durable (before a checkpoint claims them).
+    pub fn sync(&mut self) -> Result<()> {
+        self.log.sync()
+    }
+
+    /// Bytes in the file.
+    pub fn len(&self) -> u64 {
+        self.log.len()
+    }
+
+    /// Whether the file is empty (it never is: it starts with its header).
+    pub fn is_empty(&self) -> bool {
+        self.log.is_empty()
+    }
+}
+
+/// Name of the bubble tracks file inside a run directory.
+pub const TRACKS: &str = "tracks.csv";
+
+/// `tracks.csv` of a running experiment: a [`CsvLog`] of [`TrackPoint`]s.
+pub struct Tracks {
+    log: CsvLog,
+}
+
+impl Tracks {
+    /// A new `tracks.csv` in `root` holding its header and `points`.
+    pub fn create(root: &Path, points: &[TrackPoint]) -> Result<Self> {
+        let mut bytes = TRACKS_HEADER.as_bytes().to_vec();
+        bytes.extend(crate::io::csv_bytes_without_header(points)?);
+        Ok(Self {
+            log: CsvLog::create(root.join(TRACKS), &bytes)?,
+        })
+    }
+
+    /// Reopens the `tracks.csv` of `root` cut back to `len` bytes.
+    pub fn reopen(root: &Path, len: u64) -> Result<Self> {
+        Ok(Self {
+            log: CsvLog::reopen(root.join(TRACKS), len)?,
+        })
+    }
+
+    pub fn append(&mut self, points: &[TrackPoint]) -> Result<()> {
+        if points.is_empty() {
+            return Ok(());
+        }
+        self.log
+            .append(&crate::io::csv_bytes_without_header(points)?)
+    }
+
+    pub fn sync(&mut self) -> Result<()> {
+        self.log.sync()
+    }
+
+    pub fn len(&self) -> u64 {
+        self.log.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.log.is_empty()
+    }
+}
+
+/// The header line of `tracks.csv` (a run with no bubble still has it).
+const TRACKS_HEADER: &str = "mcs,id,x,y,affine_x,area,sides,boundary\n";
+
+/// The track points of the run in `root`.
+pub fn read_tracks(root: &Path) -> Result<Vec<TrackPoint>> {
+    let path = root.join(TRACKS);
+    let bad = |message: String| FrothError::Input {
+        path: path.clone(),
+        message,
+    };
+    let file = File::open(&path).map_err(|e| bad(format!("cannot read: {e}")))?;
+    csv::Reader::from_reader(std::io::BufReader::new(file))
+        .deserialize()
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|e| bad(format!("unreadable track point: {e}")))
 }
 
 /// Name of the timeseries file inside a run directory.
