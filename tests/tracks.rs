@@ -157,3 +157,64 @@ fn tracks_are_written_at_every_measurement() {
         assert!(at.iter().any(|p| p.boundary) && at.iter().any(|p| !p.boundary));
     }
 }
+
+/// Independent random walks with D = 0.05 sites²/MCS, written as tracks carried by a large
+/// random affine slide and a common drift: `bubble_diffusion` removes both and finds D within
+/// 3 standard errors, over 4 seeds; the MSD curve is 4·D·t within 10 % at the end.
+#[test]
+fn diffusion_of_synthetic_random_walks_is_recovered() {
+    use rand::{RngExt, SeedableRng};
+    use std::fmt::Write;
+    let (d_true, bubbles, steps, dt) = (0.05, 300, 40, 25u64);
+    for seed in 0..4u64 {
+        let tmp = tempfile::tempdir().unwrap();
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+        let mut gauss = || {
+            let (u, v): (f64, f64) = (rng.random(), rng.random());
+            (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+        };
+        let sd = (2.0 * d_true * dt as f64).sqrt();
+        let mut pos: Vec<(f64, f64)> = (0..bubbles).map(|i| (i as f64 * 3.0, 50.0)).collect();
+        let mut affine = vec![0.0f64; bubbles];
+        let mut text = String::from("mcs,id,x,y,affine_x,area,sides,boundary\n");
+        for k in 0..=steps {
+            let drift = 0.7 * k as f64;
+            for (i, p) in pos.iter().enumerate() {
+                let _ = writeln!(
+                    text,
+                    "{},{},{},{},{},30,6,false",
+                    k as u64 * dt,
+                    i + 1,
+                    p.0 + affine[i] + drift,
+                    p.1 - 0.3 * drift,
+                    affine[i]
+                );
+            }
+            for (i, p) in pos.iter_mut().enumerate() {
+                p.0 += sd * gauss();
+                p.1 += sd * gauss();
+                affine[i] += 40.0 * gauss();
+            }
+        }
+        std::fs::write(tmp.path().join("tracks.csv"), text).unwrap();
+        let mut cfg = froth::Config::default();
+        cfg.analysis.msd_points = froth::config::MsdPoints::All;
+        let fit = froth::experiment::diffusion::write(tmp.path(), &cfg, &[])
+            .unwrap()
+            .unwrap();
+        assert_eq!((fit.bubbles, fit.points), (bubbles, steps + 1));
+        let (d, se) = (fit.diffusion.unwrap(), fit.diffusion_stderr.unwrap());
+        assert!(se > 0.0 && se < 0.2 * d_true, "seed {seed}: SE {se}");
+        assert!(
+            (d - d_true).abs() < 3.0 * se,
+            "seed {seed}: D = {d} ± {se}, true {d_true}"
+        );
+        let t_end = (steps as u64 * dt) as f64;
+        assert!(
+            (fit.msd_final / (4.0 * d_true * t_end) - 1.0).abs() < 0.1,
+            "seed {seed}: MSD {} at the end, 4Dt = {}",
+            fit.msd_final,
+            4.0 * d_true * t_end
+        );
+    }
+}

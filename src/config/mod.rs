@@ -355,6 +355,17 @@ pub enum FitPoints {
     IntegerCycle,
 }
 
+/// Which measurements the bubbles' mean squared displacement uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MsdPoints {
+    /// Shear cycles: zero strain; every other protocol: all.
+    Auto,
+    All,
+    /// Only those at zero shear strain (the lattice back where it started).
+    ZeroStrain,
+}
+
 /// How `summary.json`'s relaxation time and diffusion slope are fitted (see `fit::window`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -370,6 +381,11 @@ pub struct AnalysisConfig {
     pub fit_smooth_cycles: f64,
     /// The points of the default fit (`tau_mcs`, `tau_cycles`, `tau_stderr_mcs`, `r2`).
     pub fit_points: FitPoints,
+    /// Bubble diffusion (from `tracks.csv`): the measurements it uses, the first MCS, and
+    /// whether bubbles touching a wall or the cavity are left out.
+    pub msd_points: MsdPoints,
+    pub msd_from_mcs: u64,
+    pub msd_exclude_boundary: bool,
 }
 
 impl Default for AnalysisConfig {
@@ -380,6 +396,9 @@ impl Default for AnalysisConfig {
             fit_saturation_margin: 0.1,
             fit_smooth_cycles: 2.0,
             fit_points: FitPoints::HalfCycle,
+            msd_points: MsdPoints::Auto,
+            msd_from_mcs: 0,
+            msd_exclude_boundary: true,
         }
     }
 }

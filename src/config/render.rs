@@ -4,7 +4,7 @@
 use std::fmt::Write;
 
 use super::{
-    Arrangement, BoundaryY, CavityShape, Config, FitPoints, InitSource, ProtocolConfig,
+    Arrangement, BoundaryY, CavityShape, Config, FitPoints, InitSource, MsdPoints, ProtocolConfig,
     ProtocolKind, Sampler, Spacing, TargetRule, Targets,
 };
 
@@ -179,6 +179,15 @@ fit_saturation_margin = {fsm}
 fit_smooth_cycles = {fsc}
 # "half_cycle" (every half cycle, the lattice back at zero shear) or "integer_cycle".
 fit_points = {fp}
+# Bubble diffusion (summary.json's bubble_diffusion, msd.csv), from tracks.csv: the mean
+# squared non-affine displacement of the bubbles present at every measurement used, less the
+# foam's mean drift; D = slope / 4 with its standard error over bubbles. msd_points: "auto"
+# (shear cycles: the measurements at zero strain; otherwise all), "all" or "zero_strain";
+# from msd_from_mcs on; msd_exclude_boundary leaves out bubbles that ever touch a wall or the
+# cavity.
+msd_points = {mp}
+msd_from_mcs = {mf}
+msd_exclude_boundary = {mx}
 "#,
         seed = c.seed,
         boundary = string(boundary),
@@ -225,6 +234,13 @@ fit_points = {fp}
         fsm = float(a.fit_saturation_margin),
         fsc = float(a.fit_smooth_cycles),
         fp = string(fit_points),
+        mp = string(match a.msd_points {
+            MsdPoints::Auto => "auto",
+            MsdPoints::All => "all",
+            MsdPoints::ZeroStrain => "zero_strain",
+        }),
+        mf = a.msd_from_mcs,
+        mx = a.msd_exclude_boundary,
     );
     s
 }

@@ -5,6 +5,7 @@
 
 pub mod analysis;
 pub mod checkpoint;
+pub mod diffusion;
 pub mod foam;
 pub mod lock;
 pub mod output;
@@ -599,6 +600,7 @@ fn drive(
     let foam = foam::write(dir.path(), &config)?;
     let mut summary = Summary::from_rows(&config, &exp.rows).expect("a run has an MCS 0 row");
     summary.foam = foam;
+    summary.bubble_diffusion = diffusion::write(dir.path(), &config, &exp.rows)?;
     dir.write_summary(&summary)?;
     let meta = Meta::new(&config, &exp, seconds(&started), exp.sim.stats.attempts);
     dir.write_meta(&meta)?;

@@ -403,6 +403,9 @@ pub struct Summary {
     /// The foam's statistics over the snapshots (as in `foam.csv`); absent in older runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub foam: Option<super::foam::FoamSummary>,
+    /// Bubble diffusion from the tracks (as in `msd.csv`); absent without tracks.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bubble_diffusion: Option<super::diffusion::BubbleDiffusion>,
 }
 
 impl Summary {
@@ -428,6 +431,7 @@ impl Summary {
             strain_final: last.strain,
             analysis: analyse(config, rows),
             foam: None,
+            bubble_diffusion: None,
         })
     }
 }
@@ -480,6 +484,7 @@ pub fn refit(root: &Path) -> Result<Summary> {
     if root.join("snapshots").is_dir() {
         summary.foam = super::foam::write(root, &config)?;
     }
+    summary.bubble_diffusion = super::diffusion::write(root, &config, &rows)?;
     dir.write_summary(&summary)?;
     Ok(summary)
 }
