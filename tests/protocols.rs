@@ -291,3 +291,77 @@ fn the_stages_config_froth_prints_runs() {
     assert_eq!(program.mcs(), 90 + 400 + 600);
     assert_eq!(program.measurements(), 8 + 3 * 8 + 1);
 }
+
+fn example(name: &str) -> Config {
+    let mut cfg = Config::from_file(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("examples")
+            .join(name),
+    )
+    .unwrap();
+    // Reduced: 10 × 10 bubbles, the protocol as written.
+    (cfg.foam.bubbles_x, cfg.foam.bubbles_y) = (10, 10);
+    cfg
+}
+
+/// The three stage examples run (reduced to 10 × 10 bubbles) and show what they are for:
+/// steady shear a modulus, a plateau and a yield strain of the right signs and a T1 rate on
+/// the plateau; oscillatory shear a stress in phase with the strain at its extremes; the step
+/// strain a stress that rises with the step and relaxes while the strain is held.
+#[test]
+fn the_stage_examples_run_and_show_their_mechanics() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |name: &str| {
+        let dir = tmp.path().join(name);
+        let outcome = common::run_quietly(&example(name), &dir, &froth::Stop::new());
+        let froth::experiment::Outcome::Complete(summary) = outcome else {
+            panic!("{name}: {outcome:?}")
+        };
+        (read_rows(&dir).unwrap(), summary)
+    };
+    let (rows, summary) = run("steady_shear.toml");
+    let rh = summary.rheology.expect("steady shear has a rheology");
+    assert_eq!(rh.rows, 150);
+    assert!((rh.strain_sheared - 3.0).abs() < 1e-9);
+    let (g, p, y) = (
+        rh.modulus.unwrap(),
+        rh.plateau_stress.unwrap(),
+        rh.yield_strain.unwrap(),
+    );
+    assert!(
+        g > 0.0 && p > 0.0 && y > 0.05 && y < 1.5,
+        "G {g} σp {p} γy {y}"
+    );
+    assert!(rh.t1_per_mcs_plateau.unwrap() > 0.0);
+    assert!(
+        rows.last().unwrap().stress_xy < 0.0,
+        "σ = −σxy > 0 under γ > 0"
+    );
+
+    let (rows, _) = run("oscillatory_shear.toml");
+    let at = |strain: f64| -> Vec<f64> {
+        rows.iter()
+            .filter(|r| (r.strain - strain).abs() < 1e-9)
+            .map(|r| -r.stress_xy)
+            .collect()
+    };
+    let (top, bottom) = (at(0.5), at(-0.5));
+    assert_eq!(
+        (top.len(), bottom.len()),
+        (4, 4),
+        "one row at each extreme a period"
+    );
+    assert!(top.iter().all(|&s| s > 0.0) && bottom.iter().all(|&s| s < 0.0));
+
+    let (rows, _) = run("step_strain.toml");
+    let held: Vec<&froth::experiment::Row> = rows
+        .iter()
+        .filter(|r| r.strain > 0.0 && r.phase == froth::experiment::Phase::Hold)
+        .collect();
+    assert_eq!(held.len(), 80);
+    let (first, last) = (-held[0].stress_xy, -held[79].stress_xy);
+    assert!(
+        first > 0.0 && last < first,
+        "σ relaxes at constant strain: {first} → {last}"
+    );
+}

@@ -51,10 +51,27 @@ pub struct BubbleDiffusion {
     /// D in sites² per MCS, and its standard error over bubbles.
     pub diffusion: Option<f64>,
     pub diffusion_stderr: Option<f64>,
-    /// R² of the line through the MSD curve.
+    /// R² of the line through the MSD curve, and its intercept (sites²): MSD ≈ a + 4·D·t.
     pub r2: Option<f64>,
+    pub intercept: Option<f64>,
+    /// d ln MSD / d ln t over the later half of the measurements (1: diffusive; above 1 the
+    /// bubbles are carried, not diffusing, and D is only an effective slope).
+    pub exponent: Option<f64>,
     /// The MSD at the last measurement, sites².
     pub msd_final: f64,
+}
+
+/// The log–log slope of MSD against time since the first point, over the later half.
+fn late_exponent(curve: &[MsdPoint]) -> Option<f64> {
+    let t0 = curve.first()?.mcs;
+    let pts: Vec<(f64, f64)> = curve
+        .iter()
+        .filter(|p| p.mcs > t0 && p.msd > 0.0)
+        .map(|p| (((p.mcs - t0) as f64).ln(), p.msd.ln()))
+        .collect();
+    let late = &pts[pts.len() / 2..];
+    let (x, y): (Vec<f64>, Vec<f64>) = late.iter().copied().unzip();
+    crate::fit::linear_fit(&x, &y).map(|f| f.slope)
 }
 
 /// The track points of one measurement.
@@ -226,6 +243,8 @@ pub fn write(root: &Path, config: &Config, rows: &[Row]) -> Result<Option<Bubble
         diffusion: ok.then_some(mean_d),
         diffusion_stderr: ok.then(|| sd / (n as f64).sqrt()),
         r2: fit.filter(|_| ok).map(|f| f.r2),
+        intercept: fit.filter(|_| ok).map(|f| f.intercept),
+        exponent: late_exponent(&curve),
         msd_final: curve.last().map_or(0.0, |p| p.msd),
     }))
 }

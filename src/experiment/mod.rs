@@ -10,6 +10,7 @@ pub mod foam;
 pub mod lock;
 pub mod output;
 pub mod record;
+pub mod rheology;
 pub mod tracks;
 
 use std::path::Path;
@@ -90,6 +91,7 @@ impl Experiment {
             Phase::Start,
             shear.gamma(),
             config.protocol.temperature,
+            cavity_weight(config),
         );
         let mut exp = Self {
             config: config.clone(),
@@ -164,7 +166,13 @@ impl Experiment {
 
     /// Done: every step run, or a measurement down to `stop_bubbles` bubbles.
     pub fn finished(&self) -> bool {
-        self.stopped || self.position.step >= self.program.len()
+        self.stopped || self.position.step >= self.end()
+    }
+
+    /// The position past the last step. A stage protocol has one more, its closing row: the
+    /// run's end is measured even when its stages do not end with a measurement.
+    fn end(&self) -> u64 {
+        self.program.len() + u64::from(self.config.protocol.kind == ProtocolKind::Stages)
     }
 
     /// Whether the measurement just made is one to keep a snapshot of: every `snapshot_every`
@@ -181,16 +189,20 @@ impl Experiment {
     }
 
     /// Slides the rows to strain `gamma`. A slide step always brings the energy and the
-    /// sampler up to date; a driven strain only when some row moved.
+    /// sampler up to date (as froth always did); a strain driven every MCS only drops what
+    /// moved, and only when some row did.
     fn slide(&mut self, gamma: f64, always: bool) {
         let shifts = self.shear.slide_to(&mut self.sim.grid, gamma);
         if self.config.output.tracks {
             self.tracker
                 .follow_slide(&self.sim.grid, &self.sim.cells, &shifts);
         }
-        if always || shifts.iter().any(|&d| d != 0) {
+        if always {
             self.recorder.follow_slide(&shifts);
             self.sim.resync_energy();
+        } else if shifts.iter().any(|&d| d != 0) {
+            self.recorder.follow_slide(&shifts);
+            self.sim.rows_slid();
         }
     }
 
@@ -225,11 +237,21 @@ impl Experiment {
                 return Advance::Finished;
             }
             let index = self.position.step;
-            let step = self
-                .program
-                .at(index)
-                .expect("a step before the end")
-                .clone();
+            let Some(step) = self.program.at(index).cloned() else {
+                // The closing row of a stage protocol, unless its last step just measured.
+                self.next_step();
+                let last = self.rows.last();
+                if last.is_some_and(|r| r.mcs == self.sim.mcs && r.strain == self.shear.gamma()) {
+                    continue;
+                }
+                let label = self
+                    .program
+                    .label_before(index)
+                    .unwrap_or(self.start_label());
+                self.substeps_done += 1;
+                self.measure(label, true);
+                return Advance::Measured;
+            };
             let done = match step {
                 Step::Measure { label } => {
                     let label = label
@@ -278,6 +300,7 @@ impl Experiment {
                             label,
                             measure_every,
                             total,
+                            driven: false,
                         };
                         if let Some(stop) = self.tick(tick, every, observer, pause) {
                             break Some(stop);
@@ -304,6 +327,7 @@ impl Experiment {
                             label,
                             measure_every,
                             total: mcs,
+                            driven: drive != crate::protocol::Drive::Still,
                         };
                         if let Some(stop) = self.tick(tick, every, observer, pause) {
                             break Some(stop);
@@ -326,7 +350,11 @@ impl Experiment {
         observer: &mut dyn FnMut(&Simulation, f64),
         pause: &dyn Fn() -> bool,
     ) -> Option<Advance> {
-        self.sim.run_mcs(1, tick.temperature);
+        if tick.driven {
+            self.sim.run_mcs_driven(1, tick.temperature);
+        } else {
+            self.sim.run_mcs(1, tick.temperature);
+        }
         self.position.mcs += 1;
         let t = self.position.mcs;
         if every > 0 && self.sim.mcs.is_multiple_of(every) {
@@ -377,6 +405,7 @@ impl Experiment {
             label.phase,
             self.shear.gamma(),
             label.temperature,
+            cavity_weight(&self.config),
         );
         let cycle = match self.config.protocol.kind {
             ProtocolKind::Cycles => row.cycle,
@@ -394,6 +423,17 @@ impl Experiment {
     }
 }
 
+/// The weight of a bubble–cavity wall in the wall stress: its line tension relative to a
+/// bubble–bubble wall's.
+fn cavity_weight(config: &Config) -> f64 {
+    let m = &config.model;
+    if m.j_bubble_bubble > 0.0 {
+        m.j_bubble_cavity / m.j_bubble_bubble
+    } else {
+        1.0
+    }
+}
+
 /// How the MCS of a step are run and measured.
 #[derive(Debug, Clone, Copy)]
 struct Tick {
@@ -402,6 +442,8 @@ struct Tick {
     measure_every: u64,
     /// MCS of the whole step.
     total: u64,
+    /// The strain moves before every MCS.
+    driven: bool,
 }
 
 /// Where a run stands in its program: the step (its index in the program read out in full)

@@ -403,6 +403,9 @@ pub struct Summary {
     /// The foam's statistics over the snapshots (as in `foam.csv`); absent in older runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub foam: Option<super::foam::FoamSummary>,
+    /// The stress–strain curve of steady shear (`experiment::rheology`); absent without.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rheology: Option<super::rheology::Rheology>,
     /// Bubble diffusion from the tracks (as in `msd.csv`); absent without tracks.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bubble_diffusion: Option<super::diffusion::BubbleDiffusion>,
@@ -431,6 +434,7 @@ impl Summary {
             strain_final: last.strain,
             analysis: analyse(config, rows),
             foam: None,
+            rheology: super::rheology::rheology(rows),
             bubble_diffusion: None,
         })
     }

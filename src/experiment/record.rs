@@ -3,6 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::engine::Simulation;
+use crate::measure::stress::wall_stress;
+use crate::measure::texture::{elastic_strain, texture, Sym2};
 use crate::measure::{cell_shape, changed_pairs, contact_pairs, foam_health};
 
 /// Where in the protocol a measurement was taken.
@@ -53,6 +55,33 @@ pub struct Row {
     /// angle. Runs older than this column read 0.
     #[serde(default)]
     pub strain: f64,
+    /// The texture M = ⟨ℓ⊗ℓ⟩ over links between neighbouring bubbles' centres, sites²
+    /// (`measure::texture`); NaN without links. Older runs read NaN.
+    #[serde(default = "nan")]
+    pub texture_xx: f64,
+    #[serde(default = "nan")]
+    pub texture_xy: f64,
+    #[serde(default = "nan")]
+    pub texture_yy: f64,
+    /// The statistical elastic strain U = ½(ln M − ln M₀), M₀ the texture at MCS 0.
+    #[serde(default = "nan")]
+    pub elastic_xx: f64,
+    #[serde(default = "nan")]
+    pub elastic_xy: f64,
+    #[serde(default = "nan")]
+    pub elastic_yy: f64,
+    /// The wall network's stress (1/A) Σ w ℓ⊗ℓ/|ℓ| over wall chords, in units of the line
+    /// tension per site (`measure::stress`).
+    #[serde(default = "nan")]
+    pub stress_xx: f64,
+    #[serde(default = "nan")]
+    pub stress_xy: f64,
+    #[serde(default = "nan")]
+    pub stress_yy: f64,
+}
+
+fn nan() -> f64 {
+    f64::NAN
 }
 
 /// Tracks what must stay continuous between measurements (the cavity's unwrapped centre) and
@@ -65,6 +94,10 @@ pub struct Recorder {
     /// Bubble contacts at the previous row, for the `t1` count.
     #[serde(default)]
     contacts: Vec<(u32, u32)>,
+    /// The texture at MCS 0, against which the elastic strain is reckoned (absent in
+    /// checkpoints older than it: their runs go on with NaN strain).
+    #[serde(default)]
+    texture_reference: Option<[f64; 3]>,
 }
 
 impl Recorder {
@@ -84,11 +117,12 @@ impl Recorder {
         phase: Phase,
         strain: f64,
         temperature: f64,
+        cavity_weight: f64,
     ) -> Row {
-        let tracked = sim.energy();
+        let (tracked, stale) = (sim.energy(), sim.energy_is_stale());
         let energy = sim.correct_energy();
         debug_assert!(
-            (tracked - energy).abs() <= 1e-6 * (1.0 + energy.abs()),
+            stale || (tracked - energy).abs() <= 1e-6 * (1.0 + energy.abs()),
             "tracked energy {tracked} drifted from recomputed {energy}"
         );
         let shape = cell_shape(&sim.grid, 0, self.cavity_reference);
@@ -103,6 +137,21 @@ impl Recorder {
             changed_pairs(&self.contacts, &contacts)
         };
         self.contacts = contacts;
+        let m = texture(&sim.grid, &sim.cells).map(|t| t.m);
+        if substep == 0 && phase == Phase::Start {
+            self.texture_reference = m.map(|m| [m.xx, m.xy, m.yy]);
+        }
+        let u = match (m, self.texture_reference) {
+            (Some(m), Some([xx, xy, yy])) => elastic_strain(&m, &Sym2 { xx, xy, yy }),
+            _ => None,
+        };
+        let stress = wall_stress(&sim.grid, &sim.cells, cavity_weight).sigma;
+        let nan3 = Sym2 {
+            xx: f64::NAN,
+            xy: f64::NAN,
+            yy: f64::NAN,
+        };
+        let (m, u) = (m.unwrap_or(nan3), u.unwrap_or(nan3));
         let (da, dc) = (
             sim.stats.attempts - self.last_attempts,
             sim.stats.accepted - self.last_accepted,
@@ -128,6 +177,15 @@ impl Recorder {
             acceptance: if da > 0 { dc as f64 / da as f64 } else { 0.0 },
             t1: (lost + gained) as u64,
             strain,
+            texture_xx: m.xx,
+            texture_xy: m.xy,
+            texture_yy: m.yy,
+            elastic_xx: u.xx,
+            elastic_xy: u.xy,
+            elastic_yy: u.yy,
+            stress_xx: stress.xx,
+            stress_xy: stress.xy,
+            stress_yy: stress.yy,
         }
     }
 }

@@ -4,6 +4,7 @@
 pub mod chart;
 pub mod foam;
 pub mod heatmap;
+pub mod rheology;
 pub mod run;
 
 use std::path::Path;

@@ -7,7 +7,8 @@
 //!   and `sides.gif` through every snapshot;
 //! - `foam` (two snapshots or more): N(t) and ⟨A⟩(t) on log–log axes with their growth
 //!   exponents, μ₂(t), p(n) at three times, von Neumann's dA/dt against n between the last two
-//!   snapshots with its fit, Lewis's and the Aboav–Weaire law at the last snapshot.
+//!   snapshots with its fit, Lewis's and the Aboav–Weaire law at the last snapshot;
+//! - `rheology` and `diffusion`: see `plot::rheology`.
 
 use std::path::{Path, PathBuf};
 
@@ -59,6 +60,20 @@ pub fn plot_run(root: &Path, out: &Path) -> Result<Vec<PathBuf>> {
         timeseries_figure(&config, &rows, summary.as_ref()),
     )?;
 
+    if super::rheology::sheared(&rows) {
+        figure(
+            "rheology",
+            super::rheology::rheology_figure(&rows, summary.as_ref()),
+        )?;
+    }
+    let msd = read_msd(root)?;
+    if msd.len() >= 2 {
+        figure(
+            "diffusion",
+            super::rheology::diffusion_figure(&msd, summary.as_ref()),
+        )?;
+    }
+
     let snapshots = if root.join("snapshots").is_dir() {
         snapshot_lattices(root)?
     } else {
@@ -72,6 +87,23 @@ pub fn plot_run(root: &Path, out: &Path) -> Result<Vec<PathBuf>> {
         files.extend(side_pictures(&config, &snapshots, out)?);
     }
     Ok(files)
+}
+
+/// The run's `msd.csv` (none without it).
+fn read_msd(root: &Path) -> Result<Vec<crate::experiment::diffusion::MsdPoint>> {
+    let path = root.join("msd.csv");
+    if !path.is_file() {
+        return Ok(Vec::new());
+    }
+    let bytes = std::fs::read(&path)
+        .map_err(|e| FrothError::io(format!("cannot read {}", path.display()), e))?;
+    csv::Reader::from_reader(bytes.as_slice())
+        .deserialize()
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|e| FrothError::Input {
+            path,
+            message: format!("unreadable row: {e}"),
+        })
 }
 
 fn series(label: &str, points: Vec<(f64, f64, f64)>, style: Style, color: usize) -> Series {
@@ -212,12 +244,29 @@ fn timeseries_figure(config: &Config, rows: &[Row], summary: Option<&Summary>) -
             "bubble pairs",
             vec![series("", line(&|r| r.t1 as f64), Style::Markers, 5)],
         ));
-        panels.push(chart(
-            "Shear angle",
-            "MCS",
-            "degrees",
-            vec![series("", line(&|r| r.shear_angle_deg), Style::Line, 6)],
-        ));
+        if config.protocol.kind == ProtocolKind::Stages {
+            // A stage protocol may shear far past any angle: the strain, and the stress
+            // relaxing at constant strain.
+            panels.push(chart(
+                "Strain",
+                "MCS",
+                "γ",
+                vec![series("", line(&|r| r.strain), Style::Line, 6)],
+            ));
+            panels.push(chart(
+                "Shear stress",
+                "MCS",
+                "σ = −σxy (line tension / site)",
+                vec![series("", line(&|r| -r.stress_xy), Style::LineMarkers, 0)],
+            ));
+        } else {
+            panels.push(chart(
+                "Shear angle",
+                "MCS",
+                "degrees",
+                vec![series("", line(&|r| r.shear_angle_deg), Style::Line, 6)],
+            ));
+        }
     }
     Figure {
         panels,
