@@ -109,6 +109,15 @@ pub enum Command {
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
     },
+    /// The study's open question: bubble diffusion under shear against the thermal control at
+    /// several temperatures (a sweep like examples/open_question.toml), as a report section.
+    EffectiveTemperature {
+        /// A sweep's output directory, or a directory of run directories.
+        dir: PathBuf,
+        /// The markdown section to write (its figure goes to figures/ beside it).
+        #[arg(long, default_value = "open_question.md")]
+        out: PathBuf,
+    },
     /// Time the engine on fixed workloads (peer-foam, study-63, study-99, large, coarsening).
     Bench {
         /// Run only these workloads (repeatable); default: all.
@@ -183,6 +192,18 @@ pub fn execute(cli: Cli) -> Result<i32> {
             ..
         } => study::calibrate(quick, out, runs, jobs),
         Command::Fit { dirs } => study::fit(&dirs),
+        Command::EffectiveTemperature { dir, out } => {
+            let command = format!(
+                "froth effective-temperature {} --out {}",
+                dir.display(),
+                out.display()
+            );
+            let files = froth::paper::open_question::write_report(&dir, &out, &command)?;
+            for f in files {
+                eprintln!("wrote {}", f.display());
+            }
+            Ok(0)
+        }
         Command::Plot { dir, out } => {
             let out = out.unwrap_or_else(|| dir.join("plots"));
             let files = froth::plot::run::plot_run(&dir, &out)?;

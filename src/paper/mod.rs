@@ -4,6 +4,7 @@
 pub mod cycle;
 pub mod data;
 pub mod figures;
+pub mod open_question;
 pub mod plan;
 pub mod report;
 

@@ -86,8 +86,13 @@ fn tick(v: &f64) -> String {
 /// The label of the tick at log10 value `v`: the value 10^v, to two significant digits.
 fn power_tick(v: f64) -> String {
     let x = 10f64.powf(v);
-    if (v - v.round()).abs() < 1e-9 && !(-3.0..=5.0).contains(&v.round()) {
-        return format!("1e{}", v.round() as i64);
+    if !(-3.0..=5.0).contains(&v.floor()) {
+        // Far from 1, digits would run long: 1e-7, 3.2e-7.
+        return if (v - v.round()).abs() < 1e-9 {
+            format!("1e{}", v.round() as i64)
+        } else {
+            format!("{x:.1e}")
+        };
     }
     let digits = (1 - x.log10().floor() as i64).max(0) as usize;
     let s = format!("{x:.digits$}");

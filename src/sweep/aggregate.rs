@@ -19,7 +19,7 @@ pub struct RunRecord {
 }
 
 /// The per-run quantities that `sweep.csv` and `groups.csv` report, in column order.
-pub const QUANTITIES: [&str; 19] = [
+pub const QUANTITIES: [&str; 24] = [
     "tau_mcs",
     "tau_stderr_mcs",
     "tau_cycles",
@@ -39,10 +39,15 @@ pub const QUANTITIES: [&str; 19] = [
     "eccentricity_final",
     "bubbles_fragmented_final",
     "mean_bubble_area_final",
+    "bubble_d",
+    "bubble_d_se",
+    "bubble_msd_exponent",
+    "yield_strain",
+    "plateau_stress",
 ];
 
 /// The values of [`QUANTITIES`] for one run.
-pub fn quantities(s: &Summary) -> [Option<f64>; 19] {
+pub fn quantities(s: &Summary) -> [Option<f64>; 24] {
     let a = &s.analysis;
     let i = &a.relaxation_integer_cycle;
     let h = &a.relaxation_half_cycle;
@@ -67,6 +72,11 @@ pub fn quantities(s: &Summary) -> [Option<f64>; 19] {
         Some(s.eccentricity_final),
         Some(s.bubbles_fragmented_final as f64),
         Some(a.mean_bubble_area_final),
+        s.bubble_diffusion.as_ref().and_then(|d| d.diffusion),
+        s.bubble_diffusion.as_ref().and_then(|d| d.diffusion_stderr),
+        s.bubble_diffusion.as_ref().and_then(|d| d.exponent),
+        s.rheology.as_ref().and_then(|r| r.yield_strain),
+        s.rheology.as_ref().and_then(|r| r.plateau_stress),
     ]
 }
 
