@@ -22,7 +22,8 @@ fn leading_columns(now: &str, golden: &str) -> String {
         .collect()
 }
 
-fn last_lattice(run: &Path) -> Vec<u8> {
+/// The MCS of the run's lattice snapshots, in order.
+fn snapshot_mcs(run: &Path) -> Vec<u64> {
     let mut mcs: Vec<u64> = std::fs::read_dir(run.join("snapshots"))
         .unwrap()
         .filter_map(|e| {
@@ -34,22 +35,16 @@ fn last_lattice(run: &Path) -> Vec<u8> {
         })
         .collect();
     mcs.sort_unstable();
-    std::fs::read(run.join(format!("snapshots/lattice_{}.npy", mcs.last().unwrap()))).unwrap()
+    mcs
+}
+
+fn last_lattice(run: &Path) -> Vec<u8> {
+    let last = snapshot_mcs(run).last().copied().unwrap();
+    std::fs::read(run.join(format!("snapshots/lattice_{last}.npy"))).unwrap()
 }
 
 fn snapshot_times(run: &Path) -> String {
-    let mut mcs: Vec<u64> = std::fs::read_dir(run.join("snapshots"))
-        .unwrap()
-        .filter_map(|e| {
-            let name = e.unwrap().file_name().to_string_lossy().into_owned();
-            name.strip_prefix("lattice_")?
-                .strip_suffix(".npy")?
-                .parse()
-                .ok()
-        })
-        .collect();
-    mcs.sort_unstable();
-    mcs.iter().map(|m| format!("{m} ")).collect()
+    snapshot_mcs(run).iter().map(|m| format!("{m} ")).collect()
 }
 
 fn assert_matches_golden(run: &Path, golden: &Path) {

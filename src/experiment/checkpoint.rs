@@ -149,7 +149,7 @@ pub fn save(dir: &Path, exp: &Experiment, logs: &Logs, dynamics_seconds: f64) ->
     let bytes = encode(
         exp,
         logs.timeseries.len(),
-        logs.tracks.as_ref().map(Tracks::len),
+        logs.tracks.as_ref().map(|t| t.len()),
         dynamics_seconds,
     )?;
     write_atomic(&dir.join(FILE_NAME), &bytes)

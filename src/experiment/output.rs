@@ -261,20 +261,19 @@ impl Timeseries {
         self.rows = rows.len();
         Ok(())
     }
+}
 
-    /// Makes every row written so far durable (before a checkpoint claims them).
-    pub fn sync(&mut self) -> Result<()> {
-        self.log.sync()
+/// A log's `sync`, `len` and `is_empty` are the file's.
+impl std::ops::Deref for Timeseries {
+    type Target = CsvLog;
+    fn deref(&self) -> &CsvLog {
+        &self.log
     }
+}
 
-    /// Bytes in the file.
-    pub fn len(&self) -> u64 {
-        self.log.len()
-    }
-
-    /// Whether the file is empty (it never is: it starts with its header).
-    pub fn is_empty(&self) -> bool {
-        self.log.is_empty()
+impl std::ops::DerefMut for Timeseries {
+    fn deref_mut(&mut self) -> &mut CsvLog {
+        &mut self.log
     }
 }
 
@@ -310,17 +309,18 @@ impl Tracks {
         self.log
             .append(&crate::io::csv_bytes_without_header(points)?)
     }
+}
 
-    pub fn sync(&mut self) -> Result<()> {
-        self.log.sync()
+impl std::ops::Deref for Tracks {
+    type Target = CsvLog;
+    fn deref(&self) -> &CsvLog {
+        &self.log
     }
+}
 
-    pub fn len(&self) -> u64 {
-        self.log.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.log.is_empty()
+impl std::ops::DerefMut for Tracks {
+    fn deref_mut(&mut self) -> &mut CsvLog {
+        &mut self.log
     }
 }
 

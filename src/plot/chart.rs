@@ -42,6 +42,29 @@ pub struct Chart {
     pub log_y: bool,
 }
 
+/// A series of filled markers (or a line) in palette colour `color`.
+pub fn series(label: &str, points: Vec<(f64, f64, f64)>, style: Style, color: usize) -> Series {
+    Series {
+        label: label.into(),
+        points,
+        style,
+        color,
+        filled: true,
+    }
+}
+
+/// A panel on linear axes.
+pub fn chart(title: &str, x: &str, y: &str, series: Vec<Series>) -> Chart {
+    Chart {
+        title: title.into(),
+        x_label: x.into(),
+        y_label: y.into(),
+        series,
+        log_x: false,
+        log_y: false,
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct Figure {
     pub panels: Vec<Chart>,

@@ -7,30 +7,9 @@
 //! - `diffusion` (a run with `msd.csv`): the bubbles' mean squared non-affine displacement
 //!   against MCS on log–log axes, with the summary's fitted line a + 4·D·t.
 
-use super::chart::{Chart, Figure, Series, Style};
+use super::chart::{chart, series, Figure, Style};
 use crate::experiment::diffusion::MsdPoint;
 use crate::experiment::{Row, Summary};
-
-fn series(label: &str, points: Vec<(f64, f64, f64)>, style: Style, color: usize) -> Series {
-    Series {
-        label: label.into(),
-        points,
-        style,
-        color,
-        filled: true,
-    }
-}
-
-fn chart(title: &str, x: &str, y: &str, series: Vec<Series>) -> Chart {
-    Chart {
-        title: title.into(),
-        x_label: x.into(),
-        y_label: y.into(),
-        series,
-        log_x: false,
-        log_y: false,
-    }
-}
 
 /// Whether the run was sheared at all (a figure of stress against a constant strain says
 /// nothing).

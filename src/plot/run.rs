@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 
-use super::chart::{Chart, Figure, Series, Style};
+use super::chart::{chart, series, Figure, Series, Style};
 use super::foam::{write_gif, write_panels, Rgb};
 use super::{ensure_font, FAMILY};
 use crate::cells::{kind, Cells};
@@ -104,27 +104,6 @@ fn read_msd(root: &Path) -> Result<Vec<crate::experiment::diffusion::MsdPoint>> 
             path,
             message: format!("unreadable row: {e}"),
         })
-}
-
-fn series(label: &str, points: Vec<(f64, f64, f64)>, style: Style, color: usize) -> Series {
-    Series {
-        label: label.into(),
-        points,
-        style,
-        color,
-        filled: true,
-    }
-}
-
-fn chart(title: &str, x: &str, y: &str, series: Vec<Series>) -> Chart {
-    Chart {
-        title: title.into(),
-        x_label: x.into(),
-        y_label: y.into(),
-        series,
-        log_x: false,
-        log_y: false,
-    }
 }
 
 fn timeseries_figure(config: &Config, rows: &[Row], summary: Option<&Summary>) -> Figure {
