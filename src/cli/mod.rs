@@ -31,7 +31,7 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Run one experiment: the study's sheared cavity (the default without a config) or a coarsening foam (`protocol.kind`).
+    /// Run one experiment: the study's sheared cavity (the default without a config), a coarsening foam or a protocol written as stages (`protocol.kind`).
     Run {
         /// TOML config; `froth config` prints every key with its default.
         config: Option<PathBuf>,
