@@ -33,6 +33,8 @@ pub struct Group {
     pub exponent: Option<GroupStats>,
     pub cavity_d: Option<GroupStats>,
     pub bubbles: usize,
+    /// The longest run's MCS.
+    pub mcs: u64,
 }
 
 /// The complete run directories under `dir` (itself, its children, or its `runs/` folder).
@@ -107,6 +109,7 @@ pub fn groups(dir: &Path) -> Result<Vec<Group>> {
                     .filter_map(|s| s.bubble_diffusion.as_ref().map(|d| d.bubbles))
                     .min()
                     .unwrap_or(0),
+                mcs: members.iter().map(|s| s.mcs).max().unwrap_or(0),
             }
         })
         .collect())
@@ -256,13 +259,14 @@ pub fn write_report(dir: &Path, out: &Path, command: &str) -> Result<Vec<PathBuf
     let top = slopes.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if top.is_finite() && top < 0.8 {
         let low = slopes.iter().copied().fold(f64::INFINITY, f64::min);
+        let mcs = groups.iter().map(|g| g.mcs).max().unwrap_or(0);
         let _ = writeln!(
             s,
-            "- Caveat: over these runs the MSD grows as t^a with a late slope a between {low:.2} and {top:.2}, well below 1. \
+            "- Caveat: over these runs ({mcs} MCS) the MSD grows as t^a with a late slope a between {low:.2} and {top:.2}, well below 1. \
              The bubbles are caged by their neighbours and have not reached a diffusive regime, so D is \
-             the mean slope of the MSD over the run, not a diffusion constant, and T_eff compares those \
-             slopes. Whether the shear-driven motion becomes diffusive at longer times is not settled by \
-             these runs."
+             the mean slope of the MSD over the run, not a diffusion constant (with a < 1 it falls as runs get \
+             longer), and T_eff compares those slopes. Whether the shear-driven motion becomes \
+             diffusive at still longer times is not settled by these runs."
         );
     }
     if let Some(dir_out) = out.parent() {
