@@ -189,6 +189,10 @@ fn oscillatory_shear_follows_its_sine_and_repeats_count_passes() {
     // At MCS 22: the oscillation's last row (its pass not yet done) and the measure step's,
     // which ends the pass.
     assert_eq!(passes[..2], [0.0, 1.0]);
+    // The study's relaxation fit is for its cycles; the cavity's drift is over zero strain.
+    let summary = froth::experiment::output::read_summary(tmp.path()).unwrap();
+    assert!(summary.analysis.tau_mcs.is_none() && summary.analysis.relaxation_half_cycle.n == 0);
+    assert!(summary.analysis.log_e_drop.is_none());
     let last = rows.last().unwrap();
     let want = (0.1f64.atan().to_degrees() - 20.0).to_radians().tan();
     assert!((last.strain - want).abs() < 1e-12, "{last:?}");

@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::Row;
-use crate::config::{Config, FitPoints};
+use crate::config::{Config, FitPoints, ProtocolKind};
 use crate::fit::{choose_window, linear_fit, msd_fit, EndRule, MsdFit, WindowRules};
 
 /// e(t) ≈ e₀·exp(−t/τ) fitted on one set of points over the window of `fit::window`.
@@ -52,8 +52,12 @@ pub struct Analysis {
     pub mean_bubble_area_final: f64,
 }
 
-/// Rows taken at the end of a sub-step (not the extra `measure_every` rows).
+/// Shear cycles: the rows taken at the end of a sub-step (not the extra `measure_every`
+/// rows). Other protocols have no sub-steps of fixed length: their rows at zero strain.
 fn substep_rows<'a>(config: &Config, rows: &'a [Row]) -> Vec<&'a Row> {
+    if config.protocol.kind != ProtocolKind::Cycles {
+        return rows.iter().filter(|r| r.strain == 0.0).collect();
+    }
     let per = config.protocol.hot_mcs + config.protocol.cold_mcs;
     rows.iter().filter(|r| r.mcs == r.substep * per).collect()
 }
@@ -82,6 +86,9 @@ pub fn tau_fit(config: &Config, rows: &[Row], every: u64) -> TauFit {
         .collect();
     let t: Vec<f64> = points.iter().map(|r| r.mcs as f64).collect();
     let e: Vec<f64> = points.iter().map(|r| r.eccentricity).collect();
+    // The relaxation fit is the study's, on its half or whole cycles: other protocols have
+    // neither (their rows are in the timeseries to fit as they need).
+    let cycles = config.protocol.kind == ProtocolKind::Cycles;
     let rules = WindowRules {
         skip: a.fit_skip_cycles * mcs_per_cycle,
         noise_floor: a.fit_noise_floor,
@@ -109,7 +116,7 @@ pub fn tau_fit(config: &Config, rows: &[Row], every: u64) -> TauFit {
         window_end_mcs: None,
         ended_by: None,
     };
-    let Some(w) = choose_window(&t, &e, &rules) else {
+    let Some(w) = choose_window(&t, &e, &rules).filter(|_| cycles) else {
         return out;
     };
     let (tw, lw): (Vec<f64>, Vec<f64>) = (w.start..w.end).map(|i| (t[i], e[i].ln())).unzip();
@@ -144,9 +151,10 @@ pub fn analyse(config: &Config, rows: &[Row]) -> Analysis {
         FitPoints::IntegerCycle => &integer,
     };
     let mcs_per_cycle = config.mcs_per_cycle() as f64;
+    let cycles = config.protocol.kind == ProtocolKind::Cycles;
     let at_zero: Vec<&Row> = substep_rows(config, rows)
         .into_iter()
-        .filter(|r| r.substep % 2 == 0)
+        .filter(|r| !cycles || r.substep % 2 == 0)
         .collect();
     let skip = config.analysis.fit_skip_cycles * mcs_per_cycle;
     let smooth = config.analysis.fit_smooth_cycles.max(0.5) * mcs_per_cycle;
@@ -161,7 +169,7 @@ pub fn analyse(config: &Config, rows: &[Row]) -> Analysis {
         )
     };
     let log_e_drop = match (e_in(skip, skip + smooth), e_in(end - smooth, end)) {
-        (Some(a), Some(b)) if end - smooth > skip => Some(a.ln() - b.ln()),
+        (Some(a), Some(b)) if cycles && end - smooth > skip => Some(a.ln() - b.ln()),
         _ => None,
     };
     let track: Vec<(f64, f64)> = at_zero
