@@ -115,8 +115,8 @@ fn for_each_record(root: &Path, mut f: impl FnMut(Record) -> Result<()>) -> Resu
     Ok(())
 }
 
-/// Which measurements (by their index in the tracks file) the MSD uses.
-fn chosen(config: &Config, rows: &[Row], times: &[u64]) -> (Vec<bool>, MsdPoints) {
+/// Which measurements the MSD uses, as a test of a measurement's MCS, and the rule's name.
+fn chosen(config: &Config, rows: &[Row]) -> (impl Fn(u64) -> bool, MsdPoints) {
     let a = &config.analysis;
     let which = match a.msd_points {
         MsdPoints::Auto if config.protocol.kind == ProtocolKind::Cycles => MsdPoints::ZeroStrain,
@@ -125,13 +125,10 @@ fn chosen(config: &Config, rows: &[Row], times: &[u64]) -> (Vec<bool>, MsdPoints
     };
     // The strain of each measurement: the last row at its MCS.
     let strain: HashMap<u64, f64> = rows.iter().map(|r| (r.mcs, r.strain)).collect();
-    let use_it = times
-        .iter()
-        .map(|t| {
-            *t >= a.msd_from_mcs
-                && (which == MsdPoints::All || strain.get(t).is_some_and(|s| *s == 0.0))
-        })
-        .collect();
+    let from = a.msd_from_mcs;
+    let use_it = move |t: u64| {
+        t >= from && (which == MsdPoints::All || strain.get(&t).is_some_and(|s| *s == 0.0))
+    };
     (use_it, which)
 }
 
@@ -141,19 +138,13 @@ pub fn write(root: &Path, config: &Config, rows: &[Row]) -> Result<Option<Bubble
     if !root.join(TRACKS).exists() {
         return Ok(None);
     }
-    // Pass 1: the measurements, and who is present throughout and off the boundary.
-    let mut times = Vec::new();
-    for_each_record(root, |r| {
-        times.push(r.mcs);
-        Ok(())
-    })?;
-    let (use_it, which) = chosen(config, rows, &times);
+    // Pass 1: who is present at every measurement used and off the boundary.
+    let (use_it, which) = chosen(config, rows);
     let exclude = config.analysis.msd_exclude_boundary;
     let mut seen: HashMap<u32, usize> = HashMap::new();
-    let mut k = 0;
     let mut chosen_count = 0;
     for_each_record(root, |r| {
-        if use_it[k] {
+        if use_it(r.mcs) {
             chosen_count += 1;
             for p in &r.points {
                 if !(exclude && p.boundary) {
@@ -161,7 +152,6 @@ pub fn write(root: &Path, config: &Config, rows: &[Row]) -> Result<Option<Bubble
                 }
             }
         }
-        k += 1;
         Ok(())
     })?;
     let mut ids: Vec<u32> = seen
@@ -178,12 +168,9 @@ pub fn write(root: &Path, config: &Config, rows: &[Row]) -> Result<Option<Bubble
     let (mut sum_ts, mut sum_s) = (vec![0.0; n], vec![0.0; n]);
     let mut curve = Vec::new();
     let mut d = vec![(0.0, 0.0); n];
-    let mut k = 0;
     let mut first = true;
     for_each_record(root, |r| {
-        let take = use_it[k];
-        k += 1;
-        if !take || n == 0 {
+        if !use_it(r.mcs) || n == 0 {
             return Ok(());
         }
         let mut mean = (0.0, 0.0);

@@ -27,7 +27,7 @@ use crate::shear::ShearState;
 use crate::stop::Stop;
 
 pub use output::{Meta, RunDir, Summary, Timeseries, Tracks};
-pub use record::{Phase, Recorder, Row};
+pub use record::{Census, Phase, Recorder, Row};
 pub use tracks::{TrackPoint, Tracker};
 
 /// What a progress display is told after every sub-step.
@@ -85,7 +85,7 @@ impl Experiment {
         let mut sim = init::prepare(config)?;
         let shear = ShearState::new(sim.grid.height());
         let mut recorder = Recorder::default();
-        let row = recorder.measure(
+        let (row, census) = recorder.measure(
             &mut sim,
             0,
             Phase::Start,
@@ -106,7 +106,7 @@ impl Experiment {
             tracker: Tracker::default(),
             tracks: Vec::new(),
         };
-        exp.record_tracks();
+        exp.record_tracks(&census);
         Ok(exp)
     }
 
@@ -142,11 +142,14 @@ impl Experiment {
         std::mem::take(&mut self.tracks)
     }
 
-    fn record_tracks(&mut self) {
+    /// The bubbles' track points now, from the cell statistics the row just measured.
+    fn record_tracks(&mut self, census: &Census) {
         if self.config.output.tracks {
+            let (grid, cells) = (&self.sim.grid, &self.sim.cells);
+            let (stats, topology) = (&census.stats, &census.topology);
             let points = self
                 .tracker
-                .record(&self.sim.grid, &self.sim.cells, self.sim.mcs);
+                .record_from(grid, cells, stats, topology, self.sim.mcs);
             self.tracks.extend(points);
         }
     }
@@ -399,7 +402,7 @@ impl Experiment {
     /// Adds a row measured now; a protocol's own measurement (`counted`) may end the run at
     /// `stop_bubbles`.
     fn measure(&mut self, label: Label, counted: bool) {
-        let row = self.recorder.measure(
+        let (row, census) = self.recorder.measure(
             &mut self.sim,
             self.substeps_done,
             label.phase,
@@ -418,7 +421,7 @@ impl Experiment {
         }
         self.rows.push(Row { cycle, ..row });
         if counted {
-            self.record_tracks();
+            self.record_tracks(&census);
         }
     }
 }

@@ -4,8 +4,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::engine::Simulation;
 use crate::measure::stress::wall_stress;
-use crate::measure::texture::{elastic_strain, texture, Sym2};
+use crate::measure::texture::{elastic_strain, texture_of, Sym2};
+use crate::measure::topology::{topology, Topology};
 use crate::measure::{cell_shape, changed_pairs, contact_pairs, foam_health};
+use crate::measure::{cell_stats, CellStats};
 
 /// Where in the protocol a measurement was taken.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -84,6 +86,13 @@ fn nan() -> f64 {
     f64::NAN
 }
 
+/// The lattice's cell statistics and topology as a measurement found them, for what else is
+/// measured then (the bubble tracks).
+pub struct Census {
+    pub stats: Vec<CellStats>,
+    pub topology: Topology,
+}
+
 /// Tracks what must stay continuous between measurements (the cavity's unwrapped centre) and
 /// the counters rows are differences of.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -118,7 +127,7 @@ impl Recorder {
         strain: f64,
         temperature: f64,
         cavity_weight: f64,
-    ) -> Row {
+    ) -> (Row, Census) {
         let (tracked, stale) = (sim.energy(), sim.energy_is_stale());
         let energy = sim.correct_energy();
         debug_assert!(
@@ -137,7 +146,11 @@ impl Recorder {
             changed_pairs(&self.contacts, &contacts)
         };
         self.contacts = contacts;
-        let m = texture(&sim.grid, &sim.cells).map(|t| t.m);
+        let census = Census {
+            stats: cell_stats(&sim.grid, &sim.cells),
+            topology: topology(&sim.grid, &sim.cells),
+        };
+        let m = texture_of(&sim.grid, &sim.cells, &census.stats, &census.topology).map(|t| t.m);
         if substep == 0 && phase == Phase::Start {
             self.texture_reference = m.map(|m| [m.xx, m.xy, m.yy]);
         }
@@ -158,7 +171,7 @@ impl Recorder {
         );
         self.last_attempts = sim.stats.attempts;
         self.last_accepted = sim.stats.accepted;
-        Row {
+        let row = Row {
             mcs: sim.mcs,
             cycle: substep as f64 / 4.0,
             substep,
@@ -186,6 +199,7 @@ impl Recorder {
             stress_xx: stress.xx,
             stress_xy: stress.xy,
             stress_yy: stress.yy,
-        }
+        };
+        (row, census)
     }
 }

@@ -14,8 +14,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::cells::{kind, Cells};
 use crate::lattice::{BoundaryY, Grid};
-use crate::measure::cell_stats;
-use crate::measure::topology::topology;
+use crate::measure::topology::{topology, Topology};
+use crate::measure::{cell_stats, CellStats};
 
 /// One row of `tracks.csv`: a bubble at a measurement.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -86,13 +86,26 @@ impl Tracker {
 
     /// Every live bubble's track point now, the tracks moved on to it.
     pub fn record(&mut self, grid: &Grid, cells: &Cells, mcs: u64) -> Vec<TrackPoint> {
+        let stats = cell_stats(grid, cells);
+        self.record_from(grid, cells, &stats, &topology(grid, cells), mcs)
+    }
+
+    /// [`record`](Self::record) from the lattice's cell statistics and topology, already at
+    /// hand.
+    pub fn record_from(
+        &mut self,
+        grid: &Grid,
+        cells: &Cells,
+        stats: &[CellStats],
+        topo: &Topology,
+        mcs: u64,
+    ) -> Vec<TrackPoint> {
         self.grow(cells.len());
-        let topo = topology(grid, cells);
         let (w, h) = (grid.width() as f64, grid.height() as f64);
         let periodic_y = grid.boundary_y() == BoundaryY::Periodic;
         let nearest = |c: f64, near: f64, l: f64| c + l * ((near - c) / l).round();
-        cell_stats(grid, cells)
-            .into_iter()
+        stats
+            .iter()
             .filter(|s| s.kind == kind::BUBBLE)
             .map(|s| {
                 let i = s.id as usize;

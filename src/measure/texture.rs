@@ -4,8 +4,8 @@
 //! rest). Links are taken once per neighbouring pair, across periodic edges by the shortest
 //! image; bubbles touching the cavity/medium are linked like any other, the cavity itself not.
 
-use super::cells::cell_stats;
-use super::topology::topology;
+use super::cells::{cell_stats, CellStats};
+use super::topology::{topology, Topology};
 use crate::cells::{kind, Cells};
 use crate::lattice::{BoundaryY, Grid};
 
@@ -96,12 +96,25 @@ pub struct Texture {
 /// M = ⟨ℓ ⊗ ℓ⟩ over the links between neighbouring bubbles' centres (sites²); `None` without
 /// a link.
 pub fn texture(grid: &Grid, cells: &Cells) -> Option<Texture> {
-    let stats = cell_stats(grid, cells);
+    texture_of(
+        grid,
+        cells,
+        &cell_stats(grid, cells),
+        &topology(grid, cells),
+    )
+}
+
+/// [`texture`] from the lattice's cell statistics and topology, already at hand.
+pub fn texture_of(
+    grid: &Grid,
+    cells: &Cells,
+    stats: &[CellStats],
+    t: &Topology,
+) -> Option<Texture> {
     let mut centre = vec![None; cells.len()];
-    for s in &stats {
+    for s in stats {
         centre[s.id as usize] = Some((s.x, s.y));
     }
-    let t = topology(grid, cells);
     let (w, h) = (grid.width() as f64, grid.height() as f64);
     let periodic_y = grid.boundary_y() == BoundaryY::Periodic;
     let shortest = |d: f64, l: f64| d - l * (d / l).round();
