@@ -39,6 +39,14 @@ pub struct Group {
 
 /// The complete run directories under `dir` (itself, its children, or its `runs/` folder).
 fn run_dirs(dir: &Path) -> Result<Vec<PathBuf>> {
+    if !dir.is_dir() {
+        return Err(FrothError::Input {
+            path: dir.to_path_buf(),
+            message:
+                "is not a directory (give a sweep's directory, or a directory of run directories)"
+                    .into(),
+        });
+    }
     let base = if dir.join("runs").is_dir() {
         dir.join("runs")
     } else {
