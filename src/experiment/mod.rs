@@ -209,6 +209,23 @@ impl Experiment {
         }
     }
 
+    /// Slides the rows to strain `gamma` by hand, outside the protocol (the Python API): the
+    /// energy, the sampler, the tracks and the texture's reference follow, as after a slide step.
+    pub fn slide_to_strain(&mut self, gamma: f64) {
+        self.slide(gamma, true);
+    }
+
+    /// Measures a row now, outside the protocol, labelled [`Phase::Manual`] at `temperature`;
+    /// the protocol's own measurements and its stop rule are unaffected.
+    pub fn measure_now(&mut self, temperature: f64) -> &Row {
+        let label = Label {
+            phase: Phase::Manual,
+            temperature,
+        };
+        self.measure(label, false);
+        self.rows.last().expect("a row was just pushed")
+    }
+
     /// Where the run stands in its program.
     pub fn position(&self) -> StagePosition {
         self.position
@@ -640,15 +657,23 @@ fn drive(
             });
         }
     }
-    dir.write_snapshot(&exp)?;
+    let summary = finish(dir, &exp, logs, seconds(&started))?;
+    Ok(Outcome::Complete(Box::new(summary)))
+}
+
+/// Writes a finished experiment's last snapshot, foam table, summary and meta into its run
+/// directory (whose logs hold every row) and removes the checkpoint: the run is complete.
+pub fn finish(dir: &RunDir, exp: &Experiment, logs: &mut Logs, seconds: f64) -> Result<Summary> {
+    let config = &exp.config;
+    dir.write_snapshot(exp)?;
     logs.sync()?;
-    let foam = foam::write(dir.path(), &config)?;
-    let mut summary = Summary::from_rows(&config, &exp.rows).expect("a run has an MCS 0 row");
+    let foam = foam::write(dir.path(), config)?;
+    let mut summary = Summary::from_rows(config, &exp.rows).expect("a run has an MCS 0 row");
     summary.foam = foam;
-    summary.bubble_diffusion = diffusion::write(dir.path(), &config, &exp.rows)?;
+    summary.bubble_diffusion = diffusion::write(dir.path(), config, &exp.rows)?;
     dir.write_summary(&summary)?;
-    let meta = Meta::new(&config, &exp, seconds(&started), exp.sim.stats.attempts);
+    let meta = Meta::new(config, exp, seconds, exp.sim.stats.attempts);
     dir.write_meta(&meta)?;
     dir.remove_checkpoint();
-    Ok(Outcome::Complete(Box::new(summary)))
+    Ok(summary)
 }

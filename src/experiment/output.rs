@@ -105,23 +105,41 @@ impl RunDir {
 
     /// Lattice `.npy`, cell table `.csv` and foam `.png` at the current MCS.
     pub fn write_snapshot(&self, exp: &Experiment) -> Result<()> {
-        let sim = &exp.sim;
-        let mcs = sim.mcs;
-        let dir = self.root.join("snapshots");
-        let (w, h) = (sim.grid.width(), sim.grid.height());
-        write_atomic(
-            &dir.join(format!("lattice_{mcs}.npy")),
-            &encode_labels(&sim.grid.interior(), w, h)?,
-        )?;
-        write_atomic(
-            &dir.join(format!("cells_{mcs}.csv")),
-            &csv_bytes(&cell_stats(&sim.grid, &sim.cells))?,
-        )?;
-        write_atomic(
-            &dir.join(format!("foam_{mcs}.png")),
-            &foam_png(&sim.grid, &sim.cells, exp.config.output.png_scale as usize)?,
-        )
+        self.write_snapshot_files(&snapshot_files(exp)?)
     }
+
+    /// Writes snapshot files made earlier by [`snapshot_files`] into `snapshots/`.
+    pub fn write_snapshot_files(&self, files: &[(String, Vec<u8>)]) -> Result<()> {
+        let dir = self.root.join("snapshots");
+        for (name, bytes) in files {
+            write_atomic(&dir.join(name), bytes)?;
+        }
+        Ok(())
+    }
+}
+
+/// A snapshot's files at the current MCS, named as in `snapshots/`: the lattice `.npy`, the
+/// cell table `.csv` and the foam `.png` (kept in memory by a simulation without a run
+/// directory, written when it is saved).
+pub fn snapshot_files(exp: &Experiment) -> Result<Vec<(String, Vec<u8>)>> {
+    let sim = &exp.sim;
+    let mcs = sim.mcs;
+    let (w, h) = (sim.grid.width(), sim.grid.height());
+    let scale = exp.config.output.png_scale as usize;
+    Ok(vec![
+        (
+            format!("lattice_{mcs}.npy"),
+            encode_labels(&sim.grid.interior(), w, h)?,
+        ),
+        (
+            format!("cells_{mcs}.csv"),
+            csv_bytes(&cell_stats(&sim.grid, &sim.cells))?,
+        ),
+        (
+            format!("foam_{mcs}.png"),
+            foam_png(&sim.grid, &sim.cells, scale)?,
+        ),
+    ])
 }
 
 /// A CSV file of a running experiment, appended as rows are made so that checkpoints cost the

@@ -24,6 +24,8 @@ pub enum Phase {
     Shear,
     /// An oscillatory shear stage's.
     Oscillate,
+    /// Taken by hand (the Python API's `measure()`), outside the protocol.
+    Manual,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,0 +1,226 @@
+//! `froth.run`, `froth.resume` and `froth.sweep`: what `froth run` and `froth sweep` do, into
+//! run directories. The work runs on its own thread; this thread waits without the GIL,
+//! answering Ctrl-C by stopping the work at its next MCS and checkpointing it, so the run or
+//! sweep continues where it stopped when called again.
+
+use std::path::PathBuf;
+use std::sync::mpsc::{channel, RecvTimeoutError, Sender};
+use std::sync::Arc;
+
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use froth::experiment::{self, Hooks, Outcome};
+use froth::sweep::{aggregate, execute, Shard, SweepSpec};
+use froth::{FrothError, Stop};
+
+use crate::config::{config_from, dict_pairs};
+use crate::interrupt::{Bar, SLICE};
+use crate::py_err;
+
+enum Message<T> {
+    /// Done and total, for the progress bar.
+    Progress(u64, u64),
+    Done(froth::Result<T>),
+}
+
+/// Runs `job` on its own thread and waits for it without the GIL; Ctrl-C asks it to stop
+/// (it checkpoints) and raises KeyboardInterrupt naming `out`, once it has.
+fn in_background<T: Send + 'static>(
+    py: Python<'_>,
+    progress: bool,
+    unit: &str,
+    out: &std::path::Path,
+    job: impl FnOnce(&Stop, &Sender<Message<T>>) -> froth::Result<T> + Send + 'static,
+) -> PyResult<T> {
+    let stop = Arc::new(Stop::new());
+    let (tx, rx) = channel();
+    // Waited on without the GIL, from a closure that must be Send.
+    let rx = std::sync::Mutex::new(rx);
+    let recv = |timeout: Option<std::time::Duration>| {
+        let rx = rx.lock().unwrap_or_else(|p| p.into_inner());
+        match timeout {
+            Some(t) => rx.recv_timeout(t),
+            None => rx.recv().map_err(|_| RecvTimeoutError::Disconnected),
+        }
+    };
+    let worker = {
+        let stop = Arc::clone(&stop);
+        std::thread::spawn(move || {
+            let result = job(&stop, &tx);
+            let _ = tx.send(Message::Done(result));
+        })
+    };
+    let mut bar: Option<Bar<'_>> = None;
+    let finish = |bar: &Option<Bar<'_>>| bar.as_ref().map_or(Ok(()), Bar::close);
+    loop {
+        // Signals are checked after every message too: progress can come faster than SLICE.
+        match py.detach(|| recv(Some(SLICE))) {
+            Ok(Message::Progress(done, total)) => {
+                if bar.is_none() {
+                    bar = Some(Bar::new(py, progress, total, unit)?);
+                }
+                if let Some(b) = &bar {
+                    b.update(done)?;
+                }
+            }
+            Ok(Message::Done(result)) => {
+                let _ = worker.join();
+                finish(&bar)?;
+                return result.map_err(py_err);
+            }
+            Err(RecvTimeoutError::Timeout) => {}
+            Err(RecvTimeoutError::Disconnected) => {
+                let _ = worker.join();
+                return Err(PyRuntimeError::new_err(
+                    "the run's thread ended without a result",
+                ));
+            }
+        }
+        if let Err(interrupt) = py.check_signals() {
+            stop.request_now();
+            let stopped = py.detach(|| loop {
+                match recv(None) {
+                    Ok(Message::Done(r)) => break r.map(|_| ()),
+                    Ok(Message::Progress(..)) => continue,
+                    Err(_) => break Ok(()),
+                }
+            });
+            let _ = worker.join();
+            finish(&bar)?;
+            stopped.map_err(py_err)?;
+            if interrupt.is_instance_of::<PyKeyboardInterrupt>(py) {
+                return Err(PyKeyboardInterrupt::new_err(format!(
+                    "stopped at a checkpoint in {}; froth.resume (or `froth run --resume`) continues it",
+                    out.display()
+                )));
+            }
+            return Err(interrupt);
+        }
+    }
+}
+
+/// What a run's outcome means to Python: the directory, or the stop that ended it.
+fn outcome(outcome: Outcome, out: PathBuf) -> froth::Result<PathBuf> {
+    match outcome {
+        Outcome::Complete(_) | Outcome::AlreadyComplete => Ok(out),
+        Outcome::Interrupted { .. } => Ok(out),
+    }
+}
+
+/// Runs `config` into the run directory `out` exactly as `froth run` does (default
+/// `runs/<UTC time>-seed<seed>`); returns the directory.
+#[pyfunction]
+#[pyo3(signature = (config = None, out = None, seed = None, progress = false))]
+pub fn run_to_dir(
+    py: Python<'_>,
+    config: Option<&Bound<'_, PyAny>>,
+    out: Option<PathBuf>,
+    seed: Option<u64>,
+    progress: bool,
+) -> PyResult<PathBuf> {
+    let mut cfg = config_from(config)?.inner;
+    if let Some(s) = seed {
+        cfg.seed = s;
+    }
+    let out = out.unwrap_or_else(|| {
+        PathBuf::from("runs").join(format!(
+            "{}-seed{}",
+            froth::io::clock::utc_stamp(),
+            cfg.seed
+        ))
+    });
+    let dir = out.clone();
+    let unit = unit_of(&cfg);
+    in_background(py, progress, unit, &out, move |stop, tx| {
+        let mut on_progress = |p: &experiment::Progress| {
+            let _ = tx.send(Message::Progress(p.substep, p.substeps_total));
+        };
+        let hooks = Hooks {
+            on_progress: &mut on_progress,
+            stop,
+        };
+        outcome(experiment::run(&cfg, &dir, hooks)?, dir)
+    })
+}
+
+fn unit_of(cfg: &froth::Config) -> &'static str {
+    if cfg.protocol.kind == froth::config::ProtocolKind::Cycles {
+        "sub-steps"
+    } else {
+        "measurements"
+    }
+}
+
+/// Continues the stopped run in `dir` from its checkpoint, as `froth run --resume DIR` does
+/// (a complete run is left as it is); returns the directory.
+#[pyfunction]
+#[pyo3(signature = (dir, progress = false))]
+pub fn resume_dir(py: Python<'_>, dir: PathBuf, progress: bool) -> PyResult<PathBuf> {
+    let out = dir.clone();
+    in_background(py, progress, "measurements", &dir, move |stop, tx| {
+        let mut on_progress = |p: &experiment::Progress| {
+            let _ = tx.send(Message::Progress(p.substep, p.substeps_total));
+        };
+        let hooks = Hooks {
+            on_progress: &mut on_progress,
+            stop,
+        };
+        outcome(experiment::resume(&out, hooks)?, out)
+    })
+}
+
+/// Runs the sweep file `spec` into `out` (default `sweeps/<file stem>`) on `jobs` threads
+/// (default: every core), as `froth sweep` does: complete runs are kept, stopped ones
+/// continued, and `sweep.csv` / `groups.csv` written. `set` overrides keys of every run.
+#[pyfunction]
+#[pyo3(signature = (spec, out = None, jobs = None, set = None, progress = false))]
+pub fn sweep_to_dir(
+    py: Python<'_>,
+    spec: PathBuf,
+    out: Option<PathBuf>,
+    jobs: Option<usize>,
+    set: Option<&Bound<'_, PyDict>>,
+    progress: bool,
+) -> PyResult<PathBuf> {
+    let mut sweep = SweepSpec::from_file(&spec).map_err(py_err)?;
+    if let Some(set) = set {
+        sweep
+            .add_command_line_sets(&dict_pairs(set)?)
+            .map_err(py_err)?;
+    }
+    let runs = sweep.runs().map_err(py_err)?;
+    let out = out.unwrap_or_else(|| {
+        let stem = spec
+            .file_stem()
+            .map_or_else(|| "sweep".into(), |s| s.to_string_lossy().into_owned());
+        PathBuf::from("sweeps").join(stem)
+    });
+    if jobs == Some(0) {
+        return Err(crate::bad_argument("jobs: must be at least 1, got 0"));
+    }
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let keys = sweep.keys();
+    let dir = out.clone();
+    in_background(py, progress, "runs", &out, move |stop, tx| {
+        let tx = std::sync::Mutex::new(tx.clone());
+        let report = execute(&runs, &dir, Shard::WHOLE, jobs, stop, &|_, k, n, _| {
+            if let Ok(tx) = tx.lock() {
+                let _ = tx.send(Message::Progress(k as u64, n as u64));
+            }
+        })?;
+        aggregate(&runs, &keys, &dir)?;
+        if !report.busy.is_empty() {
+            let names: Vec<&str> = report.busy.iter().map(|(n, _)| n.as_str()).collect();
+            return Err(FrothError::Input {
+                path: dir.clone(),
+                message: format!(
+                    "runs {} are worked on by another froth process; left untouched",
+                    names.join(", ")
+                ),
+            });
+        }
+        Ok(dir)
+    })
+}

@@ -1,0 +1,41 @@
+"""Runs and sweeps into directories, read back as tables."""
+
+import numpy as np
+import pytest
+
+import froth
+from conftest import SMALL, cli
+
+
+def test_open_run_tables(tmp_path, small):
+    r = froth.run(small, out=tmp_path / "r", seed=2)
+    assert r.complete and r.summary["seed"] == 2 and r.meta["complete"] is True
+    ts = r.timeseries
+    assert list(ts["substep"]) == list(range(9)) and ts["mcs"].iloc[-1] == r.summary["mcs"]
+    assert r.snapshots[0] == 0 and r.snapshots[-1] == r.summary["mcs"]
+    lat = r.lattice(0)
+    assert lat.dtype == np.uint32 and lat.shape == tuple(r.config.to_dict()[k] for k in ()) or lat.ndim == 2
+    assert r.cells(0)["area"].sum() == lat.size
+    assert r.tracks is not None and set(r.tracks["mcs"]) <= set(ts["mcs"])
+    assert r.foam_png().is_file()
+    with pytest.raises(ValueError, match="no snapshot at MCS 7"):
+        r.lattice(7)
+    assert r.config.seed == 2
+
+
+def test_sweep_matches_the_cli(froth_bin, tmp_path):
+    spec = tmp_path / "sweep.toml"
+    sets = "\n".join(f'"{k}" = {v}' for k, v in SMALL.items())
+    spec.write_text(f'replicates = 2\nseed = 4\n\n[set]\n{sets}\n\n[grid]\n"protocol.max_angle_deg" = [9.0, 18.0]\n')
+    s = froth.sweep(spec, out=tmp_path / "py", jobs=2)
+    assert len(s.runs) == 4 and all(r.complete for r in s.runs.values())
+    assert len(s.table) == 4 and len(s.groups) == 2
+    cli(froth_bin, "sweep", spec, "--out", tmp_path / "cli", "--jobs", "2")
+    for name, run in s.runs.items():
+        other = tmp_path / "cli" / "runs" / name / "timeseries.csv"
+        assert (run.path / "timeseries.csv").read_bytes() == other.read_bytes(), name
+    assert (tmp_path / "py" / "sweep.csv").read_bytes() == (tmp_path / "cli" / "sweep.csv").read_bytes()
+    with pytest.raises(ValueError, match="jobs: must be at least 1"):
+        froth.sweep(spec, out=tmp_path / "x", jobs=0)
+    with pytest.raises(ValueError, match="key `protocol.max_angle_deg`"):
+        froth.sweep(spec, out=tmp_path / "y", set={"protocol.max_angle_deg": 3.0})
