@@ -26,6 +26,7 @@ pub mod rng;
 pub mod shear;
 pub mod stop;
 pub mod sweep;
+pub mod view;
 
 pub use config::Config;
 pub use engine::Simulation;

@@ -6,6 +6,7 @@ mod bench;
 mod run;
 mod signals;
 mod study;
+mod view;
 
 use std::path::PathBuf;
 
@@ -142,6 +143,9 @@ pub enum Command {
         #[arg(long, default_value_t = 1)]
         repeat: usize,
     },
+    /// Watch runs in the browser: a local web server with a foam player, the timeseries, the
+    /// config and summary; with --live, a simulation run in the server and steered from the page.
+    View(view::ViewArgs),
 }
 
 /// Runs the parsed command line; returns the process exit code.
@@ -218,6 +222,7 @@ pub fn execute(cli: Cli) -> Result<i32> {
             jobs,
         } => study::paper(quick, figure, out, runs, jobs),
         Command::Sweep(args) => study::sweep_command(args),
+        Command::View(args) => view::view(args),
         Command::Bench {
             workloads,
             mcs,

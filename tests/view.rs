@@ -1,0 +1,474 @@
+//! `froth view` as a client meets it: the run list and files over HTTP, traversal attempts
+//! (sent raw, so that no client library tidies the path first), refused writes, bad command
+//! lines, and live mode: controls, validation, saving, and clients that stall or vanish
+//! without holding the simulation back.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+
+fn froth() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_froth"))
+}
+
+/// A `froth view` process, killed when dropped.
+struct Server {
+    child: Child,
+    port: u16,
+}
+
+impl Server {
+    fn start(args: &[&str]) -> Self {
+        let mut child = froth()
+            .arg("view")
+            .args(["--port", "0"])
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        assert!(line.starts_with("froth view: "), "printed {line:?}");
+        let port = line
+            .trim()
+            .rsplit(':')
+            .next()
+            .and_then(|p| p.trim_end_matches('/').parse().ok())
+            .unwrap_or_else(|| panic!("no port in {line:?}"));
+        Self { child, port }
+    }
+
+    /// Sends `request` as written and returns the status and body.
+    fn raw(&self, request: &str) -> (u16, Vec<u8>) {
+        let mut s = TcpStream::connect(("127.0.0.1", self.port)).unwrap();
+        s.set_read_timeout(Some(Duration::from_secs(20))).unwrap();
+        s.write_all(request.as_bytes()).unwrap();
+        let mut bytes = Vec::new();
+        s.read_to_end(&mut bytes).unwrap();
+        let head_end = bytes
+            .windows(4)
+            .position(|w| w == b"\r\n\r\n")
+            .expect("a whole response");
+        let head = String::from_utf8_lossy(&bytes[..head_end]).to_string();
+        let status = head.split(' ').nth(1).unwrap().parse().unwrap();
+        (status, bytes[head_end + 4..].to_vec())
+    }
+
+    fn get(&self, target: &str) -> (u16, Vec<u8>) {
+        self.raw(&format!(
+            "GET {target} HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nConnection: close\r\n\r\n",
+            self.port
+        ))
+    }
+
+    fn json(&self, target: &str) -> Value {
+        let (status, body) = self.get(target);
+        assert_eq!(status, 200, "GET {target}");
+        serde_json::from_slice(&body).unwrap()
+    }
+
+    fn post(&self, target: &str, content_type: &str, body: &str) -> (u16, Value) {
+        let (status, reply) = self.raw(&format!(
+            "POST {target} HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nContent-Type: {content_type}\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
+            self.port,
+            body.len()
+        ));
+        (
+            status,
+            serde_json::from_slice(&reply).unwrap_or(Value::Null),
+        )
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A small finished run (well under a second).
+fn make_run(out: &Path, seed: u64) {
+    let status = froth()
+        .args(["run", "--seed", &seed.to_string(), "--out"])
+        .arg(out)
+        .args([
+            "--set",
+            "foam.bubbles_x=8",
+            "--set",
+            "foam.bubbles_y=8",
+            "--set",
+            "cavity.area_ratio=4",
+            "--set",
+            "protocol.cycles=2",
+            "--set",
+            "protocol.hot_mcs=10",
+            "--set",
+            "protocol.cold_mcs=10",
+        ])
+        .stderr(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+}
+
+fn finished_run() -> (tempfile::TempDir, PathBuf) {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    make_run(&run, 4);
+    (tmp, run)
+}
+
+#[test]
+fn the_runs_and_their_files_are_served_as_they_are_on_disk() {
+    let (_tmp, run) = finished_run();
+    let server = Server::start(&[run.to_str().unwrap()]);
+    let runs = server.json("/api/runs");
+    let summary: Value =
+        serde_json::from_slice(&std::fs::read(run.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(runs.as_array().unwrap().len(), 1);
+    assert_eq!(runs[0]["complete"], Value::Bool(true));
+    assert_eq!(runs[0]["eccentricity_final"], summary["eccentricity_final"]);
+    assert_eq!(runs[0]["bubbles_x"], 8);
+    assert_eq!(runs[0]["cycles"], 2);
+
+    let snapshots = server.json("/api/run/0/snapshots");
+    let mut on_disk: Vec<String> = std::fs::read_dir(run.join("snapshots"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".npy"))
+        .collect();
+    on_disk.sort_by_key(|n| n[8..n.len() - 4].parse::<u64>().unwrap());
+    let listed: Vec<&str> = snapshots
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(listed, on_disk);
+    for name in &on_disk {
+        let (status, bytes) = server.get(&format!("/api/run/0/snapshot/{name}"));
+        assert_eq!(status, 200);
+        assert_eq!(
+            bytes,
+            std::fs::read(run.join("snapshots").join(name)).unwrap()
+        );
+    }
+    for (route, file) in [
+        ("config", "config.toml"),
+        ("summary", "summary.json"),
+        ("timeseries", "timeseries.csv"),
+    ] {
+        let (status, bytes) = server.get(&format!("/api/run/0/{route}"));
+        assert_eq!(status, 200, "{route}");
+        assert_eq!(bytes, std::fs::read(run.join(file)).unwrap(), "{route}");
+    }
+    let (status, page) = server.get("/");
+    assert_eq!(status, 200);
+    assert!(String::from_utf8_lossy(&page).contains("<title>froth view</title>"));
+    for asset in ["/app.js", "/npy.js", "/foam.js", "/plot.js", "/style.css"] {
+        assert_eq!(server.get(asset).0, 200, "{asset}");
+    }
+    assert_eq!(server.get("/api/run/1/config").0, 404);
+    assert_eq!(server.get("/api/run/0/snapshot/lattice_1.npy").0, 404);
+    assert_eq!(server.get("/api/run/0/tracks").0, 404);
+}
+
+#[test]
+fn a_sweep_directory_is_searched_for_its_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    make_run(&tmp.path().join("sweep/T0.5/rep0"), 1);
+    make_run(&tmp.path().join("sweep/T0.5/rep1"), 2);
+    let server = Server::start(&[tmp.path().join("sweep").to_str().unwrap()]);
+    let runs = server.json("/api/runs");
+    let names: Vec<&str> = runs
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names.len(), 2, "{names:?}");
+    assert!(names[0].ends_with("T0.5/rep0") && names[1].ends_with("T0.5/rep1"));
+}
+
+#[test]
+fn traversal_attempts_get_404_whatever_their_encoding() {
+    let (_tmp, run) = finished_run();
+    let server = Server::start(&[run.to_str().unwrap()]);
+    let config = std::fs::read_to_string(run.join("config.toml")).unwrap();
+    for target in [
+        "/../config.toml",
+        "/../../../../etc/passwd",
+        "/%2e%2e/%2e%2e/etc/passwd",
+        "/%2E%2E/config.toml",
+        "/api/run/0/snapshot/../../config.toml",
+        "/api/run/0/snapshot/..%2F..%2Fconfig.toml",
+        "/api/run/0/snapshot/%2e%2e%2fsummary.json",
+        "/api/run/0/snapshot/%252e%252e%252fsummary.json",
+        "/api/run/0/snapshot/..%252F..%252Fconfig.toml",
+        "/api/run/0/snapshot/..\\..\\config.toml",
+        "/api/run/0/snapshot/%5c..%5cconfig.toml",
+        "/api/run/0/snapshot//etc/passwd",
+        "/api/run/0/snapshot/%2Fetc%2Fpasswd",
+        "/api/run/0/snapshot/lattice_0.npy%00.txt",
+        "/api/run/0/snapshot/.%2e/config.toml",
+        "/api/run/0/..%2Fconfig",
+        "/api/run/%2e%2e/config",
+        "/api/run/-1/config",
+        "/api/run/+0/config",
+        "//etc/passwd",
+        "/etc/passwd",
+        &format!("/{}", run.join("config.toml").display()),
+        "http://127.0.0.1/../config.toml",
+        "C:\\Windows\\win.ini",
+        "*",
+    ] {
+        let (status, body) = server.get(target);
+        assert_eq!(status, 404, "{target} answered {status}");
+        assert!(
+            !String::from_utf8_lossy(&body).contains("[protocol]") || config.is_empty(),
+            "{target} leaked the config"
+        );
+    }
+    // A request naming another host (a page elsewhere rebinding its name to this machine).
+    let (status, _) = server.raw(&format!(
+        "GET /api/runs HTTP/1.1\r\nHost: evil.example:{}\r\nConnection: close\r\n\r\n",
+        server.port
+    ));
+    assert_eq!(status, 403);
+}
+
+#[test]
+fn writes_are_refused() {
+    let (_tmp, run) = finished_run();
+    let server = Server::start(&[run.to_str().unwrap()]);
+    for (method, target) in [
+        ("POST", "/api/runs"),
+        ("POST", "/api/run/0/config"),
+        ("PUT", "/api/run/0/config"),
+        ("DELETE", "/api/run/0/snapshot/lattice_0.npy"),
+        ("POST", "/api/live/temperature"),
+        ("PATCH", "/"),
+    ] {
+        let (status, _) = server.raw(&format!(
+            "{method} {target} HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nContent-Type: application/json\r\nContent-Length: 2\r\nConnection: close\r\n\r\n{{}}",
+            server.port
+        ));
+        assert_eq!(status, 405, "{method} {target}");
+    }
+    let before = std::fs::read(run.join("config.toml")).unwrap();
+    assert_eq!(std::fs::read(run.join("config.toml")).unwrap(), before);
+}
+
+#[test]
+fn bad_command_lines_get_one_line_and_exit_code_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    let empty = tmp.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let file = tmp.path().join("file.txt");
+    std::fs::write(&file, "x").unwrap();
+    let cases: Vec<Vec<String>> = vec![
+        vec![tmp.path().join("missing").display().to_string()],
+        vec![empty.display().to_string()],
+        vec![file.display().to_string()],
+        vec![],
+        vec![
+            "--live".into(),
+            "--set".into(),
+            "protocol.temperature=-3".into(),
+        ],
+        vec!["--live".into(), "--every".into(), "0".into()],
+        vec![
+            "--live".into(),
+            tmp.path().join("nope.toml").display().to_string(),
+        ],
+    ];
+    for args in cases {
+        let out = froth()
+            .arg("view")
+            .args(["--port", "0"])
+            .args(&args)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: {stderr}");
+        assert!(stderr.starts_with("error: "), "{args:?}: {stderr}");
+    }
+}
+
+fn live_server(save: &Path) -> Server {
+    Server::start(&[
+        "--live",
+        "--seed",
+        "3",
+        "--every",
+        "1",
+        "--measure-every",
+        "20",
+        "--save-dir",
+        save.to_str().unwrap(),
+        "--set",
+        "foam.bubbles_x=10",
+        "--set",
+        "foam.bubbles_y=10",
+        "--set",
+        "protocol.cycles=100000",
+    ])
+}
+
+/// Polls `/api/live/state` until `done` holds (or 10 s pass).
+fn wait_for(server: &Server, what: &str, done: impl Fn(&Value) -> bool) -> Value {
+    let start = Instant::now();
+    loop {
+        let state = server.json("/api/live/state");
+        if done(&state) {
+            return state;
+        }
+        assert!(start.elapsed() < Duration::from_secs(10), "{what}: {state}");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+#[test]
+fn stalled_and_vanished_clients_do_not_hold_the_simulation_back() {
+    let tmp = tempfile::tempdir().unwrap();
+    let server = live_server(tmp.path());
+    let port = server.port;
+    let mcs = |s: &Value| s["mcs"].as_u64().unwrap();
+    let first = wait_for(&server, "the run starts", |s| mcs(s) > 0);
+    // A client that asks for thousands of frames and reads none: its connection's writes
+    // block once the socket buffers are full (tens of MB of frames).
+    let mut hog = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    let ask = format!("GET /api/live/frame HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n\r\n");
+    for _ in 0..2000 {
+        hog.write_all(ask.as_bytes()).unwrap();
+    }
+    // One that sends half a request and stalls; one that asks and vanishes.
+    let mut half = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    half.write_all(b"GET /api/live/fra").unwrap();
+    {
+        let mut gone = TcpStream::connect(("127.0.0.1", port)).unwrap();
+        gone.write_all(ask.as_bytes()).unwrap();
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    let a = server.json("/api/live/state");
+    std::thread::sleep(Duration::from_millis(1500));
+    let b = server.json("/api/live/state");
+    assert!(
+        mcs(&b) > mcs(&a) + 200,
+        "the simulation stalled behind slow clients: MCS {} then {} ({first})",
+        mcs(&a),
+        mcs(&b)
+    );
+    assert!(b["mcs_per_second"].as_f64().unwrap() > 100.0, "{b}");
+    // Frames still reach a client that reads them, and are the lattice as npy.
+    let (status, npy) = server.get(&format!(
+        "/api/live/frame?after={}",
+        b["generation"].as_u64().unwrap()
+    ));
+    assert_eq!(status, 200);
+    let labels = froth::io::npy::decode_labels(&npy).unwrap();
+    assert_eq!(labels.width as u64, b["width"].as_u64().unwrap());
+    assert_eq!(labels.height as u64, b["height"].as_u64().unwrap());
+    assert!(labels.ids.contains(&0), "the cavity is in the frame");
+    drop((hog, half));
+}
+
+#[test]
+fn live_controls_steer_the_run_and_bad_ones_get_400() {
+    let tmp = tempfile::tempdir().unwrap();
+    let server = live_server(tmp.path());
+    wait_for(&server, "the run starts", |s| s["mcs"].as_u64() > Some(0));
+    let json = "application/json";
+    for (target, body, want) in [
+        ("/api/live/temperature", r#"{"temperature": -1}"#, "≥ 0"),
+        ("/api/live/temperature", r#"{"temperature": "hot"}"#, "≥ 0"),
+        ("/api/live/temperature", r#"{"t": 1}"#, "temperature"),
+        ("/api/live/temperature", "nonsense", "JSON object"),
+        ("/api/live/temperature", "[1]", "JSON object"),
+        ("/api/live/angle", r#"{"angle_deg": 50}"#, "-45 and 45"),
+        ("/api/live/angle", r#"{"angle_deg": 1e999}"#, "JSON object"),
+    ] {
+        let (status, reply) = server.post(target, json, body);
+        assert_eq!(status, 400, "{target} {body}: {reply}");
+        let message = reply["error"].as_str().unwrap();
+        assert!(message.contains(want), "{body}: {message}");
+    }
+    assert_eq!(
+        server
+            .post(
+                "/api/live/temperature",
+                "text/plain",
+                r#"{"temperature": 1}"#
+            )
+            .0,
+        415
+    );
+    assert_eq!(server.post("/api/live/reboot", json, "{}").0, 405);
+
+    let (status, _) = server.post("/api/live/temperature", json, r#"{"temperature": 1.25}"#);
+    assert_eq!(status, 200);
+    let state = wait_for(&server, "the temperature is taken", |s| {
+        s["temperature"] == 1.25 && s["mode"] == "manual"
+    });
+    let start = state["mcs"].as_u64().unwrap();
+    wait_for(&server, "MCS advance at the new temperature", |s| {
+        s["mcs"].as_u64().unwrap() > start + 100
+    });
+    let rows = server.json("/api/live/rows?from=0");
+    let temperatures: Vec<f64> = rows["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["temperature"].as_f64().unwrap())
+        .collect();
+    // The protocol's rows, then (and only then) rows at the temperature set.
+    let first = temperatures.iter().position(|&t| t == 1.25);
+    assert!(first.is_some_and(|i| i > 0), "{temperatures:?}");
+    let (before, after) = temperatures.split_at(first.unwrap());
+    assert!(before.iter().all(|&t| t == 0.5), "{temperatures:?}");
+    assert!(after.iter().all(|&t| t == 1.25), "{temperatures:?}");
+
+    assert_eq!(server.post("/api/live/pause", json, "").0, 200);
+    let paused = wait_for(&server, "paused", |s| s["paused"] == true);
+    std::thread::sleep(Duration::from_millis(300));
+    let still = server.json("/api/live/state");
+    assert_eq!(still["mcs"], paused["mcs"], "a paused run stays put");
+    assert_eq!(server.post("/api/live/step", json, "{}").0, 200);
+    let stepped = wait_for(&server, "one step", |s| s["mcs"] != paused["mcs"]);
+    assert_eq!(
+        stepped["mcs"].as_u64().unwrap() % 20,
+        0,
+        "a step ends at a row"
+    );
+
+    assert_eq!(
+        server
+            .post("/api/live/angle", json, r#"{"angle_deg": 5}"#)
+            .0,
+        200
+    );
+    wait_for(&server, "the slide", |s| {
+        (s["angle_deg"].as_f64().unwrap() - 5.0).abs() < 0.2
+    });
+
+    let (status, saved) = server.post("/api/live/save", json, "{}");
+    assert_eq!(status, 200, "{saved}");
+    let dir = PathBuf::from(saved["dir"].as_str().unwrap());
+    assert!(dir.starts_with(tmp.path()), "{}", dir.display());
+    assert!(froth::experiment::output::is_complete(&dir));
+    let rows = froth::experiment::output::read_rows(&dir).unwrap();
+    assert!(rows.iter().any(|r| r.temperature == 1.25));
+    assert!(dir.join("snapshots/lattice_0.npy").is_file());
+    // A saved state is a run the viewer (and the rest of the CLI) reads like any other.
+    let viewer = Server::start(&[dir.to_str().unwrap()]);
+    assert_eq!(viewer.json("/api/runs")[0]["complete"], Value::Bool(true));
+}
