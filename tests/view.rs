@@ -285,6 +285,7 @@ fn bad_command_lines_get_one_line_and_exit_code_2() {
             "protocol.temperature=-3".into(),
         ],
         vec!["--live".into(), "--every".into(), "0".into()],
+        vec!["--live".into(), "--max-mcs-per-second=-5".into()],
         vec![
             "--live".into(),
             tmp.path().join("nope.toml").display().to_string(),
@@ -471,4 +472,34 @@ fn live_controls_steer_the_run_and_bad_ones_get_400() {
     // A saved state is a run the viewer (and the rest of the CLI) reads like any other.
     let viewer = Server::start(&[dir.to_str().unwrap()]);
     assert_eq!(viewer.json("/api/runs")[0]["complete"], Value::Bool(true));
+}
+
+#[test]
+fn a_speed_limit_holds_the_live_run_to_its_rate() {
+    let tmp = tempfile::tempdir().unwrap();
+    let server = Server::start(&[
+        "--live",
+        "--every",
+        "10",
+        "--max-mcs-per-second",
+        "400",
+        "--save-dir",
+        tmp.path().to_str().unwrap(),
+        "--set",
+        "foam.bubbles_x=10",
+        "--set",
+        "foam.bubbles_y=10",
+        "--set",
+        "protocol.cycles=100000",
+    ]);
+    let first = wait_for(&server, "the run starts", |s| s["mcs"].as_u64() > Some(0));
+    let start = Instant::now();
+    std::thread::sleep(Duration::from_millis(1500));
+    let last = server.json("/api/live/state");
+    let seconds = start.elapsed().as_secs_f64();
+    let ran = (last["mcs"].as_u64().unwrap() - first["mcs"].as_u64().unwrap()) as f64;
+    // Unlimited, this foam runs at thousands of MCS/s; limited, at most the rate (a frame of
+    // slack at each end of the window) and not far below it.
+    assert!(ran <= 400.0 * seconds + 40.0, "{ran} MCS in {seconds:.2} s");
+    assert!(ran >= 0.5 * 400.0 * seconds, "{ran} MCS in {seconds:.2} s");
 }

@@ -32,6 +32,9 @@ pub struct ViewArgs {
     /// Live, once steered by hand: a timeseries row every this many MCS (and a step's length).
     #[arg(long, default_value_t = 100, value_name = "MCS")]
     pub measure_every: u64,
+    /// Live: run at most this many MCS per second, to watch a fast foam (0: as fast as it goes).
+    #[arg(long, default_value_t = 0.0, value_name = "RATE")]
+    pub max_mcs_per_second: f64,
     /// Live: where "save" writes run directories (live-<time>-seed<seed>-mcs<mcs>).
     #[arg(long, default_value = "runs", value_name = "DIR")]
     pub save_dir: PathBuf,
@@ -48,6 +51,12 @@ pub(super) fn view(args: ViewArgs) -> Result<i32> {
             "a row every 0 MCS: give 1 or more",
         ));
     }
+    if !(args.max_mcs_per_second.is_finite() && args.max_mcs_per_second >= 0.0) {
+        return Err(usage(
+            "--max-mcs-per-second",
+            "must be a finite number ≥ 0 (0: no limit)",
+        ));
+    }
     let app = if args.live {
         if args.paths.len() > 1 {
             return Err(usage(
@@ -59,6 +68,7 @@ pub(super) fn view(args: ViewArgs) -> Result<i32> {
         let options = LiveOptions {
             every: args.every,
             measure_every: args.measure_every,
+            max_mcs_per_second: args.max_mcs_per_second,
             save_root: args.save_dir.clone(),
         };
         App::Live(Live::start(&config, options)?)

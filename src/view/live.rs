@@ -17,7 +17,7 @@ use serde::Serialize;
 use crate::config::Config;
 use crate::engine::Simulation;
 use crate::error::Result;
-use crate::experiment::{Advance, Experiment, Meta, Phase, Row, RunDir, Summary, Timeseries};
+use crate::experiment::{Advance, Experiment, Logs, Phase, Row, RunDir, Timeseries};
 use crate::io::npy::encode_labels;
 use crate::protocol::Step;
 
@@ -28,6 +28,8 @@ pub struct LiveOptions {
     pub every: u64,
     /// Steered by hand, a row every this many MCS (also the length of a step).
     pub measure_every: u64,
+    /// At most this many MCS a second (0: no limit), so a fast foam can be watched.
+    pub max_mcs_per_second: f64,
     /// Saved states go into new directories here.
     pub save_root: PathBuf,
 }
@@ -396,11 +398,13 @@ impl Engine {
     fn run_protocol(&mut self) -> bool {
         let live = self.live.clone();
         let generation = &mut self.generation;
+        let pace = Pace::start(self.options.max_mcs_per_second, self.exp.sim.mcs);
         let advance = self.exp.advance(
             self.options.every,
             &mut |sim, angle| {
                 *generation += 1;
                 publish(&live, Frame::of(sim, angle, *generation));
+                Pace::wait(pace, sim.mcs);
             },
             &|| live.pending.load(Ordering::Relaxed),
         );
@@ -419,14 +423,16 @@ impl Engine {
     /// MCS at the chosen temperature up to the next row or a control; true if it measured.
     fn run_manual(&mut self) -> bool {
         let (every, measure_every) = (self.options.every, self.options.measure_every.max(1));
+        let pace = Pace::start(self.options.max_mcs_per_second, self.exp.sim.mcs);
         loop {
             self.exp.sim.run_mcs(1, self.temperature);
             let mcs = self.exp.sim.mcs;
             if every > 0 && mcs.is_multiple_of(every) {
                 self.publish_now();
+                Pace::wait(pace, mcs);
             }
             if mcs.is_multiple_of(measure_every) {
-                self.measure(Phase::Manual);
+                self.measure();
                 self.publish_now();
                 return true;
             }
@@ -439,36 +445,14 @@ impl Engine {
 
     /// Slides the rows to `deg` at once, as a protocol's slide does, and measures the result.
     fn slide_to(&mut self, deg: f64) {
-        let exp = &mut self.exp;
-        let shifts = exp
-            .shear
-            .slide_to(&mut exp.sim.grid, deg.to_radians().tan());
-        exp.recorder.follow_slide(&shifts);
-        exp.sim.resync_energy();
-        self.measure(Phase::Manual);
+        self.exp.slide_to_strain(deg.to_radians().tan());
+        self.measure();
         self.publish_now();
     }
 
-    /// A row now, at the temperature in effect.
-    fn measure(&mut self, phase: Phase) {
-        let exp = &mut self.exp;
-        let m = &exp.config.model;
-        // The bubble–cavity wall's weight in the wall stress, as the experiment reckons it.
-        let weight = if m.j_bubble_bubble > 0.0 {
-            m.j_bubble_cavity / m.j_bubble_bubble
-        } else {
-            1.0
-        };
-        let (substep, strain) = (exp.substeps_done(), exp.shear.gamma());
-        let (row, _) = exp.recorder.measure(
-            &mut exp.sim,
-            substep,
-            phase,
-            strain,
-            self.temperature,
-            weight,
-        );
-        exp.rows.push(row);
+    /// A row now (phase "manual"), at the temperature in effect.
+    fn measure(&mut self) {
+        self.exp.measure_now(self.temperature);
         self.push_rows();
     }
 
@@ -551,15 +535,44 @@ impl Engine {
                 &encode_labels(&self.initial, w, h)?,
             )?;
         }
-        dir.write_snapshot(exp)?;
-        Timeseries::create(&root, &exp.rows)?.sync()?;
-        let mut summary =
-            Summary::from_rows(&exp.config, &exp.rows).expect("a live run has its MCS 0 row");
-        summary.foam = crate::experiment::foam::write(&root, &exp.config)?;
-        dir.write_summary(&summary)?;
-        let attempts = exp.sim.stats.attempts;
-        dir.write_meta(&Meta::new(&exp.config, exp, self.running_seconds, attempts))?;
+        let mut logs = Logs {
+            timeseries: Timeseries::create(&root, &exp.rows)?,
+            tracks: None,
+        };
+        // Written as a finished run is: the snapshot now, the foam table, summary and meta.
+        crate::experiment::finish(&dir, exp, &mut logs, self.running_seconds)?;
         Ok(root)
+    }
+}
+
+/// A speed limit's clock: the MCS run since `origin` are due no sooner than `rate` a second.
+#[derive(Clone, Copy)]
+struct Pace {
+    rate: f64,
+    origin: Instant,
+    origin_mcs: u64,
+}
+
+impl Pace {
+    /// A limit counted from now (none for a rate of 0); restarted at every run of the engine
+    /// loop, so time spent paused or measuring is never made up in a burst.
+    fn start(rate: f64, mcs: u64) -> Option<Self> {
+        (rate > 0.0).then(|| Self {
+            rate,
+            origin: Instant::now(),
+            origin_mcs: mcs,
+        })
+    }
+
+    /// Sleeps until `mcs` is due.
+    fn wait(pace: Option<Self>, mcs: u64) {
+        if let Some(p) = pace {
+            let due = p.origin + Duration::from_secs_f64((mcs - p.origin_mcs) as f64 / p.rate);
+            let now = Instant::now();
+            if due > now {
+                std::thread::sleep(due - now);
+            }
+        }
     }
 }
 
