@@ -19,8 +19,12 @@ import time
 import froth
 
 
+SAMPLER = "auto"
+
+
 def study_config():
     c = froth.Config()
+    c["engine.sampler"] = SAMPLER
     c.update({
         "foam.init": "hexagonal",
         "protocol.temperature": 2.0,
@@ -35,6 +39,7 @@ def study_config():
 
 def peer_config(labels):
     c = froth.Config()
+    c["engine.sampler"] = SAMPLER
     c.update({
         "model.boundary_y": "periodic",
         "model.neighbor_order": 2,
@@ -66,7 +71,7 @@ def python_peer(labels):
 
 
 def cli(froth_bin, workload, labels):
-    args = [froth_bin, "bench", "--workload", workload, "--mcs", "2000", "--json"]
+    args = [froth_bin, "bench", "--workload", workload, "--mcs", "2000", "--json", "--sampler", SAMPLER]
     if labels:
         args += ["--peer-labels", str(labels)]
     out = subprocess.run(args, capture_output=True, text=True, check=True).stdout
@@ -78,10 +83,14 @@ def main():
     ap.add_argument("--froth", required=True, help="the froth binary")
     ap.add_argument("--peer-labels", help="the peers' start state (peer-foam workload)")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--sampler", default="auto", help="engine.sampler for both (auto, naive, skip)")
     a = ap.parse_args()
+    global SAMPLER
+    SAMPLER = a.sampler
     work = [("study-63", python_study)]
     if a.peer_labels:
         work.append(("peer-foam", lambda: python_peer(a.peer_labels)))
+    print(f"sampler: {SAMPLER}; median of {a.repeat} runs each, alternating (range in brackets)\n")
     print("| workload | froth bench (attempts/s) | Python (attempts/s) | Python / bench |")
     print("|---|---|---|---|")
     for name, py in work:
