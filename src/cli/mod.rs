@@ -252,29 +252,40 @@ pub fn execute(cli: Cli) -> Result<i32> {
             set,
             ..
         } => {
-            let mut cfg = match &config {
-                Some(path) => Config::from_file(path)?,
-                None => Config::default(),
-            };
-            let sets = parse_sets(&set)?;
-            if sets.iter().any(|(k, _)| k == "seed") {
-                return Err(FrothError::config(
-                    "--set",
-                    "seed",
-                    "the seed has its own flag: --seed N",
-                ));
-            }
-            if !sets.is_empty() {
-                let dir = config.as_deref().and_then(froth::config::containing_dir);
-                cfg = froth::sweep::apply_overrides(&cfg, &sets, "--set", "", "", dir.as_deref())?;
-            }
-            if let Some(s) = seed {
-                cfg.seed = s;
-            }
+            let cfg = run_config(config.as_deref(), seed, &set)?;
             let out = out.unwrap_or_else(|| run::default_run_dir(cfg.seed));
             run::run(Some(&cfg), &out)
         }
     }
+}
+
+/// The config of one run from the command line: the file (or the default), then `--set`,
+/// then `--seed`, validated; `froth run` and `froth view --live` build it so.
+pub(super) fn run_config(
+    path: Option<&std::path::Path>,
+    seed: Option<u64>,
+    set: &[String],
+) -> Result<Config> {
+    let mut cfg = match path {
+        Some(p) => Config::from_file(p)?,
+        None => Config::default(),
+    };
+    let sets = parse_sets(set)?;
+    if sets.iter().any(|(k, _)| k == "seed") {
+        return Err(FrothError::config(
+            "--set",
+            "seed",
+            "the seed has its own flag: --seed N",
+        ));
+    }
+    if !sets.is_empty() {
+        let dir = path.and_then(froth::config::containing_dir);
+        cfg = froth::sweep::apply_overrides(&cfg, &sets, "--set", "", "", dir.as_deref())?;
+    }
+    if let Some(s) = seed {
+        cfg.seed = s;
+    }
+    Ok(cfg)
 }
 
 /// The `--set KEY=VALUE` arguments, parsed.

@@ -4,7 +4,7 @@ use std::net::IpAddr;
 use std::path::PathBuf;
 
 use froth::view::{self, App, Live, LiveOptions};
-use froth::{Config, FrothError, Result};
+use froth::{FrothError, Result};
 
 #[derive(clap::Args, Debug)]
 pub struct ViewArgs {
@@ -64,7 +64,11 @@ pub(super) fn view(args: ViewArgs) -> Result<i32> {
                 "takes one config at most (run directories are viewed without --live)",
             ));
         }
-        let config = live_config(args.paths.first(), args.seed, &args.set)?;
+        let config = super::run_config(
+            args.paths.first().map(PathBuf::as_path),
+            args.seed,
+            &args.set,
+        )?;
         let options = LiveOptions {
             every: args.every,
             measure_every: args.measure_every,
@@ -111,29 +115,4 @@ pub(super) fn view(args: ViewArgs) -> Result<i32> {
     let _ = std::io::stdout().flush();
     server.serve(app);
     Ok(0)
-}
-
-/// The config of a live run, as `froth run` builds it: the file or the default, `--set`,
-/// `--seed`.
-fn live_config(path: Option<&PathBuf>, seed: Option<u64>, set: &[String]) -> Result<Config> {
-    let mut cfg = match path {
-        Some(p) => Config::from_file(p)?,
-        None => Config::default(),
-    };
-    let sets = super::parse_sets(set)?;
-    if sets.iter().any(|(k, _)| k == "seed") {
-        return Err(FrothError::config(
-            "--set",
-            "seed",
-            "the seed has its own flag: --seed N",
-        ));
-    }
-    if !sets.is_empty() {
-        let dir = path.and_then(|p| froth::config::containing_dir(p));
-        cfg = froth::sweep::apply_overrides(&cfg, &sets, "--set", "", "", dir.as_deref())?;
-    }
-    if let Some(s) = seed {
-        cfg.seed = s;
-    }
-    Ok(cfg)
 }
