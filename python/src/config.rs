@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use pyo3::exceptions::{PyAttributeError, PyKeyError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use pyo3::IntoPyObjectExt;
 
 use froth::config::{render_toml, ProtocolKind};
 use froth::Config;
@@ -35,10 +36,18 @@ impl PyConfig {
         Self { inner, base_dir }
     }
 
-    /// The config as a TOML table of its sections, as `config.toml` is written.
+    /// The config as a TOML table, as `config.toml` is written; the seed is an integer of
+    /// its own (any u64, which a TOML integer is not), put back as such.
     fn table(&self) -> PyResult<toml::Table> {
-        toml::from_str(&render_toml(&self.inner))
-            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
+        let (_, rest) = froth::config::split_seed(&render_toml(&self.inner));
+        let mut table: toml::Table = toml::from_str(&rest)
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+        let seed = i64::try_from(self.inner.seed).map_or_else(
+            |_| toml::Value::String(self.inner.seed.to_string()),
+            toml::Value::Integer,
+        );
+        table.insert("seed".into(), seed);
+        Ok(table)
     }
 
     fn lookup(&self, key: &str) -> PyResult<toml::Value> {
@@ -104,12 +113,17 @@ impl PyConfig {
 }
 
 fn seed_value(v: &toml::Value) -> PyResult<u64> {
-    match v {
-        toml::Value::Integer(i) if *i >= 0 => Ok(*i as u64),
-        other => Err(bad_argument(format!(
-            "{SOURCE}: key `seed`: must be an integer ≥ 0, got {other}"
-        ))),
-    }
+    let seed = match v {
+        toml::Value::Integer(i) => u64::try_from(*i).ok(),
+        // A Python int is carried as its digits (see `to_toml`).
+        toml::Value::String(digits) => digits.parse().ok(),
+        _ => None,
+    };
+    seed.ok_or_else(|| {
+        bad_argument(format!(
+            "{SOURCE}: key `seed`: must be an integer in 0..=18446744073709551615, got {v}"
+        ))
+    })
 }
 
 /// Pairs `(dotted key, value)` of a dict: `{"protocol.temperature": 1.5}` or nested by
@@ -225,8 +239,10 @@ impl PyConfig {
     /// Every key, dotted, with its value.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let dict = PyDict::new(py);
+        dict.set_item("seed", self.inner.seed)?;
         for (k, v) in self.table()? {
             match v {
+                _ if k == "seed" => {}
                 toml::Value::Table(t) => {
                     for (ik, iv) in t {
                         dict.set_item(format!("{k}.{ik}"), from_toml(py, &iv)?)?;
@@ -284,6 +300,9 @@ impl PyConfig {
     }
 
     fn __getitem__(&self, py: Python<'_>, key: &str) -> PyResult<Py<PyAny>> {
+        if key == "seed" {
+            return self.inner.seed.into_py_any(py);
+        }
         from_toml(py, &self.lookup(key)?)
     }
 

@@ -15,6 +15,17 @@ pub fn to_toml(value: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
     if value.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(value.extract()?));
     }
+    // The seed takes any u64, beyond TOML's integers: carried as its digits, and only an int.
+    if key == "seed" {
+        if let Ok(seed) = value.extract::<u64>() {
+            return Ok(toml::Value::String(seed.to_string()));
+        }
+        if !value.is_instance_of::<PyInt>() {
+            return Err(bad_argument(format!(
+                "config: key `seed`: must be an integer in 0..=18446744073709551615, got {value}"
+            )));
+        }
+    }
     if value.is_instance_of::<PyInt>() {
         return value
             .extract::<i64>()

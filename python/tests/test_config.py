@@ -100,9 +100,25 @@ def test_bad_python_values():
         c["protocol.temperature"] = object()
     with pytest.raises(ValueError, match="must be one of cycles, coarsening, stages"):
         froth.Config("shear")
-    with pytest.raises(ValueError, match="must be an integer ≥ 0"):
+    with pytest.raises(ValueError, match="key `seed`: must be an integer in 0"):
         c.seed = -3
     with pytest.raises(ValueError, match="cannot read config"):
         froth.Config.load("/nonexistent/froth.toml")
     with pytest.raises(ValueError, match="config must be"):
         froth.Simulation(3.5)
+
+
+def test_seeds_beyond_i64_are_kept_whole(tmp_path):
+    # Sweeps derive seeds over the whole u64 range; TOML integers stop at 2**63 - 1.
+    big = 2**64 - 13
+    c = froth.Config()
+    c.seed = big
+    assert c.seed == big and c["seed"] == big and c.to_dict()["seed"] == big
+    assert c["protocol.temperature"] == 0.5 and c.protocol.cycles == 20
+    assert f"seed = {big}" in c.to_toml()
+    (tmp_path / "c.toml").write_text(c.to_toml())
+    assert froth.Config.load(tmp_path / "c.toml") == c
+    with pytest.raises(ValueError, match="does not fit in 64 bits"):
+        c.seed = 2**64
+    with pytest.raises(ValueError, match=r"key `seed`: must be an integer in 0..=18446744073709551615"):
+        c.seed = 7.5

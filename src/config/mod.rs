@@ -609,6 +609,30 @@ impl<'de> Deserialize<'de> for Targets {
     }
 }
 
+/// The top-level `seed` of a config's text, and the text without it: a seed above i64::MAX
+/// is a valid u64 (sweeps derive such seeds) but no TOML integer, so the rest is parsed apart.
+pub fn split_seed(text: &str) -> (Option<u64>, String) {
+    let mut seed = None;
+    let mut rest = String::with_capacity(text.len());
+    let mut top = true;
+    for line in text.lines() {
+        let t = line.trim_start();
+        top &= !t.starts_with('[');
+        let value = t
+            .strip_prefix("seed")
+            .map(str::trim_start)
+            .and_then(|v| v.strip_prefix('='));
+        match value {
+            Some(v) if top && seed.is_none() => seed = v.trim().parse::<u64>().ok(),
+            _ => {
+                rest.push_str(line);
+                rest.push('\n');
+            }
+        }
+    }
+    (seed, rest)
+}
+
 /// The absolute folder holding `path`, against which relative paths inside it are resolved.
 pub fn containing_dir(path: &Path) -> Option<PathBuf> {
     let parent = path.parent().filter(|p| !p.as_os_str().is_empty());

@@ -186,10 +186,9 @@ fn last_row(path: &Path) -> Option<serde_json::Map<String, Value>> {
 /// The run's line in the list: key parameters from `config.toml`, results from
 /// `summary.json` (a finished run) or the last row of `timeseries.csv` (one still going).
 pub fn info(index: usize, run: &Run) -> Value {
-    let config: toml::Table = std::fs::read_to_string(run.root.join("config.toml"))
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or_default();
+    let text = std::fs::read_to_string(run.root.join("config.toml")).unwrap_or_default();
+    let (seed, rest) = crate::config::split_seed(&text);
+    let config: toml::Table = rest.parse().unwrap_or_default();
     let c = |section: &str, key: &str| toml_json(toml_at(&config, section, key));
     let summary: Value = std::fs::read(run.root.join("summary.json"))
         .ok()
@@ -203,7 +202,7 @@ pub fn info(index: usize, run: &Run) -> Value {
         "index": index,
         "name": run.name,
         "complete": complete,
-        "seed": toml_json(config.get("seed")),
+        "seed": seed,
         "protocol": c("protocol", "kind"),
         "temperature": c("protocol", "temperature"),
         "max_angle_deg": c("protocol", "max_angle_deg"),
