@@ -256,6 +256,9 @@ async function loadRunData(first) {
   const grew = snaps.length !== view.snapshots.length;
   view.snapshots = snaps;
   view.rows = parseCsv(ts);
+  // Runs whose files were pruned (only tables kept) say so instead of showing empty panels.
+  $("no-snapshots").hidden = view.mode === "live" || snaps.length > 0;
+  $("no-rows").hidden = view.mode === "live" || view.rows.length > 0;
   $("scrub").max = Math.max(0, snaps.length - 1);
   if (first) {
     const [summary, config] = await Promise.all([getJson(`${base}/summary`).catch(() => null), getText(`${base}/config`).catch(() => "")]);
