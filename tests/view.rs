@@ -503,3 +503,16 @@ fn a_speed_limit_holds_the_live_run_to_its_rate() {
     assert!(ran <= 400.0 * seconds + 40.0, "{ran} MCS in {seconds:.2} s");
     assert!(ran >= 0.5 * 400.0 * seconds, "{ran} MCS in {seconds:.2} s");
 }
+
+#[test]
+fn a_seed_beyond_i64_still_lists_the_run_parameters() {
+    // Sweeps derive seeds over the whole u64 range; TOML integers stop at i64::MAX.
+    let tmp = tempfile::tempdir().unwrap();
+    let seed = u64::MAX - 12;
+    make_run(&tmp.path().join("big"), seed);
+    let server = Server::start(&[tmp.path().join("big").to_str().unwrap()]);
+    let runs = server.json("/api/runs");
+    assert_eq!(runs[0]["seed"].as_u64(), Some(seed), "{runs}");
+    assert_eq!(runs[0]["temperature"].as_f64(), Some(0.5), "{runs}");
+    assert_eq!(runs[0]["cycles"], 2, "{runs}");
+}
