@@ -95,6 +95,15 @@ impl Drop for Server {
 }
 
 /// A small finished run (well under a second).
+/// The string field `key` of every object in the JSON array `list`.
+fn strings<'a>(list: &'a Value, key: &str) -> Vec<&'a str> {
+    list.as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v[key].as_str().unwrap())
+        .collect()
+}
+
 fn make_run(out: &Path, seed: u64) {
     let status = froth()
         .args(["run", "--seed", &seed.to_string(), "--out"])
@@ -146,12 +155,7 @@ fn the_runs_and_their_files_are_served_as_they_are_on_disk() {
         .filter(|n| n.ends_with(".npy"))
         .collect();
     on_disk.sort_by_key(|n| n[8..n.len() - 4].parse::<u64>().unwrap());
-    let listed: Vec<&str> = snapshots
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| s["name"].as_str().unwrap())
-        .collect();
+    let listed = strings(&snapshots, "name");
     assert_eq!(listed, on_disk);
     for name in &on_disk {
         let (status, bytes) = server.get(&format!("/api/run/0/snapshot/{name}"));
@@ -188,12 +192,7 @@ fn a_sweep_directory_is_searched_for_its_runs() {
     make_run(&tmp.path().join("sweep/T0.5/rep1"), 2);
     let server = Server::start(&[tmp.path().join("sweep").to_str().unwrap()]);
     let runs = server.json("/api/runs");
-    let names: Vec<&str> = runs
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| r["name"].as_str().unwrap())
-        .collect();
+    let names = strings(&runs, "name");
     assert_eq!(names.len(), 2, "{names:?}");
     assert!(names[0].ends_with("T0.5/rep0") && names[1].ends_with("T0.5/rep1"));
 }
