@@ -96,6 +96,10 @@ class Simulation:
     def save(self, dir: PathLike) -> PathLike:
         """Writes a run directory at ``dir`` (new or empty), as ``froth run`` leaves one;
         unfinished, with a checkpoint that ``froth run --resume`` continues."""
+    def foam_png(self, scale: int = 2) -> bytes:
+        """The foam as a PNG file's bytes (as a snapshot's ``foam_<MCS>.png``), ``scale``
+        pixels a site; Jupyter shows a simulation as this picture."""
+    def _repr_png_(self) -> bytes: ...
     @property
     def lattice(self) -> npt.NDArray[np.uint32]:
         """The lattice ``[y, x]`` as a new uint32 array (y = 0 the bottom row, 0 the cavity)."""

@@ -9,12 +9,13 @@ use std::time::Instant;
 use numpy::ndarray::Array2;
 use numpy::PyArray2;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 
 use froth::config::{Config, ProtocolKind};
 use froth::experiment::output::{read_tracks, snapshot_files};
 use froth::experiment::{self, checkpoint, Advance, Experiment, Logs, RunDir, Summary};
 use froth::experiment::{Timeseries, TrackPoint, Tracks};
+use froth::io::image::foam_png;
 use froth::measure::{cell_shape, cell_stats};
 
 use crate::config::{config_from, PyConfig};
@@ -426,6 +427,24 @@ impl PySimulation {
         let a = Array2::from_shape_vec((g.height(), g.width()), g.interior())
             .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
         Ok(PyArray2::from_owned_array(py, a))
+    }
+
+    /// The foam as a PNG image (the picture a snapshot's `foam_<MCS>.png` holds), each site
+    /// `scale` pixels wide; returns the PNG file's bytes.
+    #[pyo3(signature = (scale = 2))]
+    fn foam_png<'py>(&self, py: Python<'py>, scale: usize) -> PyResult<Bound<'py, PyBytes>> {
+        if !(1..=16).contains(&scale) {
+            return Err(bad_argument(format!(
+                "scale: must be an integer in 1..=16 pixels a site, got {scale}"
+            )));
+        }
+        let bytes = foam_png(&self.exp.sim.grid, &self.exp.sim.cells, scale).map_err(py_err)?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+
+    /// Jupyter shows a simulation as its foam.
+    fn _repr_png_<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        self.foam_png(py, 2)
     }
 
     /// Every cell present, as numpy columns: id, type (0 cavity/medium, 1 bubble, 2 wall),

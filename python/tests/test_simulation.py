@@ -196,3 +196,15 @@ def test_progress_bar_only_when_asked(small, capfd):
     assert capfd.readouterr().err == ""
     sim.run_mcs(20, progress=True)
     assert "20/20" in capfd.readouterr().err
+
+
+def test_foam_picture(small):
+    sim = froth.Simulation(small, seed=1)
+    png = sim.foam_png(scale=3)
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    height, width = sim.shape
+    # The PNG header holds the image's width and height, 3 pixels a site.
+    assert int.from_bytes(png[16:20], "big") == 3 * width and int.from_bytes(png[20:24], "big") == 3 * height
+    assert sim._repr_png_()[:8] == png[:8]
+    with pytest.raises(ValueError, match="scale: must be an integer in 1..=16"):
+        sim.foam_png(scale=0)
