@@ -37,6 +37,10 @@ fn paper_quick_writes_every_figure_and_the_report() {
     let png = std::fs::read(out.join("figures/fig3_tau_vs_angle.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
     let report = std::fs::read_to_string(out.join("reproduction.md")).unwrap();
+    assert!(
+        report.contains("docs/open_question.md"),
+        "the report points to the open question's answer"
+    );
     for needle in [
         "## Claims",
         "| 8 |",

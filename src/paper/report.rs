@@ -414,6 +414,10 @@ fn closing(o: &mut String, c: &Ctx, finals: &[(String, Robust)]) {
         o,
         "\nEvery number in this report is recomputed from the run directories by `froth paper`; rerunning the same command reuses complete runs and rewrites the report."
     );
+    let _ = writeln!(
+        o,
+        "\nThe study's closing question (do the bubbles diffuse under the shear cycles, even where the cavity does not?) is answered apart, in `docs/open_question.md` (`froth sweep examples/open_question.toml`, then `froth effective-temperature`): it needs 100-cycle runs of the thermal control at five temperatures, which this report's runs do not hold."
+    );
 }
 
 /// The claims' rows (one line each, in the order of the returned verdicts) into `o`.
