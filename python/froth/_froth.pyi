@@ -76,6 +76,9 @@ class Simulation:
     def load(dir: PathLike) -> "Simulation":
         """Continues the run saved in ``dir`` (by ``save``, or a stopped ``froth run``) from
         its checkpoint."""
+    def copy(self) -> "Simulation":
+        """An independent copy of the whole state, random stream included: it goes on exactly
+        as this one would (``copy.copy`` and ``copy.deepcopy`` do the same)."""
     def run_mcs(self, n: int, temperature: Optional[float] = None, progress: bool = False) -> None:
         """Runs ``n`` MCS by hand at ``temperature`` (default ``protocol.temperature``), one at
         a time as the protocol does: ``run_mcs(a); run_mcs(b)`` is ``run_mcs(a + b)``."""

@@ -33,6 +33,7 @@ type SnapshotFiles = Vec<(String, Vec<u8>)>;
 /// `substep()`, `cycle()` and `run()`, exactly as `froth run` runs it; `run_mcs`, `slide_to`
 /// and `measure` act by hand, outside the protocol. `save(dir)` writes a run directory.
 #[pyclass(name = "Simulation", module = "froth")]
+#[derive(Clone)]
 pub struct PySimulation {
     exp: Experiment,
     /// Snapshots the protocol asked for, kept for `save`.
@@ -287,6 +288,20 @@ impl PySimulation {
         drop(resumed.logs);
         drop(opened);
         Ok(sim)
+    }
+
+    /// An independent copy of the whole state (lattice, random stream, protocol position,
+    /// rows, snapshots): it goes on exactly as this one would, to branch a trajectory.
+    fn copy(&self) -> Self {
+        self.clone()
+    }
+
+    fn __copy__(&self) -> Self {
+        self.clone()
+    }
+
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.clone()
     }
 
     /// Runs `n` Monte Carlo steps by hand at `temperature` (default: `protocol.temperature`),

@@ -208,3 +208,23 @@ def test_foam_picture(small):
     assert sim._repr_png_()[:8] == png[:8]
     with pytest.raises(ValueError, match="scale: must be an integer in 1..=16"):
         sim.foam_png(scale=0)
+
+
+def test_a_copy_branches_the_trajectory(tmp_path, small):
+    import copy
+
+    a = froth.Simulation(small, seed=5)
+    a.substep()
+    a.run_mcs(7, temperature=0.5)
+    strain = a.strain
+    b = a.copy()
+    c = copy.deepcopy(a)
+    b.slide_to(15.0)
+    b.run_mcs(20, temperature=1.0)
+    assert a.mcs + 20 == b.mcs and a.strain == strain != b.strain, "the copy is independent"
+    assert not np.array_equal(a.lattice, b.lattice)
+    a.run()
+    c.run()
+    a.save(tmp_path / "a")
+    c.save(tmp_path / "c")
+    assert_same_run(tmp_path / "a", tmp_path / "c")

@@ -62,7 +62,9 @@ pub enum Advance {
     Finished,
 }
 
-/// A running experiment: the simulation, the shear position and the measurements so far.
+/// A running experiment: the simulation, the shear position and the measurements so far. A
+/// clone goes on exactly as the original would (the random stream is cloned with it).
+#[derive(Clone)]
 pub struct Experiment {
     pub config: Config,
     pub sim: Simulation,
