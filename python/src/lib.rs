@@ -33,6 +33,21 @@ pub(crate) fn py_err(e: FrothError) -> PyErr {
     }
 }
 
+/// The integer argument `what` in `min..=max`: a `ValueError` naming it and the range when
+/// it is an int outside it, a `TypeError` when it is no int.
+pub(crate) fn unsigned(value: &Bound<'_, PyAny>, what: &str, min: u64, max: u64) -> PyResult<u64> {
+    match value.extract::<u64>() {
+        Ok(v) if (min..=max).contains(&v) => Ok(v),
+        _ if value.is_instance_of::<pyo3::types::PyInt>() => Err(bad_argument(format!(
+            "{what}: must be an integer in {min}..={max}, got {value}"
+        ))),
+        _ => Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "{what}: must be an integer, got {}",
+            value.get_type().name()?
+        ))),
+    }
+}
+
 /// A `ValueError` naming the argument, what it got and what is allowed.
 pub(crate) fn bad_argument(message: impl Into<String>) -> PyErr {
     PyValueError::new_err(message.into())

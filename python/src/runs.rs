@@ -117,12 +117,12 @@ pub fn run_to_dir(
     py: Python<'_>,
     config: Option<&Bound<'_, PyAny>>,
     out: Option<PathBuf>,
-    seed: Option<u64>,
+    seed: Option<&Bound<'_, PyAny>>,
     progress: bool,
 ) -> PyResult<PathBuf> {
     let mut cfg = config_from(config)?.inner;
-    if let Some(s) = seed {
-        cfg.seed = s;
+    if let Some(s) = seed.filter(|s| !s.is_none()) {
+        cfg.seed = crate::unsigned(s, "seed", 0, u64::MAX)?;
     }
     let out = out.unwrap_or_else(|| {
         PathBuf::from("runs").join(format!(
@@ -180,10 +180,14 @@ pub fn sweep_to_dir(
     py: Python<'_>,
     spec: PathBuf,
     out: Option<PathBuf>,
-    jobs: Option<usize>,
+    jobs: Option<&Bound<'_, PyAny>>,
     set: Option<&Bound<'_, PyDict>>,
     progress: bool,
 ) -> PyResult<PathBuf> {
+    let jobs = match jobs.filter(|j| !j.is_none()) {
+        Some(j) => Some(crate::unsigned(j, "jobs", 1, 4096)? as usize),
+        None => None,
+    };
     let mut sweep = SweepSpec::from_file(&spec).map_err(py_err)?;
     if let Some(set) = set {
         sweep
@@ -197,9 +201,6 @@ pub fn sweep_to_dir(
             .map_or_else(|| "sweep".into(), |s| s.to_string_lossy().into_owned());
         PathBuf::from("sweeps").join(stem)
     });
-    if jobs == Some(0) {
-        return Err(crate::bad_argument("jobs: must be at least 1, got 0"));
-    }
     let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let keys = sweep.keys();
     let dir = out.clone();

@@ -21,7 +21,7 @@ use froth::measure::{cell_shape, cell_stats};
 use crate::config::{config_from, PyConfig};
 use crate::convert::{columns, record, to_python};
 use crate::interrupt::{in_slices, Bar};
-use crate::{bad_argument, py_err};
+use crate::{bad_argument, py_err, unsigned};
 
 /// A snapshot's files, named as in `snapshots/`.
 type SnapshotFiles = Vec<(String, Vec<u8>)>;
@@ -118,6 +118,11 @@ impl PySimulation {
         bar.update(self.exp.substeps_done())?;
         bar.close()?;
         result?.map_err(py_err)
+    }
+
+    fn picture<'py>(&self, py: Python<'py>, scale: usize) -> PyResult<Bound<'py, PyBytes>> {
+        let bytes = foam_png(&self.exp.sim.grid, &self.exp.sim.cells, scale).map_err(py_err)?;
+        Ok(PyBytes::new(py, &bytes))
     }
 
     fn last_row<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
@@ -244,11 +249,11 @@ impl PySimulation {
     fn py_new(
         py: Python<'_>,
         config: Option<&Bound<'_, PyAny>>,
-        seed: Option<u64>,
+        seed: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let mut cfg = config_from(config)?.inner;
-        if let Some(s) = seed {
-            cfg.seed = s;
+        if let Some(s) = seed.filter(|s| !s.is_none()) {
+            cfg.seed = unsigned(s, "seed", 0, u64::MAX)?;
         }
         let exp = py.detach(|| Experiment::new(&cfg)).map_err(py_err)?;
         let first = snapshot_files(&exp).map_err(py_err)?;
@@ -311,12 +316,11 @@ impl PySimulation {
     fn run_mcs(
         &mut self,
         py: Python<'_>,
-        n: i64,
+        n: &Bound<'_, PyAny>,
         temperature: Option<f64>,
         progress: bool,
     ) -> PyResult<()> {
-        let n = u64::try_from(n)
-            .map_err(|_| bad_argument(format!("n: must be an integer ≥ 0, got {n}")))?;
+        let n = unsigned(n, "n", 0, u64::MAX)?;
         let t = check_temperature(temperature.unwrap_or(self.exp.config.protocol.temperature))?;
         self.temperature = t;
         let bar = Bar::new(py, progress, n, "MCS")?;
@@ -446,20 +450,22 @@ impl PySimulation {
 
     /// The foam as a PNG image (the picture a snapshot's `foam_<MCS>.png` holds), each site
     /// `scale` pixels wide; returns the PNG file's bytes.
-    #[pyo3(signature = (scale = 2))]
-    fn foam_png<'py>(&self, py: Python<'py>, scale: usize) -> PyResult<Bound<'py, PyBytes>> {
-        if !(1..=16).contains(&scale) {
-            return Err(bad_argument(format!(
-                "scale: must be an integer in 1..=16 pixels a site, got {scale}"
-            )));
-        }
-        let bytes = foam_png(&self.exp.sim.grid, &self.exp.sim.cells, scale).map_err(py_err)?;
-        Ok(PyBytes::new(py, &bytes))
+    #[pyo3(signature = (scale = None))]
+    fn foam_png<'py>(
+        &self,
+        py: Python<'py>,
+        scale: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyBytes>> {
+        let scale = match scale {
+            Some(s) if !s.is_none() => unsigned(s, "scale", 1, 16)?,
+            _ => 2,
+        };
+        self.picture(py, scale as usize)
     }
 
     /// Jupyter shows a simulation as its foam.
     fn _repr_png_<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        self.foam_png(py, 2)
+        self.picture(py, 2)
     }
 
     /// Every cell present, as numpy columns: id, type (0 cavity/medium, 1 bubble, 2 wall),

@@ -35,7 +35,9 @@ def test_sweep_matches_the_cli(froth_bin, tmp_path):
         other = tmp_path / "cli" / "runs" / name / "timeseries.csv"
         assert (run.path / "timeseries.csv").read_bytes() == other.read_bytes(), name
     assert (tmp_path / "py" / "sweep.csv").read_bytes() == (tmp_path / "cli" / "sweep.csv").read_bytes()
-    with pytest.raises(ValueError, match="jobs: must be at least 1"):
+    with pytest.raises(ValueError, match=r"jobs: must be an integer in 1..=4096, got 0"):
         froth.sweep(spec, out=tmp_path / "x", jobs=0)
+    with pytest.raises(ValueError, match=r"jobs: must be an integer in 1..=4096, got -2"):
+        froth.sweep(spec, out=tmp_path / "x", jobs=-2)
     with pytest.raises(ValueError, match="key `protocol.max_angle_deg`"):
         froth.sweep(spec, out=tmp_path / "y", set={"protocol.max_angle_deg": 3.0})

@@ -158,8 +158,19 @@ def test_checkpoint_round_trip(froth_bin, tmp_path, small):
 
 def test_bad_arguments(tmp_path, small):
     sim = froth.Simulation(small, seed=1)
-    with pytest.raises(ValueError, match=r"n: must be an integer ≥ 0, got -1"):
+    with pytest.raises(ValueError, match=r"n: must be an integer in 0..=18446744073709551615, got -1"):
         sim.run_mcs(-1)
+    with pytest.raises(ValueError, match=r"n: must be an integer in 0..=\d+, got 1180591620717411303424"):
+        sim.run_mcs(2**70)
+    with pytest.raises(ValueError, match=r"seed: must be an integer in 0..=18446744073709551615, got -1"):
+        froth.Simulation(small, seed=-1)
+    with pytest.raises(TypeError, match="seed: must be an integer, got str"):
+        froth.Simulation(small, seed="7")
+    with pytest.raises(ValueError, match=r"seed: must be an integer in 0"):
+        froth.run(small, out=tmp_path / "never", seed=2**64)
+    assert not (tmp_path / "never").exists()
+    with pytest.raises(ValueError, match=r"scale: must be an integer in 1..=16, got -1"):
+        sim.foam_png(scale=-1)
     with pytest.raises(ValueError, match=r"temperature: must be a finite number ≥ 0, got -0.5"):
         sim.run_mcs(1, temperature=-0.5)
     with pytest.raises(ValueError, match="temperature"):
@@ -206,7 +217,7 @@ def test_foam_picture(small):
     # The PNG header holds the image's width and height, 3 pixels a site.
     assert int.from_bytes(png[16:20], "big") == 3 * width and int.from_bytes(png[20:24], "big") == 3 * height
     assert sim._repr_png_()[:8] == png[:8]
-    with pytest.raises(ValueError, match="scale: must be an integer in 1..=16"):
+    with pytest.raises(ValueError, match=r"scale: must be an integer in 1..=16, got 0"):
         sim.foam_png(scale=0)
 
 
