@@ -114,13 +114,14 @@ impl Corners<'_> {
         } else {
             y
         };
-        self.grid.get(x % self.width, y as usize)
+        debug_assert!(x < self.width, "callers pass x already wrapped");
+        self.grid.get(x, y as usize)
     }
 
     /// The ids of the four sites round corner (cx, r), counter-clockwise from the lower left.
     fn around(&self, cx: usize, r: usize) -> [u32; 4] {
         let cy = r as isize - isize::from(!self.periodic_y);
-        let x1 = (cx + 1) % self.width;
+        let x1 = self.east(cx);
         [
             self.site(cx, cy),
             self.site(x1, cy),
@@ -144,22 +145,41 @@ impl Corners<'_> {
         match d {
             E => 2 * (r * w + cx),
             N => 2 * (r * w + cx) + 1,
-            W => 2 * (r * w + (cx + w - 1) % w),
-            _ => 2 * (((r + rows - 1) % rows) * w + cx) + 1,
+            W => 2 * (r * w + self.west(cx)),
+            _ => 2 * ((if r == 0 { rows - 1 } else { r - 1 }) * w + cx) + 1,
         }
     }
 
     /// The corner across dual edge `d` of corner (cx, r); `None` off the lattice's corner rows.
     fn step(&self, cx: usize, r: usize, d: usize) -> Option<(usize, usize)> {
-        let (w, rows) = (self.width, self.rows);
+        let rows = self.rows;
         match d {
-            E => Some(((cx + 1) % w, r)),
-            W => Some(((cx + w - 1) % w, r)),
+            E => Some((self.east(cx), r)),
+            W => Some((self.west(cx), r)),
             N if r + 1 < rows => Some((cx, r + 1)),
             N if self.periodic_y => Some((cx, 0)),
             S if r > 0 => Some((cx, r - 1)),
             S if self.periodic_y => Some((cx, rows - 1)),
             _ => None,
+        }
+    }
+
+    /// The column east of `cx`, x periodic (a compare, not a division: this walk is the
+    /// measurement's costliest pass).
+    fn east(&self, cx: usize) -> usize {
+        if cx + 1 == self.width {
+            0
+        } else {
+            cx + 1
+        }
+    }
+
+    /// The column west of `cx`, x periodic.
+    fn west(&self, cx: usize) -> usize {
+        if cx == 0 {
+            self.width - 1
+        } else {
+            cx - 1
         }
     }
 
