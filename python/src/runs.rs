@@ -101,12 +101,21 @@ fn in_background<T: Send + 'static>(
     }
 }
 
-/// What a run's outcome means to Python: the directory, or the stop that ended it.
-fn outcome(outcome: Outcome, out: PathBuf) -> froth::Result<PathBuf> {
-    match outcome {
-        Outcome::Complete(_) | Outcome::AlreadyComplete => Ok(out),
-        Outcome::Interrupted { .. } => Ok(out),
-    }
+/// Runs `start` with hooks that send its progress to `tx` and stop on `stop`; a stopped run
+/// has checkpointed, and the caller raises the interrupt.
+fn with_hooks<T>(
+    stop: &Stop,
+    tx: &Sender<Message<T>>,
+    start: impl FnOnce(Hooks) -> froth::Result<Outcome>,
+) -> froth::Result<()> {
+    let mut on_progress = |p: &experiment::Progress| {
+        let _ = tx.send(Message::Progress(p.substep, p.substeps_total));
+    };
+    let hooks = Hooks {
+        on_progress: &mut on_progress,
+        stop,
+    };
+    start(hooks).map(|_| ())
 }
 
 /// Runs `config` into the run directory `out` exactly as `froth run` does (default
@@ -134,14 +143,8 @@ pub fn run_to_dir(
     let dir = out.clone();
     let unit = unit_of(&cfg);
     in_background(py, progress, unit, &out, move |stop, tx| {
-        let mut on_progress = |p: &experiment::Progress| {
-            let _ = tx.send(Message::Progress(p.substep, p.substeps_total));
-        };
-        let hooks = Hooks {
-            on_progress: &mut on_progress,
-            stop,
-        };
-        outcome(experiment::run(&cfg, &dir, hooks)?, dir)
+        with_hooks(stop, tx, |hooks| experiment::run(&cfg, &dir, hooks))?;
+        Ok(dir)
     })
 }
 
@@ -160,14 +163,8 @@ fn unit_of(cfg: &froth::Config) -> &'static str {
 pub fn resume_dir(py: Python<'_>, dir: PathBuf, progress: bool) -> PyResult<PathBuf> {
     let out = dir.clone();
     in_background(py, progress, "measurements", &dir, move |stop, tx| {
-        let mut on_progress = |p: &experiment::Progress| {
-            let _ = tx.send(Message::Progress(p.substep, p.substeps_total));
-        };
-        let hooks = Hooks {
-            on_progress: &mut on_progress,
-            stop,
-        };
-        outcome(experiment::resume(&out, hooks)?, out)
+        with_hooks(stop, tx, |hooks| experiment::resume(&out, hooks))?;
+        Ok(out)
     })
 }
 

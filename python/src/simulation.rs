@@ -13,8 +13,8 @@ use pyo3::types::{PyBytes, PyDict};
 
 use froth::config::{Config, ProtocolKind};
 use froth::experiment::output::{read_tracks, snapshot_files};
+use froth::experiment::TrackPoint;
 use froth::experiment::{self, checkpoint, Advance, Experiment, Logs, RunDir, Summary};
-use froth::experiment::{Timeseries, TrackPoint, Tracks};
 use froth::io::image::foam_png;
 use froth::measure::{cell_shape, cell_stats};
 
@@ -99,10 +99,7 @@ impl PySimulation {
                 let advance = exp.advance(0, &mut |_, _| {}, &pause);
                 tracks.extend(exp.take_tracks());
                 done.store(exp.substeps_done(), Ordering::Relaxed);
-                let measured = advance == Advance::Measured;
-                if (advance == Advance::Snapshot || measured && exp.snapshot_due())
-                    && !exp.finished()
-                {
+                if exp.snapshot_after(advance) {
                     match snapshot_files(exp) {
                         Ok(files) => snapshots.push(files),
                         Err(e) => return Some(Err(e)),
@@ -200,13 +197,7 @@ fn write_run(sim: &PySimulation, root: &Path) -> froth::Result<()> {
     for files in &sim.snapshots {
         dir.write_snapshot_files(files)?;
     }
-    let timeseries = Timeseries::create(root, &exp.rows)?;
-    let tracks = if exp.config.output.tracks {
-        Some(Tracks::create(root, &sim.tracks)?)
-    } else {
-        None
-    };
-    let mut logs = Logs { timeseries, tracks };
+    let mut logs = Logs::write(root, &exp.config, &exp.rows, &sim.tracks)?;
     if exp.finished() {
         experiment::finish(&dir, exp, &mut logs, sim.seconds)?;
     } else {

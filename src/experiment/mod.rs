@@ -180,9 +180,21 @@ impl Experiment {
         self.program.len() + u64::from(self.config.protocol.kind == ProtocolKind::Stages)
     }
 
+    /// Whether the run keeps a snapshot where [`advance`](Self::advance) just stopped: at a
+    /// snapshot step, or after a measurement [`snapshot_due`](Self::snapshot_due); never at the
+    /// end, whose snapshot the finished run writes.
+    pub fn snapshot_after(&self, advance: Advance) -> bool {
+        let due = match advance {
+            Advance::Snapshot => true,
+            Advance::Measured => self.snapshot_due(),
+            Advance::Paused | Advance::Finished => false,
+        };
+        due && !self.finished()
+    }
+
     /// Whether the measurement just made is one to keep a snapshot of: every `snapshot_every`
     /// cycles, or coarsening measurements (a stage protocol has snapshot steps instead).
-    pub fn snapshot_due(&self) -> bool {
+    fn snapshot_due(&self) -> bool {
         let every = self.config.output.snapshot_every;
         let done = self.substeps_done;
         every > 0
@@ -556,10 +568,21 @@ pub struct Logs {
 impl Logs {
     /// New files in `root` holding what `exp` has measured so far.
     pub fn create(root: &Path, exp: &mut Experiment) -> Result<Self> {
-        let timeseries = Timeseries::create(root, &exp.rows)?;
         let points = exp.take_tracks();
-        let tracks = if exp.config.output.tracks {
-            Some(Tracks::create(root, &points)?)
+        Self::write(root, &exp.config, &exp.rows, &points)
+    }
+
+    /// New files in `root` holding `rows` and, when `config` keeps tracks, the track points
+    /// `points` (a simulation that kept its own, or none).
+    pub fn write(
+        root: &Path,
+        config: &Config,
+        rows: &[Row],
+        points: &[TrackPoint],
+    ) -> Result<Self> {
+        let timeseries = Timeseries::create(root, rows)?;
+        let tracks = if config.output.tracks {
+            Some(Tracks::create(root, points)?)
         } else {
             None
         };
@@ -619,8 +642,7 @@ fn drive(
         let done = exp.substeps_done();
         let cycle = done / 4;
         let measured = advance == Advance::Measured;
-        let snapshot = advance == Advance::Snapshot || measured && exp.snapshot_due();
-        if snapshot && !exp.finished() {
+        if exp.snapshot_after(advance) {
             dir.write_snapshot(&exp)?;
         }
         let stopping = stop.requested() && !exp.finished();

@@ -17,7 +17,7 @@ use serde::Serialize;
 use crate::config::Config;
 use crate::engine::Simulation;
 use crate::error::Result;
-use crate::experiment::{Advance, Experiment, Logs, Phase, Row, RunDir, Timeseries};
+use crate::experiment::{Advance, Experiment, Logs, Phase, Row, RunDir};
 use crate::io::npy::encode_labels;
 use crate::protocol::Step;
 
@@ -535,10 +535,8 @@ impl Engine {
                 &encode_labels(&self.initial, w, h)?,
             )?;
         }
-        let mut logs = Logs {
-            timeseries: Timeseries::create(&root, &exp.rows)?,
-            tracks: None,
-        };
+        // Live mode keeps no tracks (`output.tracks` is off in its config).
+        let mut logs = Logs::write(&root, &exp.config, &exp.rows, &[])?;
         // Written as a finished run is: the snapshot now, the foam table, summary and meta.
         crate::experiment::finish(&dir, exp, &mut logs, self.running_seconds)?;
         Ok(root)
