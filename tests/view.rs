@@ -304,25 +304,24 @@ fn bad_command_lines_get_one_line_and_exit_code_2() {
     }
 }
 
-fn live_server(save: &Path) -> Server {
-    Server::start(&[
-        "--live",
-        "--seed",
-        "3",
-        "--every",
-        "1",
-        "--measure-every",
-        "20",
-        "--save-dir",
-        save.to_str().unwrap(),
+/// `froth view --live` on a small foam with a long protocol, saving into `save`, with the
+/// command-line `options` besides.
+fn live_server(save: &Path, options: &[&str]) -> Server {
+    let mut args = vec!["--live", "--save-dir", save.to_str().unwrap()];
+    args.extend_from_slice(options);
+    args.extend_from_slice(&[
         "--set",
         "foam.bubbles_x=10",
         "--set",
         "foam.bubbles_y=10",
         "--set",
         "protocol.cycles=100000",
-    ])
+    ]);
+    Server::start(&args)
 }
+
+/// The options of the live runs the controls are tried on: a frame every MCS, a row every 20.
+const STEERED: [&str; 6] = ["--seed", "3", "--every", "1", "--measure-every", "20"];
 
 /// Polls `/api/live/state` until `done` holds (or 10 s pass).
 fn wait_for(server: &Server, what: &str, done: impl Fn(&Value) -> bool) -> Value {
@@ -340,7 +339,7 @@ fn wait_for(server: &Server, what: &str, done: impl Fn(&Value) -> bool) -> Value
 #[test]
 fn stalled_and_vanished_clients_do_not_hold_the_simulation_back() {
     let tmp = tempfile::tempdir().unwrap();
-    let server = live_server(tmp.path());
+    let server = live_server(tmp.path(), &STEERED);
     let port = server.port;
     let mcs = |s: &Value| s["mcs"].as_u64().unwrap();
     let first = wait_for(&server, "the run starts", |s| mcs(s) > 0);
@@ -385,7 +384,7 @@ fn stalled_and_vanished_clients_do_not_hold_the_simulation_back() {
 #[test]
 fn live_controls_steer_the_run_and_bad_ones_get_400() {
     let tmp = tempfile::tempdir().unwrap();
-    let server = live_server(tmp.path());
+    let server = live_server(tmp.path(), &STEERED);
     wait_for(&server, "the run starts", |s| s["mcs"].as_u64() > Some(0));
     let json = "application/json";
     for (target, body, want) in [
@@ -476,21 +475,10 @@ fn live_controls_steer_the_run_and_bad_ones_get_400() {
 #[test]
 fn a_speed_limit_holds_the_live_run_to_its_rate() {
     let tmp = tempfile::tempdir().unwrap();
-    let server = Server::start(&[
-        "--live",
-        "--every",
-        "10",
-        "--max-mcs-per-second",
-        "400",
-        "--save-dir",
-        tmp.path().to_str().unwrap(),
-        "--set",
-        "foam.bubbles_x=10",
-        "--set",
-        "foam.bubbles_y=10",
-        "--set",
-        "protocol.cycles=100000",
-    ]);
+    let server = live_server(
+        tmp.path(),
+        &["--every", "10", "--max-mcs-per-second", "400"],
+    );
     let first = wait_for(&server, "the run starts", |s| s["mcs"].as_u64() > Some(0));
     let start = Instant::now();
     std::thread::sleep(Duration::from_millis(1500));
