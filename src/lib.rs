@@ -13,6 +13,7 @@ pub mod engine;
 pub mod error;
 pub mod experiment;
 pub mod fit;
+pub mod geometry;
 pub mod hamiltonian;
 pub mod init;
 pub mod io;

@@ -8,7 +8,8 @@ mod common;
 
 use common::process::{assert_same_run, froth};
 use froth::experiment::output::{read_rows, read_summary};
-use froth::experiment::{Hooks, Outcome, Phase, Progress};
+use froth::experiment::{Hooks, Outcome, Progress};
+use froth::protocol::Phase;
 use froth::Config;
 
 /// A dry periodic foam of `bubbles` Voronoi bubbles on `side`², no area constraint, kept

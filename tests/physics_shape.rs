@@ -1,8 +1,7 @@
 //! Eccentricity and moments of rasterised shapes against their formulas.
 
 use approx::assert_abs_diff_eq;
-use froth::config::CavityShape;
-use froth::init::{rasterise, CavityOutline};
+use froth::geometry::{rasterise, CavityOutline, CavityShape};
 use froth::measure::shape_of_sites;
 
 #[test]

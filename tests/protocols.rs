@@ -147,8 +147,8 @@ fn steady_shear_strain_grows_by_the_rate_every_mcs() {
         rows.last().unwrap().strain > 2.0,
         "past any angle of the cycles"
     );
-    assert_eq!(rows[1].phase, froth::experiment::Phase::Hold);
-    assert_eq!(rows[4].phase, froth::experiment::Phase::Shear);
+    assert_eq!(rows[1].phase, froth::protocol::Phase::Hold);
+    assert_eq!(rows[4].phase, froth::protocol::Phase::Shear);
     // The lattice slid as the strain says: its rows hold the bubbles' sites, only moved.
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(tmp.path().join("summary.json")).unwrap()).unwrap();
@@ -173,7 +173,7 @@ fn oscillatory_shear_follows_its_sine_and_repeats_count_passes() {
     let rows = read_rows(tmp.path()).unwrap();
     let osc: Vec<_> = rows
         .iter()
-        .filter(|r| r.phase == froth::experiment::Phase::Oscillate)
+        .filter(|r| r.phase == froth::protocol::Phase::Oscillate)
         .collect();
     assert_eq!(osc.len(), 3 * (16 + 1));
     for r in &osc {
@@ -198,7 +198,7 @@ fn oscillatory_shear_follows_its_sine_and_repeats_count_passes() {
     assert!((last.strain - want).abs() < 1e-12, "{last:?}");
     assert_eq!(
         last.phase,
-        froth::experiment::Phase::Slide,
+        froth::protocol::Phase::Slide,
         "as the step before it"
     );
 }
@@ -355,7 +355,7 @@ fn the_stage_examples_run_and_show_their_mechanics() {
     let (rows, _) = run("step_strain.toml");
     let held: Vec<&froth::experiment::Row> = rows
         .iter()
-        .filter(|r| r.strain > 0.0 && r.phase == froth::experiment::Phase::Hold)
+        .filter(|r| r.strain > 0.0 && r.phase == froth::protocol::Phase::Hold)
         .collect();
     assert_eq!(held.len(), 80);
     let (first, last) = (-held[0].stress_xy, -held[79].stress_xy);

@@ -7,16 +7,7 @@ use super::{
     Arrangement, BoundaryY, CavityShape, Config, FitPoints, InitSource, MsdPoints, ProtocolConfig,
     ProtocolKind, Sampler, Spacing, TargetRule, Targets,
 };
-
-/// A TOML float literal that parses back to exactly `v`.
-pub(crate) fn float(v: f64) -> String {
-    let s = format!("{v:?}");
-    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
-        s
-    } else {
-        format!("{s}.0")
-    }
-}
+use crate::io::toml_float as float;
 
 fn string(s: &str) -> String {
     toml::Value::String(s.to_string()).to_string()

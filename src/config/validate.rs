@@ -333,7 +333,7 @@ pub(super) fn describe_toml_error(e: &toml::de::Error, text: &str, file: &str) -
 fn check_fits(c: &Config, file: &str) -> Result<()> {
     let f = &c.foam;
     let (w, h) = f.lattice_size();
-    let pad = crate::init::stencil_pad(c);
+    let pad = crate::geometry::stencil_pad(c.model.neighbor_order, c.model.copy_order);
     for (key, side, n) in [
         ("foam.bubbles_x", w, f.bubbles_x),
         ("foam.bubbles_y", h, f.bubbles_y),
@@ -350,7 +350,7 @@ fn check_fits(c: &Config, file: &str) -> Result<()> {
     }
     let cav = &c.cavity;
     if cav.area_ratio > 0.0 {
-        let outline = crate::init::CavityOutline::new(
+        let outline = crate::geometry::CavityOutline::new(
             cav.shape,
             cav.area_ratio * f.bubble_area as f64,
             cav.aspect,

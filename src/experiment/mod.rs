@@ -22,12 +22,12 @@ use crate::config::{Config, ProtocolKind};
 use crate::engine::Simulation;
 use crate::error::Result;
 use crate::init;
-use crate::protocol::{increment, Label, Program, Step};
+use crate::protocol::{increment, Label, Phase, Program, Step};
 use crate::shear::ShearState;
 use crate::stop::Stop;
 
 pub use output::{Meta, RunDir, Summary, Timeseries, Tracks};
-pub use record::{Census, Phase, Recorder, Row};
+pub use record::{Census, Recorder, Row};
 pub use tracks::{TrackPoint, Tracker};
 
 /// What a progress display is told after every sub-step.

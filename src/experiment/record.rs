@@ -8,25 +8,7 @@ use crate::measure::texture::{elastic_strain, texture_of, Sym2};
 use crate::measure::topology::{topology, Topology};
 use crate::measure::{cell_shape, changed_pairs, contact_pairs, foam_health};
 use crate::measure::{cell_stats, CellStats};
-
-/// Where in the protocol a measurement was taken.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Phase {
-    Start,
-    Hot,
-    Cold,
-    /// A coarsening run's MCS, all at its one temperature, or a hold stage's.
-    Hold,
-    /// A slide stage's (its increments and the MCS after them).
-    Slide,
-    /// A steady shear stage's.
-    Shear,
-    /// An oscillatory shear stage's.
-    Oscillate,
-    /// Taken by hand (the Python API's `measure()`), outside the protocol.
-    Manual,
-}
+use crate::protocol::Phase;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Row {

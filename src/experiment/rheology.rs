@@ -18,7 +18,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Phase, Row};
+use super::Row;
+use crate::protocol::Phase;
 
 /// The share of the sheared strain range the elastic fit uses.
 pub const ELASTIC_SHARE: f64 = 0.05;

@@ -1,13 +1,13 @@
 //! The initial foam: seeded bubbles (hexagonal or disordered Voronoi) around a centred cavity
 //! of prescribed shape, healed by a short relaxation; or a user's labelled lattice.
 
-pub mod cavity;
 pub mod seeds;
 
 use crate::cells::{kind, Cells};
 use crate::config::{Arrangement, Config, InitSource, TargetRule, Targets};
 use crate::engine::Simulation;
 use crate::error::{FrothError, Result};
+use crate::geometry::{rasterise, stencil_pad, CavityOutline};
 use crate::hamiltonian::{Adhesion, AreaConstraint, Hamiltonian};
 use crate::io::npy::{read_labels, read_values, Labels};
 use crate::io::png_labels::read_png_labels;
@@ -15,8 +15,6 @@ use crate::lattice::{BoundaryY, Grid, Neighborhood};
 use crate::measure::connectivity::component_labels;
 use crate::measure::foam_health;
 use crate::rng::{derive_seed, stream, stream_rng};
-
-pub use cavity::{rasterise, CavityOutline};
 
 /// Largest relative deviation of a bubble's area from its target accepted after relaxation.
 pub const AREA_TOLERANCE: f64 = 0.05;
@@ -47,13 +45,6 @@ pub fn hamiltonian(config: &Config, grid: &Grid) -> Hamiltonian {
     }
 }
 
-/// Ghost/wall depth a config needs.
-pub fn stencil_pad(config: &Config) -> usize {
-    let e = Neighborhood::new(config.model.neighbor_order).expect("validated neighbor_order");
-    let c = Neighborhood::new(config.model.copy_order).expect("validated copy_order");
-    e.reach().max(c.reach())
-}
-
 /// A simulation over `labels` (ids `0..n`; id 0 the cavity/medium, the others bubbles).
 /// `n` is one more than the largest label unless `n_cells` says more.
 pub fn assemble(
@@ -62,7 +53,7 @@ pub fn assemble(
     n_cells: Option<usize>,
     seed: u64,
 ) -> Result<Simulation> {
-    let pad = stencil_pad(config);
+    let pad = stencil_pad(config.model.neighbor_order, config.model.copy_order);
     if labels.width <= 2 * pad || labels.height <= 2 * pad {
         return Err(FrothError::Init(format!(
             "a {}×{} lattice is too small for neighbour order {} / copy order {}: each side must exceed {}",

@@ -3,14 +3,6 @@
 use rand::RngExt;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-/// Lattice size for `nx × ny` hexagonal bubbles of `area` sites.
-pub fn hexagonal_dimensions(nx: usize, ny: usize, area: f64) -> (usize, usize) {
-    let a = (2.0 * area / 3f64.sqrt()).sqrt();
-    let w = (nx as f64 * a).round().max(1.0) as usize;
-    let h = (ny as f64 * a * 3f64.sqrt() / 2.0).round().max(1.0) as usize;
-    (w, h)
-}
-
 /// Seeds on a triangular lattice filling `width × height`: every other row shifted by half.
 pub fn hexagonal_seeds(nx: usize, ny: usize, width: usize, height: usize) -> Vec<(f64, f64)> {
     let (sx, sy) = (width as f64 / nx as f64, height as f64 / ny as f64);

@@ -60,3 +60,13 @@ pub fn json_bytes<T: Serialize>(value: &T) -> Result<Vec<u8>> {
     v.push(b'\n');
     Ok(v)
 }
+
+/// A TOML float literal that parses back to exactly `v`.
+pub(crate) fn toml_float(v: f64) -> String {
+    let s = format!("{v:?}");
+    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}

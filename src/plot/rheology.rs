@@ -34,7 +34,7 @@ pub fn rheology_figure(rows: &[Row], summary: Option<&Summary>) -> Figure {
         // The fit is reckoned from where shear began: draw it from that row.
         let origin = rows
             .iter()
-            .position(|r| r.phase == crate::experiment::Phase::Shear)
+            .position(|r| r.phase == crate::protocol::Phase::Shear)
             .map(|i| &rows[i.saturating_sub(1)]);
         if let (Some(o), Some(g), Some(p), Some(y)) =
             (origin, rh.modulus, rh.plateau_stress, rh.yield_strain)

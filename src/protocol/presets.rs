@@ -1,10 +1,9 @@
 //! The protocols a run config names by kind, as programs of steps: the study's shear cycles,
 //! coarsening, and a list of stages as written.
 
-use super::program::{Drive, Label, Node, Program, Step};
+use super::program::{Drive, Label, Node, Phase, Program, Step};
 use super::stage::{SlideTarget, Stage};
-use crate::config::{ProtocolConfig, ProtocolKind, Spacing};
-use crate::experiment::Phase;
+use super::table::{ProtocolConfig, ProtocolKind, Spacing};
 use crate::shear::{cycle_legs, increment_strain};
 
 /// The program of a `[protocol]` table.

@@ -2,8 +2,28 @@
 //! million cycles costs no memory and a position is one number, the index of the step in the
 //! protocol read out in full.
 
+use serde::{Deserialize, Serialize};
+
 use super::stage::SlideTarget;
-use crate::experiment::Phase;
+
+/// Where in the protocol a measurement was taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Phase {
+    Start,
+    Hot,
+    Cold,
+    /// A coarsening run's MCS, all at its one temperature, or a hold stage's.
+    Hold,
+    /// A slide stage's (its increments and the MCS after them).
+    Slide,
+    /// A steady shear stage's.
+    Shear,
+    /// An oscillatory shear stage's.
+    Oscillate,
+    /// Taken by hand (the Python API's `measure()`), outside the protocol.
+    Manual,
+}
 
 /// What rows measured in (or right after) a step say: their phase and temperature columns.
 #[derive(Debug, Clone, Copy, PartialEq)]

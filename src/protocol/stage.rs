@@ -15,8 +15,8 @@
 
 use std::fmt::Write;
 
-use crate::config::toml_float as float;
 use crate::error::{FrothError, Result};
+use crate::io::toml_float as float;
 
 /// Where a slide goes: an absolute or relative angle (degrees, tan of it the strain) or strain.
 #[derive(Debug, Clone, Copy, PartialEq)]

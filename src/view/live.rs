@@ -17,9 +17,9 @@ use serde::Serialize;
 use crate::config::Config;
 use crate::engine::Simulation;
 use crate::error::Result;
-use crate::experiment::{Advance, Experiment, Logs, Phase, Row, RunDir};
+use crate::experiment::{Advance, Experiment, Logs, Row, RunDir};
 use crate::io::npy::encode_labels;
-use crate::protocol::Step;
+use crate::protocol::{Phase, Step};
 
 /// How live mode streams, measures and saves.
 #[derive(Debug, Clone)]

@@ -1,6 +1,13 @@
 //! Rasterised cavity shapes, centred in the lattice.
 
-use crate::config::CavityShape;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CavityShape {
+    Ellipse,
+    Rectangle,
+}
 
 /// A cavity outline in lattice units: sites whose centre `(x + ½, y + ½)` lies inside belong to it.
 #[derive(Debug, Clone, Copy)]

@@ -1,0 +1,24 @@
+//! Lattice geometry that the config's checks and the initial foam both compute: the depth of
+//! the stencils' boundary layers, the lattice that fits hexagonal bubbles, and the cavity's
+//! outline and mask.
+
+mod cavity;
+
+pub use cavity::{rasterise, CavityOutline, CavityShape};
+
+use crate::lattice::Neighborhood;
+
+/// Ghost/wall depth the stencils of `neighbor_order` (energy) and `copy_order` need.
+pub fn stencil_pad(neighbor_order: usize, copy_order: usize) -> usize {
+    let e = Neighborhood::new(neighbor_order).expect("validated neighbor_order");
+    let c = Neighborhood::new(copy_order).expect("validated copy_order");
+    e.reach().max(c.reach())
+}
+
+/// Lattice size for `nx × ny` hexagonal bubbles of `area` sites.
+pub fn hexagonal_dimensions(nx: usize, ny: usize, area: f64) -> (usize, usize) {
+    let a = (2.0 * area / 3f64.sqrt()).sqrt();
+    let w = (nx as f64 * a).round().max(1.0) as usize;
+    let h = (ny as f64 * a * 3f64.sqrt() / 2.0).round().max(1.0) as usize;
+    (w, h)
+}
