@@ -1,10 +1,58 @@
 //! froth: a fast, reproducible simulator of two-dimensional liquid foams with the extended
 //! large-Q Potts model (Cellular Potts Model).
 //!
-//! The library is organised by concept: [`lattice`] (storage and stencils), [`hamiltonian`]
-//! (one energy term per file), [`engine`] (Metropolis dynamics), [`init`] (initial foams),
-//! [`shear`] (the shear protocol), [`measure`] (pure functions of the lattice), [`experiment`]
-//! (the study's protocol and its run directory), [`io`] and [`config`].
+//! # Module map
+//!
+//! The modules stand on floors, to be read bottom to top: a module names only modules on
+//! floors below its own, never one beside or above it, so each floor is read knowing only the
+//! floors under it (`tests/module_graph.rs` reads this map and checks every path of `src/`
+//! against it).
+//!
+//! Floor 1, foundations:
+//! - [`error`]: the library's errors, bad input told apart from failures of the machine.
+//! - [`rng`]: seed derivation, every random stream a pure function of the seed and its index.
+//! - [`stop`]: requests to stop a running experiment early, at a point it can resume from.
+//! - [`cells`]: the cell table, type, area and target area of every cell id.
+//! - [`lattice`]: the square lattice, id storage with boundary layers, neighbour stencils.
+//! - [`fit`]: least-squares fits, lines, exponential relaxation, mean squared displacement.
+//!
+//! Floor 2, on the lattice:
+//! - [`hamiltonian`]: the extended large-Q Potts energy, one term per file.
+//! - [`shear`]: the shear of the lattice, rows sliding by a linear displacement profile.
+//! - [`measure`]: measurements, pure functions of the lattice and cell table.
+//! - [`io`]: files in and out, atomic writes, numpy label fields, pictures, tables, TOML floats.
+//! - [`geometry`]: shapes the config checks and the initial foam both build, the stencil's
+//!   pad, cavity outlines, hexagonal lattice sizes.
+//!
+//! Floor 3, what runs:
+//! - [`engine`]: Metropolis dynamics, the samplers over one Markov chain.
+//! - [`protocol`]: what a run does over time, as data, stages, programs, the presets and
+//!   phases, and the `[protocol]` table that names them.
+//!
+//! Floor 4, the run config:
+//! - [`config`]: the run configuration, defaults, parsing, validation, TOML rendering.
+//!
+//! Floor 5, the initial foam:
+//! - [`init`]: the initial foam, seeded bubbles around a cavity or a user's labelled lattice.
+//!
+//! Floor 6, the experiment:
+//! - [`experiment`]: the driver over a program, measured into a run directory, resumable.
+//!
+//! Floor 7, tools over runs:
+//! - [`plot`]: figures, charts, foam panels, the GIF of a shear cycle.
+//! - [`sweep`]: parameter sweeps, grid × seeds in parallel, shards, aggregation.
+//! - [`bench`]: `froth bench`, fixed workloads timed on the engine.
+//! - [`view`]: `froth view`, the web server that plays a run or steers a live one.
+//!
+//! Floor 8, the regime map:
+//! - [`regime`]: `froth calibrate`, the regime map, its criterion, heat maps and report.
+//!
+//! Floor 9, the study:
+//! - [`paper`]: `froth paper`, every run behind the study's figures and its report.
+//!
+//! Floor 10, the binary:
+//! - `cli` (`src/main.rs`, `src/cli`): the command line, arguments into settings, then the
+//!   library.
 
 pub mod bench;
 pub mod cells;
