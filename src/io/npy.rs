@@ -51,6 +51,18 @@ fn bad(path: &Path, message: impl Into<String>) -> FrothError {
     }
 }
 
+/// npyz's reason a file is no `.npy`, in one line: for a header it cannot parse it goes on to
+/// quote the header over several lines, whatever bytes it holds, after a ` --> ` position.
+fn not_npy(e: std::io::Error) -> String {
+    let e = e.to_string();
+    let reason = e.lines().next().unwrap_or_default();
+    let reason = reason.split(" --> ").next().unwrap_or_default();
+    format!(
+        "not a valid .npy file: {}",
+        reason.trim_end_matches([' ', ':'])
+    )
+}
+
 /// Reads a 2-D integer array (any unsigned or signed integer dtype with non-negative values
 /// below 2^32), C or Fortran order.
 pub fn read_labels(path: &Path) -> Result<Labels> {
@@ -60,7 +72,7 @@ pub fn read_labels(path: &Path) -> Result<Labels> {
 
 /// Decodes `.npy` bytes into labels; the error says what is wrong with the file.
 pub fn decode_labels(bytes: &[u8]) -> std::result::Result<Labels, String> {
-    let npy = npyz::NpyFile::new(bytes).map_err(|e| format!("not a valid .npy file: {e}"))?;
+    let npy = npyz::NpyFile::new(bytes).map_err(not_npy)?;
     let shape = npy.shape().to_vec();
     if shape.len() != 2 {
         return Err(format!(
@@ -159,7 +171,7 @@ pub fn read_values(path: &Path) -> Result<Vec<f64>> {
 
 /// Decodes `.npy` bytes holding a 1-D numeric array.
 pub fn decode_values(bytes: &[u8]) -> std::result::Result<Vec<f64>, String> {
-    let npy = npyz::NpyFile::new(bytes).map_err(|e| format!("not a valid .npy file: {e}"))?;
+    let npy = npyz::NpyFile::new(bytes).map_err(not_npy)?;
     let shape = npy.shape().to_vec();
     if shape.len() != 1 {
         return Err(format!(
