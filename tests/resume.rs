@@ -7,7 +7,7 @@ use std::time::Duration;
 
 mod common;
 
-use common::process::{assert_same_run, froth, run_to_end, start_run};
+use common::process::{assert_same_run, finish, froth, run_to_end, start_run};
 
 fn config(dir: &Path) -> PathBuf {
     let path = dir.join("long.toml");
@@ -55,6 +55,9 @@ fn killed_and_resumed_runs_are_byte_identical() {
     assert!(again.success(), "resuming a complete run is a no-op");
 }
 
+/// SIGINT 100 ms after the run has started (its first checkpoint, at MCS 0, is there). A run
+/// that finished before its signal (exit 0: a fast machine, or a test process held up) is
+/// tried again with the signal at once, when all 30 cycles are still ahead.
 #[cfg(unix)]
 #[test]
 fn ctrl_c_checkpoints_and_exits_130_then_resumes_identically() {
@@ -62,30 +65,41 @@ fn ctrl_c_checkpoints_and_exits_130_then_resumes_identically() {
     let cfg = config(tmp.path());
     let reference = tmp.path().join("reference");
     run_to_end(&cfg, &reference);
-    let out = tmp.path().join("interrupted");
-    let mut child = start_run(&cfg, &out, &[]);
-    std::thread::sleep(Duration::from_millis(100));
-    let pid = child.id().to_string();
-    assert!(Command::new("kill")
-        .args(["-INT", &pid])
-        .status()
-        .unwrap()
-        .success());
-    let status = child.wait().unwrap();
-    if status.code() == Some(0) {
-        return; // finished before the signal: nothing to test on this machine's speed
-    }
-    assert_eq!(status.code(), Some(130));
+    let mut finished_first = Vec::new();
+    let out = loop {
+        assert!(
+            finished_first.len() < 3,
+            "every run finished before its SIGINT: {finished_first:?}"
+        );
+        let out = tmp
+            .path()
+            .join(format!("interrupted{}", finished_first.len()));
+        let child = start_run(&cfg, &out, &[]);
+        if finished_first.is_empty() {
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        let pid = child.id().to_string();
+        assert!(Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success());
+        let (code, err) = finish(child);
+        if code == Some(0) && err.contains("done: 30 cycles") {
+            finished_first.push(err);
+            continue;
+        }
+        assert_eq!(code, Some(130), "128 + SIGINT: {err}");
+        assert!(err.contains("interrupted after"), "{err}");
+        break out;
+    };
     assert!(
         !out.join("meta.json").exists(),
         "an interrupted run is not marked complete"
     );
-    assert!(froth()
-        .args(["run", "--resume"])
-        .arg(&out)
-        .status()
-        .unwrap()
-        .success());
+    assert!(out.join("checkpoint.bin").exists());
+    let (code, err) = finish(froth().args(["run", "--resume"]).arg(&out).spawn().unwrap());
+    assert_eq!(code, Some(0), "{err}");
     assert_same_run(&reference, &out);
 }
 
