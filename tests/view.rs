@@ -472,23 +472,28 @@ fn live_controls_steer_the_run_and_bad_ones_get_400() {
     assert_eq!(viewer.json("/api/runs")[0]["complete"], Value::Bool(true));
 }
 
+/// The limit by the engine's own clock: over the seconds it spent running (`running_seconds`,
+/// which a slow or loaded machine only lengthens), no more MCS than the rate allows. With a
+/// frame every MCS each MCS waits for its turn, so the only slack is rounding. Unlimited, this
+/// foam runs at thousands of MCS/s: a limit that did not hold would be far over.
 #[test]
 fn a_speed_limit_holds_the_live_run_to_its_rate() {
+    const RATE: f64 = 100.0;
     let tmp = tempfile::tempdir().unwrap();
     let server = live_server(
         tmp.path(),
-        &["--every", "10", "--max-mcs-per-second", "400"],
+        &["--every", "1", "--max-mcs-per-second", &RATE.to_string()],
     );
-    let first = wait_for(&server, "the run starts", |s| s["mcs"].as_u64() > Some(0));
-    let start = Instant::now();
-    std::thread::sleep(Duration::from_millis(1500));
-    let last = server.json("/api/live/state");
-    let seconds = start.elapsed().as_secs_f64();
-    let ran = (last["mcs"].as_u64().unwrap() - first["mcs"].as_u64().unwrap()) as f64;
-    // Unlimited, this foam runs at thousands of MCS/s; limited, at most the rate (a frame of
-    // slack at each end of the window) and not far below it.
-    assert!(ran <= 400.0 * seconds + 40.0, "{ran} MCS in {seconds:.2} s");
-    assert!(ran >= 0.5 * 400.0 * seconds, "{ran} MCS in {seconds:.2} s");
+    let mcs = |s: &Value| s["mcs"].as_u64().unwrap();
+    let running = |s: &Value| s["running_seconds"].as_f64().unwrap();
+    let first = wait_for(&server, "the run starts", |s| mcs(s) > 0);
+    let last = wait_for(&server, "200 MCS more", |s| mcs(s) >= mcs(&first) + 200);
+    let ran = (mcs(&last) - mcs(&first)) as f64;
+    let seconds = running(&last) - running(&first);
+    assert!(
+        ran <= RATE * seconds + 1.0,
+        "{ran} MCS in {seconds:.3} s of running, over {RATE} MCS/s ({first} then {last})"
+    );
 }
 
 #[test]

@@ -112,6 +112,8 @@ pub struct Status {
     pub angle_deg: f64,
     /// Over the last half second or so of running; 0 while paused.
     pub mcs_per_second: f64,
+    /// Seconds the engine has spent running MCS (not paused), by its own clock.
+    pub running_seconds: f64,
     pub rows: usize,
     pub width: usize,
     pub height: usize,
@@ -176,6 +178,7 @@ impl Live {
             temperature: config.protocol.temperature,
             angle_deg: 0.0,
             mcs_per_second: 0.0,
+            running_seconds: 0.0,
             rows: exp.rows.len(),
             width: w,
             height: h,
@@ -502,6 +505,7 @@ impl Engine {
             temperature: self.temperature_now(),
             angle_deg: self.exp.shear.angle_deg(),
             mcs_per_second: self.rate.2,
+            running_seconds: self.running_seconds,
             rows: self.exp.rows.len(),
             width: self.exp.sim.grid.width(),
             height: self.exp.sim.grid.height(),
