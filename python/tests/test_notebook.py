@@ -6,11 +6,15 @@ import pytest
 
 from conftest import ROOT
 
-nbformat = pytest.importorskip("nbformat")
-nbclient = pytest.importorskip("nbclient")
-
 
 def test_python_tour_notebook_runs(tmp_path):
+    # The `test` extra of python/pyproject.toml (.ci/run installs it): missing, the test fails
+    # saying so, rather than skipping unseen.
+    try:
+        import nbclient
+        import nbformat
+    except ImportError as e:
+        pytest.fail(f"the notebook test needs {e.name}: pip install nbclient nbformat ipykernel")
     path = ROOT / "examples" / "python_tour.ipynb"
     nb = nbformat.read(path, as_version=4)
     client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}})
