@@ -1,6 +1,7 @@
 //! `froth paper`: every run behind the study's figures (in parallel, resumable), the figures
 //! as SVG + PNG with CSV data, and `reproduction.md` comparing each claim with the data.
 
+mod claims;
 pub mod cycle;
 pub mod data;
 pub mod figures;
@@ -50,9 +51,9 @@ pub const SEED: u64 = 1;
 fn cycle_config(scale: &Scale, base: &Config) -> Config {
     let p = Point {
         shape: CavityShape::Rectangle,
-        ratio: scale.ratios[3],
+        ratio: scale.largest_ratio(),
         large_bubbles: false,
-        angle: scale.angles[2],
+        angle: scale.largest_angle(),
         temperature: base.protocol.temperature,
         hold_cavity: false,
     };

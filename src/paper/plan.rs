@@ -71,6 +71,27 @@ impl Scale {
             lambdas: vec![0.25, 0.5, 1.0, 2.0, 4.0],
         }
     }
+
+    /// The largest cavity (the study's 35 bubble areas): the one run at every angle, with
+    /// both bubble sizes, in the controls and in the calibration.
+    pub fn largest_ratio(&self) -> f64 {
+        self.ratios[3]
+    }
+
+    /// The smallest cavity of the size scan.
+    pub fn smallest_ratio(&self) -> f64 {
+        self.ratios[0]
+    }
+
+    /// The smallest angle: the size scan's.
+    pub fn smallest_angle(&self) -> f64 {
+        self.angles[0]
+    }
+
+    /// The largest angle: the controls' and the calibration's.
+    pub fn largest_angle(&self) -> f64 {
+        self.angles[2]
+    }
 }
 
 /// One grid point of the paper's runs.
@@ -128,7 +149,7 @@ impl Point {
 
 /// Every point the figures need, each once: the default temperature `t` for the sheared runs.
 pub fn points(scale: &Scale, t: f64) -> Vec<Point> {
-    let big_ratio = scale.ratios[3];
+    let big_ratio = scale.largest_ratio();
     let p = |shape, ratio, large_bubbles, angle, temperature| Point {
         shape,
         ratio,
@@ -144,7 +165,7 @@ pub fn points(scale: &Scale, t: f64) -> Vec<Point> {
         v.push(p(CavityShape::Ellipse, big_ratio, true, a, t));
     }
     for &r in &scale.ratios[..3] {
-        v.push(p(CavityShape::Ellipse, r, false, scale.angles[0], t));
+        v.push(p(CavityShape::Ellipse, r, false, scale.smallest_angle(), t));
     }
     // Controls: thermal only, shear only (T = 0), neither.
     v.push(p(CavityShape::Ellipse, big_ratio, false, 0.0, t));
@@ -156,7 +177,7 @@ pub fn points(scale: &Scale, t: f64) -> Vec<Point> {
     for &r in &scale.ratios {
         v.push(Point {
             hold_cavity: true,
-            ..p(CavityShape::Ellipse, r, false, scale.angles[0], t)
+            ..p(CavityShape::Ellipse, r, false, scale.smallest_angle(), t)
         });
     }
     // Calibration: the rounding against temperature, without and with shear.
@@ -166,14 +187,14 @@ pub fn points(scale: &Scale, t: f64) -> Vec<Point> {
             CavityShape::Ellipse,
             big_ratio,
             false,
-            scale.angles[0],
+            scale.smallest_angle(),
             temp,
         ));
         v.push(p(
             CavityShape::Ellipse,
             big_ratio,
             false,
-            scale.angles[2],
+            scale.largest_angle(),
             temp,
         ));
     }

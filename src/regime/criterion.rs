@@ -35,9 +35,9 @@ impl Criterion {
     pub fn full() -> Self {
         Self {
             min_runs: 6,
-            rounds_log_drop: crate::paper::report::ROUNDS_LOG_DROP,
+            rounds_log_drop: super::thresholds::ROUNDS_LOG_DROP,
             area_tolerance: 0.03,
-            min_separation: crate::paper::report::Z_DIFFERENT,
+            min_separation: super::thresholds::Z_DIFFERENT,
         }
     }
 }

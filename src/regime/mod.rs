@@ -3,13 +3,15 @@
 //! (T, λ) from it, heat maps with their CSV, and `regime.md`.
 //!
 //! `plan` says which runs (stage 1 a sweep file, stage 2 the seeds the choice needs), `table`
-//! turns run directories into map cells, `criterion` decides, `figures` and `report` show it.
+//! turns run directories into map cells, `criterion` decides, `figures` and `report` show it;
+//! `thresholds` holds the two numbers the criterion shares with `froth paper`'s report.
 
 pub mod criterion;
 pub mod figures;
 pub mod plan;
 pub mod report;
 pub mod table;
+pub mod thresholds;
 
 use crate::stop::Stop;
 use std::path::{Path, PathBuf};
