@@ -8,6 +8,8 @@ pub mod figures;
 pub mod open_question;
 pub mod plan;
 pub mod report;
+#[cfg(test)]
+mod report_old;
 
 use crate::stop::Stop;
 use std::path::{Path, PathBuf};
@@ -68,14 +70,7 @@ pub fn paper(
     stop: &Stop,
     on_run: &(dyn Fn(&str, usize, usize, f64) + Sync),
 ) -> Result<PaperOutcome> {
-    if let Some(n) = opts.figure {
-        if !(1..=11).contains(&n) {
-            return Err(FrothError::Input {
-                path: PathBuf::from("--figure"),
-                message: format!("figure {n} does not exist; figures are 1 to 11 (1–8 the study's, 9 controls, 10 T1s, 11 calibration)"),
-            });
-        }
-    }
+    check_figure(opts.figure)?;
     let scale = if opts.quick {
         Scale::quick()
     } else {
@@ -123,33 +118,16 @@ pub fn paper(
         &|r, k, n, secs| on_run(&r.name, k, n, secs),
     )?;
     let run_seconds = started.elapsed().as_secs_f64();
-    let mut files = Vec::new();
     if report.stopped() > 0 {
         return Ok(PaperOutcome {
-            files,
+            files: Vec::new(),
             run_seconds,
             runs: needed.len(),
             interrupted: report.stopped(),
         });
     }
     let groups = data::load(&points, &all_runs, &runs_dir)?;
-    let ext = ["svg", "png", "csv"];
-    for &n in &wanted {
-        if n == 1 {
-            cycle::draw(
-                &cycle_config(&scale, &base),
-                &fig_dir,
-                if opts.quick { 3 } else { 2 },
-            )?;
-            files.push(fig_dir.join(format!("{}.gif", figures::stem(1))));
-        } else {
-            figures::draw(n, &groups, &scale, t, &fig_dir)?;
-        }
-        files.extend(
-            ext.iter()
-                .map(|e| fig_dir.join(format!("{}.{e}", figures::stem(n)))),
-        );
-    }
+    let mut files = draw_figures(&wanted, &groups, &scale, &base, &fig_dir, opts.quick)?;
     if opts.figure.is_none() {
         let neighbours = neighbour_verdicts(&scale, &base, &runs_dir, opts, stop, on_run)?;
         let Some(neighbours) = neighbours else {
@@ -175,20 +153,7 @@ pub fn paper(
         let path = opts.out.join("reproduction.md");
         write_atomic(&path, md.as_bytes())?;
         files.push(path);
-        let aggregate_keys = vec!["point".to_string()];
-        sweep::aggregate(&all_runs, &aggregate_keys, &runs_dir)?;
-        // Every run's and every point's numbers beside the figures, for the record.
-        for (from, to) in [
-            ("sweep.csv", "all_runs.csv"),
-            ("groups.csv", "all_points.csv"),
-        ] {
-            let bytes = std::fs::read(runs_dir.join(from)).map_err(|e| {
-                FrothError::io(format!("cannot read {}", runs_dir.join(from).display()), e)
-            })?;
-            let path = fig_dir.join(to);
-            write_atomic(&path, &bytes)?;
-            files.push(path);
-        }
+        files.extend(sweep_tables(&all_runs, &runs_dir, &fig_dir)?);
     }
     Ok(PaperOutcome {
         files,
@@ -196,6 +161,74 @@ pub fn paper(
         runs: needed.len(),
         interrupted: 0,
     })
+}
+
+/// Refuses a figure number that does not exist.
+fn check_figure(figure: Option<u32>) -> Result<()> {
+    if let Some(n) = figure {
+        if !(1..=11).contains(&n) {
+            return Err(FrothError::Input {
+                path: PathBuf::from("--figure"),
+                message: format!("figure {n} does not exist; figures are 1 to 11 (1–8 the study's, 9 controls, 10 T1s, 11 calibration)"),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Draws the figures `wanted` into `fig_dir`; the files written.
+fn draw_figures(
+    wanted: &[u32],
+    groups: &[data::Group],
+    scale: &Scale,
+    base: &Config,
+    fig_dir: &Path,
+    quick: bool,
+) -> Result<Vec<PathBuf>> {
+    let t = base.protocol.temperature;
+    let mut files = Vec::new();
+    let ext = ["svg", "png", "csv"];
+    for &n in wanted {
+        if n == 1 {
+            cycle::draw(
+                &cycle_config(scale, base),
+                fig_dir,
+                if quick { 3 } else { 2 },
+            )?;
+            files.push(fig_dir.join(format!("{}.gif", figures::stem(1))));
+        } else {
+            figures::draw(n, groups, scale, t, fig_dir)?;
+        }
+        files.extend(
+            ext.iter()
+                .map(|e| fig_dir.join(format!("{}.{e}", figures::stem(n)))),
+        );
+    }
+    Ok(files)
+}
+
+/// Every run's and every point's numbers (the sweep tables of `runs_dir`) beside the
+/// figures, for the record; the files written.
+fn sweep_tables(
+    all_runs: &[sweep::RunSpec],
+    runs_dir: &Path,
+    fig_dir: &Path,
+) -> Result<Vec<PathBuf>> {
+    let aggregate_keys = vec!["point".to_string()];
+    sweep::aggregate(all_runs, &aggregate_keys, runs_dir)?;
+    let mut files = Vec::new();
+    for (from, to) in [
+        ("sweep.csv", "all_runs.csv"),
+        ("groups.csv", "all_points.csv"),
+    ] {
+        let bytes = std::fs::read(runs_dir.join(from)).map_err(|e| {
+            FrothError::io(format!("cannot read {}", runs_dir.join(from).display()), e)
+        })?;
+        let path = fig_dir.join(to);
+        write_atomic(&path, &bytes)?;
+        files.push(path);
+    }
+    Ok(files)
 }
 
 /// The claims' verdicts at each neighbour of the defaults in the regime map (one step in T

@@ -167,11 +167,35 @@ pub fn write_report(dir: &Path, out: &Path, command: &str) -> Result<Vec<PathBuf
             ),
         });
     }
-    let curve: Vec<(f64, f64)> = thermal
-        .iter()
-        .filter_map(|g| g.bubble_d.map(|d| (g.temperature, d.mean)))
-        .collect();
     let mut s = String::new();
+    intro(&mut s, command, &groups);
+    let verdicts = table(&mut s, &thermal, &sheared);
+    findings(&mut s, &groups, &verdicts);
+    if let Some(dir_out) = out.parent() {
+        std::fs::create_dir_all(dir_out.join("figures"))
+            .map_err(|e| FrothError::io(format!("cannot create {}", dir_out.display()), e))?;
+    }
+    let stem = out
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join("figures/open_question");
+    let figure = figure(&thermal, &sheared);
+    figure.write(&stem)?;
+    write_atomic(&stem.with_extension("csv"), &figure.csv()?)?;
+    write_atomic(out, s.as_bytes())?;
+    Ok(vec![
+        out.to_path_buf(),
+        stem.with_extension("svg"),
+        stem.with_extension("png"),
+        stem.with_extension("csv"),
+    ])
+}
+
+/// A sheared point's verdict: (T, whether shear drives diffusion, (D ratio, SE excess), T_eff).
+type Verdict = (f64, &'static str, Option<(f64, f64)>, Option<String>);
+
+/// The question, the rules and the table's head.
+fn intro(s: &mut String, command: &str, groups: &[Group]) {
     let _ = writeln!(
         s,
         "## Do sheared bubbles diffuse? The study's open question\n\n\
@@ -194,8 +218,16 @@ pub fn write_report(dir: &Path, out: &Path, command: &str) -> Result<Vec<PathBuf
         s,
         "| T | D thermal (θ = 0) | D sheared | θ | late MSD slope, thermal / sheared | cavity D thermal / sheared | shear drives diffusion? | T_eff |\n|---|---|---|---|---|---|---|---|"
     );
+}
+
+/// One row per sheared point beside the thermal control at its T, and its verdict.
+fn table(s: &mut String, thermal: &[&Group], sheared: &[&Group]) -> Vec<Verdict> {
+    let curve: Vec<(f64, f64)> = thermal
+        .iter()
+        .filter_map(|g| g.bubble_d.map(|d| (g.temperature, d.mean)))
+        .collect();
     let mut verdicts = Vec::new();
-    for g in &sheared {
+    for g in sheared {
         let th = thermal.iter().find(|t| t.temperature == g.temperature);
         let (drives, excess) = match (g.bubble_d, th.and_then(|t| t.bubble_d)) {
             (Some(a), Some(b)) => {
@@ -235,9 +267,15 @@ pub fn write_report(dir: &Path, out: &Path, command: &str) -> Result<Vec<PathBuf
         );
         verdicts.push((g.temperature, drives, excess, teff));
     }
+    verdicts
+}
+
+/// The figure's link and what the data show, point by point, with the caveat on the MSD's
+/// late slope.
+fn findings(s: &mut String, groups: &[Group], verdicts: &[Verdict]) {
     let _ = writeln!(s, "\n![D against T](figures/open_question.png)\n");
     let _ = writeln!(s, "**What the data show.**\n");
-    for (t, drives, excess, teff) in &verdicts {
+    for (t, drives, excess, teff) in verdicts {
         let teff = teff.clone().unwrap_or_else(|| "—".into());
         let equal = if teff.starts_with("above") || teff.starts_with("below") {
             format!(
@@ -277,14 +315,10 @@ pub fn write_report(dir: &Path, out: &Path, command: &str) -> Result<Vec<PathBuf
              diffusive at still longer times is not settled by these runs."
         );
     }
-    if let Some(dir_out) = out.parent() {
-        std::fs::create_dir_all(dir_out.join("figures"))
-            .map_err(|e| FrothError::io(format!("cannot create {}", dir_out.display()), e))?;
-    }
-    let stem = out
-        .parent()
-        .unwrap_or(Path::new("."))
-        .join("figures/open_question");
+}
+
+/// D against T for the bubbles and the cavity, thermal and sheared.
+fn figure(thermal: &[&Group], sheared: &[&Group]) -> Figure {
     let series =
         |label: &str, gs: &[&Group], f: &dyn Fn(&Group) -> Option<GroupStats>, color| Series {
             label: label.into(),
@@ -298,17 +332,17 @@ pub fn write_report(dir: &Path, out: &Path, command: &str) -> Result<Vec<PathBuf
             filled: color % 2 == 0,
         };
     let angle = sheared[0].angle_deg;
-    let figure = Figure {
+    Figure {
         panels: vec![
             Chart {
                 title: "Bubble diffusion at zero strain".into(),
                 x_label: "temperature T".into(),
                 y_label: "D (sites² / MCS)".into(),
                 series: vec![
-                    series("thermal only (θ = 0)", &thermal, &|g| g.bubble_d, 0),
+                    series("thermal only (θ = 0)", thermal, &|g| g.bubble_d, 0),
                     series(
                         &format!("sheared (θ = {angle}°)"),
-                        &sheared,
+                        sheared,
                         &|g| g.bubble_d,
                         1,
                     ),
@@ -321,10 +355,10 @@ pub fn write_report(dir: &Path, out: &Path, command: &str) -> Result<Vec<PathBuf
                 x_label: "temperature T".into(),
                 y_label: "D (sites² / MCS)".into(),
                 series: vec![
-                    series("thermal only (θ = 0)", &thermal, &|g| g.cavity_d, 2),
+                    series("thermal only (θ = 0)", thermal, &|g| g.cavity_d, 2),
                     series(
                         &format!("sheared (θ = {angle}°)"),
-                        &sheared,
+                        sheared,
                         &|g| g.cavity_d,
                         3,
                     ),
@@ -335,16 +369,7 @@ pub fn write_report(dir: &Path, out: &Path, command: &str) -> Result<Vec<PathBuf
         ],
         columns: 2,
         panel_size: (560, 420),
-    };
-    figure.write(&stem)?;
-    write_atomic(&stem.with_extension("csv"), &figure.csv()?)?;
-    write_atomic(out, s.as_bytes())?;
-    Ok(vec![
-        out.to_path_buf(),
-        stem.with_extension("svg"),
-        stem.with_extension("png"),
-        stem.with_extension("csv"),
-    ])
+    }
 }
 
 #[cfg(test)]

@@ -113,7 +113,10 @@ fn judge(c: &Ctx, neighbours: &[Neighbour]) -> Vec<Judged> {
 /// report's order.
 pub fn verdicts(groups: &[Group], s: &Scale, base: &Config) -> Vec<Option<bool>> {
     let c = Ctx::new(groups, s, base);
-    claims::all().iter().map(|claim| claim.verdict(&c)).collect()
+    claims::all()
+        .iter()
+        .map(|claim| claim.verdict(&c))
+        .collect()
 }
 
 /// The report's markdown. `seconds` is the wall time of the runs; `neighbours` the verdicts

@@ -140,6 +140,18 @@ fn pooled(cells: &[Cell], start: Arrangement, l: f64, t: f64) -> Vec<&Cell> {
 
 /// Every heat map of the map, with its CSV; returns the files written.
 pub fn draw(cells: &[Cell], s: &Scale, decision: &Decision, dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut maps = rounding_maps(cells, s);
+    maps.extend(separation_maps(cells, s));
+    maps.extend(health_maps(cells));
+    let mut files = Vec::new();
+    for m in &maps {
+        files.extend(write_map(m, cells, s, decision, dir)?);
+    }
+    Ok(files)
+}
+
+/// The ln e drop without shear and at each angle, on one colour scale.
+fn rounding_maps<'a>(cells: &'a [Cell], s: &Scale) -> Vec<Map<'a>> {
     let mut maps: Vec<Map> = Vec::new();
     let drop_at = |angle: f64| -> Value {
         Box::new(move |start, l, t| {
@@ -178,6 +190,12 @@ pub fn draw(cells: &[Cell], s: &Scale, decision: &Decision, dir: &Path) -> Resul
             value: drop_at(a),
         });
     }
+    maps
+}
+
+/// The separation of shear + temperature from the larger control, at each angle.
+fn separation_maps<'a>(cells: &'a [Cell], s: &Scale) -> Vec<Map<'a>> {
+    let mut maps: Vec<Map> = Vec::new();
     for a in s.sheared_angles() {
         maps.push(Map {
             stem: format!("regime_separation_{a}deg"),
@@ -207,6 +225,12 @@ pub fn draw(cells: &[Cell], s: &Scale, decision: &Decision, dir: &Path) -> Resul
             }),
         });
     }
+    maps
+}
+
+/// The foam's health over all angles: fragmented runs, mean area and its spread.
+fn health_maps(cells: &[Cell]) -> Vec<Map<'_>> {
+    let mut maps: Vec<Map> = Vec::new();
     maps.push(Map {
         stem: "regime_fragmented".into(),
         title: "runs ending fragmented (all angles)".into(),
@@ -256,9 +280,5 @@ pub fn draw(cells: &[Cell], s: &Scale, decision: &Decision, dir: &Path) -> Resul
             Some((g.mean, g.stderr))
         }),
     });
-    let mut files = Vec::new();
-    for m in &maps {
-        files.extend(write_map(m, cells, s, decision, dir)?);
-    }
-    Ok(files)
+    maps
 }

@@ -192,6 +192,25 @@ fn run_stage(
     })
 }
 
+/// `regime_map.csv`, `regime_candidates.csv` and the heat maps into `fig_dir`; the files
+/// written.
+fn write_maps(
+    fig_dir: &Path,
+    cells: &[Cell],
+    scale: &Scale,
+    decision: &Decision,
+) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(fig_dir)
+        .map_err(|e| FrothError::io(format!("cannot create {}", fig_dir.display()), e))?;
+    let map_csv = fig_dir.join("regime_map.csv");
+    write_atomic(&map_csv, &table::csv(cells)?)?;
+    let candidates_csv = fig_dir.join("regime_candidates.csv");
+    write_atomic(&candidates_csv, &criterion::csv(decision)?)?;
+    let mut files = vec![map_csv, candidates_csv];
+    files.extend(figures::draw(cells, scale, decision, fig_dir)?);
+    Ok(files)
+}
+
 /// Runs both stages, decides, draws and writes the report.
 pub fn calibrate(
     opts: &CalibrateOptions,
@@ -275,18 +294,8 @@ pub fn calibrate(
         cells = table::cells(&all);
         decision = criterion::decide(&cells, &scale.criterion, &scale.sheared_angles());
     }
-    let fig_dir = opts.out.join("figures");
-    std::fs::create_dir_all(&fig_dir)
-        .map_err(|e| FrothError::io(format!("cannot create {}", fig_dir.display()), e))?;
-    let map_csv = fig_dir.join("regime_map.csv");
-    write_atomic(&map_csv, &table::csv(&cells)?)?;
-    outcome.files.push(map_csv);
-    let candidates_csv = fig_dir.join("regime_candidates.csv");
-    write_atomic(&candidates_csv, &criterion::csv(&decision)?)?;
-    outcome.files.push(candidates_csv);
-    outcome
-        .files
-        .extend(figures::draw(&cells, &scale, &decision, &fig_dir)?);
+    let maps = write_maps(&opts.out.join("figures"), &cells, &scale, &decision)?;
+    outcome.files.extend(maps);
     let wall: f64 = started.elapsed().as_secs_f64();
     let md = report::render(&report::Inputs {
         cells: &cells,

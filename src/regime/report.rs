@@ -81,9 +81,20 @@ fn candidate_row(o: &mut String, cells: &[Cell], c: &Candidate) {
 
 /// The markdown of `regime.md`.
 pub fn render(i: &Inputs) -> String {
-    let s = i.scale;
-    let crit = &s.criterion;
     let mut o = String::new();
+    header(&mut o, i);
+    what_was_run(&mut o, i);
+    rules(&mut o, &i.scale.criterion);
+    decision(&mut o, i);
+    choice(&mut o, i);
+    candidates(&mut o, i);
+    maps(&mut o, i.scale);
+    o
+}
+
+/// The title and where the report comes from.
+fn header(o: &mut String, i: &Inputs) {
+    let s = i.scale;
     let _ = writeln!(o, "# The study's regime: map, criterion, defaults\n");
     let base = s.coarse_runs().ok().map(|r| r[0].config.clone());
     let foam = base.as_ref().map_or(String::new(), |c| {
@@ -108,6 +119,12 @@ pub fn render(i: &Inputs) -> String {
         s.name,
         i.seconds
     );
+}
+
+/// The stages run, the points refined and the runs that could not start.
+fn what_was_run(o: &mut String, i: &Inputs) {
+    let s = i.scale;
+    let crit = &s.criterion;
     let _ = writeln!(o, "## What was run\n");
     let _ = writeln!(
         o,
@@ -161,6 +178,10 @@ pub fn render(i: &Inputs) -> String {
         o,
         "\nRounding is the ln e drop between the end of the first cycle (the transient) and the end of the run, per run (`log_e_drop` of `summary.json`); errors are standard errors of the mean over seeds. A run whose cavity vanished enters no mean.\n"
     );
+}
+
+/// The criterion's rules with their thresholds.
+fn rules(o: &mut String, crit: &super::criterion::Criterion) {
     let _ = writeln!(o, "## The criterion\n");
     let _ = writeln!(
         o,
@@ -178,6 +199,10 @@ Of the qualifying candidates the largest separation wins; ties go to the smaller
         crit.area_tolerance,
         crit.min_separation
     );
+}
+
+/// The decision at each angle.
+fn decision(o: &mut String, i: &Inputs) {
     let _ = writeln!(o, "## The decision\n");
     for a in &i.decision.angles {
         match (&a.chosen, &a.best_failing) {
@@ -225,6 +250,10 @@ Of the qualifying candidates the largest separation wins; ties go to the smaller
             }
         }
     }
+}
+
+/// Where the choice fell, beside the defaults of this build.
+fn choice(o: &mut String, i: &Inputs) {
     let default = Config::default();
     let default_start = match default.foam.init {
         InitSource::Generated(a) => start_name(a),
@@ -272,6 +301,10 @@ Of the qualifying candidates the largest separation wins; ties go to the smaller
             );
         }
     }
+}
+
+/// The first candidates at each angle, best first.
+fn candidates(o: &mut String, i: &Inputs) {
     for a in &i.decision.angles {
         let _ = writeln!(
             o,
@@ -280,10 +313,14 @@ Of the qualifying candidates the largest separation wins; ties go to the smaller
             a.candidates.len()
         );
         for c in a.candidates.iter().take(12) {
-            candidate_row(&mut o, i.cells, c);
+            candidate_row(o, i.cells, c);
         }
         let _ = writeln!(o);
     }
+}
+
+/// The maps, one image each.
+fn maps(o: &mut String, s: &Scale) {
     let _ = writeln!(o, "## The maps\n");
     let _ = writeln!(
         o,
@@ -292,5 +329,4 @@ Of the qualifying candidates the largest separation wins; ties go to the smaller
     for stem in stems(s) {
         let _ = writeln!(o, "![{stem}](figures/{stem}.png)\n");
     }
-    o
 }

@@ -13,6 +13,17 @@ fn pair<'a>(c: &Ctx<'a>, a: f64) -> (Option<&'a Group>, Option<&'a Group>) {
     (c.ell(a), large)
 }
 
+/// One cell per angle, from the groups there with small and with large bubbles.
+fn per_angle(c: &Ctx, cell: impl Fn(f64, Option<&Group>, Option<&Group>) -> String) -> Vec<String> {
+    c.s.angles
+        .iter()
+        .map(|&a| {
+            let (small, large) = pair(c, a);
+            cell(a, small, large)
+        })
+        .collect()
+}
+
 impl Claim for LargerBubblesFaster {
     fn id(&self) -> &'static str {
         "4"
@@ -22,22 +33,17 @@ impl Claim for LargerBubblesFaster {
     }
     fn measured(&self, c: &Ctx) -> String {
         let s = c.s;
-        let cells: Vec<String> = s
-            .angles
-            .iter()
-            .map(|&a| {
-                let (small, large) = pair(c, a);
-                let (small, large) = (g_stat(small, rate), g_stat(large, rate));
-                format!(
-                    "{a}°: {} sites {} vs {} sites {} (z = {})",
-                    s.area_small,
-                    sci(small),
-                    s.area_large,
-                    sci(large),
-                    z_text(z(large, small))
-                )
-            })
-            .collect();
+        let cells = per_angle(c, |a, small, large| {
+            let (small, large) = (g_stat(small, rate), g_stat(large, rate));
+            format!(
+                "{a}°: {} sites {} vs {} sites {} (z = {})",
+                s.area_small,
+                sci(small),
+                s.area_large,
+                sci(large),
+                z_text(z(large, small))
+            )
+        });
         format!(
             "rates /MCS: {} (rule: larger bubbles faster by > {Z_DIFFERENT} SE at every angle)",
             cells.join("; ")
@@ -51,22 +57,17 @@ impl Claim for LargerBubblesFaster {
     }
     fn diagnosis(&self, c: &Ctx) -> String {
         let s = c.s;
-        let cells: Vec<String> = s
-            .angles
-            .iter()
-            .map(|&a| {
-                let (small, large) = pair(c, a);
-                format!(
-                    "{a}°: ln e drop {} sites {} vs {} sites {}; T1 pairs per sub-step {} vs {}",
-                    s.area_small,
-                    pm(g_stat(small, drop), 3),
-                    s.area_large,
-                    pm(g_stat(large, drop), 3),
-                    pm(g_stat(small, t1), 1),
-                    pm(g_stat(large, t1), 1)
-                )
-            })
-            .collect();
+        let cells = per_angle(c, |a, small, large| {
+            format!(
+                "{a}°: ln e drop {} sites {} vs {} sites {}; T1 pairs per sub-step {} vs {}",
+                s.area_small,
+                pm(g_stat(small, drop), 3),
+                s.area_large,
+                pm(g_stat(large, drop), 3),
+                pm(g_stat(small, t1), 1),
+                pm(g_stat(large, t1), 1)
+            )
+        });
         let fewer = s.angles.iter().all(|&a| {
             let (small, large) = pair(c, a);
             match (g_stat(small, t1), g_stat(large, t1)) {

@@ -29,7 +29,9 @@ impl Claim for HalfAndIntegerAgree {
     fn measured(&self, c: &Ctx) -> String {
         let cells: Vec<String> = rates(c)
             .into_iter()
-            .map(|(r, h, i, zz)| format!("ratio {r}: {} vs {} (z = {})", sci(h), sci(i), z_text(zz)))
+            .map(|(r, h, i, zz)| {
+                format!("ratio {r}: {} vs {} (z = {})", sci(h), sci(i), z_text(zz))
+            })
             .collect();
         format!("rates /MCS, half vs integer: {} (both fits use the same runs, so agreement is expected and the test is weak)", cells.join("; "))
     }

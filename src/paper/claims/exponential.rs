@@ -21,35 +21,33 @@ impl Claim for Exponential {
         "the relaxation is close to exponential (straight in ln e)".into()
     }
     fn measured(&self, c: &Ctx) -> String {
-        let cells: Vec<String> = c
-            .s
-            .angles
-            .iter()
-            .map(|&a| {
-                let g = c.ell(a);
-                format!(
-                    "{a}°: R² {} (ln e drop {})",
-                    pm(g_stat(g, r2), 2),
-                    pm(g_stat(g, drop), 2)
-                )
-            })
-            .collect();
+        let cells: Vec<String> =
+            c.s.angles
+                .iter()
+                .map(|&a| {
+                    let g = c.ell(a);
+                    format!(
+                        "{a}°: R² {} (ln e drop {})",
+                        pm(g_stat(g, r2), 2),
+                        pm(g_stat(g, drop), 2)
+                    )
+                })
+                .collect();
         format!("mean R² of the per-run fits, where the cavity rounds: {} (rule: R² ≥ {MIN_R2} wherever it rounds, and it must round somewhere)", cells.join("; "))
     }
     fn verdict(&self, c: &Ctx) -> Option<bool> {
         // The mean R² at each angle where both are measured and the cavity rounds.
-        let fits: Vec<f64> = c
-            .s
-            .angles
-            .iter()
-            .filter_map(|&a| {
-                let g = c.ell(a);
-                match (g_stat(g, r2), g_stat(g, drop)) {
-                    (Some(r2), Some(d)) if d.mean > ROUNDS_LOG_DROP => Some(r2.mean),
-                    _ => None,
-                }
-            })
-            .collect();
+        let fits: Vec<f64> =
+            c.s.angles
+                .iter()
+                .filter_map(|&a| {
+                    let g = c.ell(a);
+                    match (g_stat(g, r2), g_stat(g, drop)) {
+                        (Some(r2), Some(d)) if d.mean > ROUNDS_LOG_DROP => Some(r2.mean),
+                        _ => None,
+                    }
+                })
+                .collect();
         Some(!fits.is_empty() && fits.iter().all(|&r| r >= MIN_R2))
     }
     fn diagnosis(&self, c: &Ctx) -> String {
@@ -68,13 +66,12 @@ impl Claim for Exponential {
                 )
             })
             .collect();
-        let low: Vec<String> = c
-            .s
-            .angles
-            .iter()
-            .filter(|&&a| rounds(c, a) && g_stat(c.ell(a), r2).is_some_and(|r| r.mean < MIN_R2))
-            .map(|a| format!("{a}°"))
-            .collect();
+        let low: Vec<String> =
+            c.s.angles
+                .iter()
+                .filter(|&&a| rounds(c, a) && g_stat(c.ell(a), r2).is_some_and(|r| r.mean < MIN_R2))
+                .map(|a| format!("{a}°"))
+                .collect();
         format!(
             "{}. {}.",
             if !c.s.angles.iter().any(|&a| rounds(c, a)) {

@@ -180,7 +180,7 @@ pub fn listed(v: &[String], none: &str) -> String {
 
 /// Every verdict together: `None` if any lacks data, else whether all hold.
 pub fn every(v: impl IntoIterator<Item = Option<bool>>) -> Option<bool> {
-    v.into_iter().try_fold(true, |all, x| Some(all && x?))
+    v.into_iter().try_fold(true, |all, x| x.map(|x| all && x))
 }
 
 pub fn rate(s: &Summary) -> Option<f64> {
