@@ -204,15 +204,51 @@ pub fn draw(n: u32, groups: &[Group], s: &Scale, t: f64, dir: &Path) -> Result<(
     let fig = match n {
         2 => fig2(groups, s, t, &path)?,
         3 => fig3(groups, s, t, &path)?,
-        4 => fig4(groups, s, t, &path)?,
+        4 => time_figure(
+            &format!("Fig. 4: cavity sizes, ellipse, {}°", s.smallest_angle()),
+            "ln e",
+            &size_items(groups, s, t),
+            &log_e,
+            &path,
+        )?,
         5 => fig5(groups, s, t, &path)?,
         6 => fig6(groups, s, t, &path)?,
-        7 => fig7(groups, s, t, &path)?,
-        8 => fig8(groups, s, t, &path)?,
+        7 => time_figure(
+            &format!(
+                "Fig. 7: (R_CM − R₀)², cavity sizes, {}°",
+                s.smallest_angle()
+            ),
+            "(R_CM − R₀)² (sites²)",
+            &size_items(groups, s, t),
+            &msd,
+            &path,
+        )?,
+        8 => time_figure(
+            &format!("Fig. 8: (R_CM − R₀)², ratio {}", s.largest_ratio()),
+            "(R_CM − R₀)² (sites²)",
+            &angle_items(groups, s, t, CavityShape::Ellipse, false),
+            &msd,
+            &path,
+        )?,
         9 | 10 => controls(n, groups, s, t, &path)?,
         _ => fig11(groups, s, t, &path)?,
     };
     fig.write(&stem_path)
+}
+
+/// Figures 4 (ln e, cavity sizes), 7 ((R_CM − R₀)², sizes) and 8 ((R_CM − R₀)², angles): one
+/// time panel, its CSV at `path("csv")`.
+fn time_figure(
+    title: &str,
+    y_label: &str,
+    items: &[(String, &Group, usize)],
+    series: &dyn Fn(&super::data::RunData) -> Vec<(f64, f64)>,
+    path: &dyn Fn(&str) -> PathBuf,
+) -> Result<Figure> {
+    let mut rows = Vec::new();
+    let c = time_panel(title, y_label, items, series, &mut rows);
+    write_csv(&path("csv"), &TIME_HEADER, &rows)?;
+    Ok(Figure::single(c))
 }
 
 /// Figure 2: ln e against MCS at three angles, elliptical and rectangular cavities.
@@ -282,20 +318,6 @@ fn fig3(groups: &[Group], s: &Scale, t: f64, path: &dyn Fn(&str) -> PathBuf) -> 
         log_x: false,
         log_y: false,
     }))
-}
-
-/// Figure 4: ln e against MCS for four cavity sizes.
-fn fig4(groups: &[Group], s: &Scale, t: f64, path: &dyn Fn(&str) -> PathBuf) -> Result<Figure> {
-    let mut rows = Vec::new();
-    let c = time_panel(
-        &format!("Fig. 4: cavity sizes, ellipse, {}°", s.smallest_angle()),
-        "ln e",
-        &size_items(groups, s, t),
-        &log_e,
-        &mut rows,
-    );
-    write_csv(&path("csv"), &TIME_HEADER, &rows)?;
-    Ok(Figure::single(c))
 }
 
 /// Figure 5: τ_c against cavity size, half-cycle and integer-cycle fits.
@@ -379,37 +401,6 @@ fn fig6(groups: &[Group], s: &Scale, t: f64, path: &dyn Fn(&str) -> PathBuf) -> 
         log_x: false,
         log_y: false,
     }))
-}
-
-/// Figure 7: (R_CM − R₀)² against MCS, four sizes.
-fn fig7(groups: &[Group], s: &Scale, t: f64, path: &dyn Fn(&str) -> PathBuf) -> Result<Figure> {
-    let mut rows = Vec::new();
-    let c = time_panel(
-        &format!(
-            "Fig. 7: (R_CM − R₀)², cavity sizes, {}°",
-            s.smallest_angle()
-        ),
-        "(R_CM − R₀)² (sites²)",
-        &size_items(groups, s, t),
-        &msd,
-        &mut rows,
-    );
-    write_csv(&path("csv"), &TIME_HEADER, &rows)?;
-    Ok(Figure::single(c))
-}
-
-/// Figure 8: (R_CM − R₀)² against MCS, three angles.
-fn fig8(groups: &[Group], s: &Scale, t: f64, path: &dyn Fn(&str) -> PathBuf) -> Result<Figure> {
-    let mut rows = Vec::new();
-    let c = time_panel(
-        &format!("Fig. 8: (R_CM − R₀)², ratio {}", s.largest_ratio()),
-        "(R_CM − R₀)² (sites²)",
-        &angle_items(groups, s, t, CavityShape::Ellipse, false),
-        &msd,
-        &mut rows,
-    );
-    write_csv(&path("csv"), &TIME_HEADER, &rows)?;
-    Ok(Figure::single(c))
 }
 
 /// Figures 9 (`n` = 9: ln e of the controls beside shear + temperature) and 10 (ln e

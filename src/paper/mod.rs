@@ -8,8 +8,6 @@ pub mod figures;
 pub mod open_question;
 pub mod plan;
 pub mod report;
-#[cfg(test)]
-mod report_old;
 
 use crate::stop::Stop;
 use std::path::{Path, PathBuf};
@@ -138,6 +136,7 @@ pub fn paper(
                 interrupted: 1,
             });
         };
+        let regime = regime_section(&fig_dir, opts.quick, &base)?;
         let md = report::render(
             &groups,
             &scale,
@@ -145,11 +144,8 @@ pub fn paper(
             run_seconds,
             &opts.command,
             &neighbours,
+            regime.as_deref(),
         );
-        let md = match regime_section(&fig_dir, opts.quick, &base)? {
-            Some(section) => md.replacen("## Claims", &format!("{section}## Claims"), 1),
-            None => md,
-        };
         let path = opts.out.join("reproduction.md");
         write_atomic(&path, md.as_bytes())?;
         files.push(path);

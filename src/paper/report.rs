@@ -120,7 +120,8 @@ pub fn verdicts(groups: &[Group], s: &Scale, base: &Config) -> Vec<Option<bool>>
 }
 
 /// The report's markdown. `seconds` is the wall time of the runs; `neighbours` the verdicts
-/// one step away from the defaults in the regime map.
+/// one step away from the defaults in the regime map; `regime` a section on where the
+/// defaults come from, placed before the claims.
 pub fn render(
     groups: &[Group],
     s: &Scale,
@@ -128,10 +129,12 @@ pub fn render(
     seconds: f64,
     command: &str,
     neighbours: &[Neighbour],
+    regime: Option<&str>,
 ) -> String {
     let c = Ctx::new(groups, s, base);
     let mut o = String::new();
     header(&mut o, &c, base, seconds, command);
+    o.push_str(regime.unwrap_or_default());
     let judged = judge(&c, neighbours);
     claims_table(&mut o, &c, neighbours, &judged);
     controls_table(&mut o, &c);

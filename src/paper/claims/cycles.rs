@@ -1,20 +1,19 @@
 //! Claim 6: fits on half-cycle and on integer-cycle points agree (Fig. 5).
 
-use super::{g_stat, sci, z, z_text, Claim, Ctx};
+use super::{g_stat, sci, z_text, Claim, Compared, Ctx};
 use crate::regime::thresholds::Z_DIFFERENT;
-use crate::sweep::GroupStats;
 
 pub struct HalfAndIntegerAgree;
 
-/// Per cavity size: (ratio, half-cycle rate, integer-cycle rate, z of their difference).
-fn rates(c: &Ctx) -> Vec<(f64, Option<GroupStats>, Option<GroupStats>, Option<f64>)> {
+/// Per cavity size: the rate fitted on half-cycle points (`a`) against integer-cycle ones (`b`).
+fn rates(c: &Ctx) -> Vec<Compared> {
     c.s.ratios
         .iter()
         .map(|&r| {
             let g = c.size(r, false);
             let h = g_stat(g, |x| x.analysis.relaxation_half_cycle.rate_per_mcs);
             let i = g_stat(g, |x| x.analysis.relaxation_integer_cycle.rate_per_mcs);
-            (r, h, i, z(h, i))
+            Compared::new(r, h, i)
         })
         .collect()
 }
@@ -29,15 +28,21 @@ impl Claim for HalfAndIntegerAgree {
     fn measured(&self, c: &Ctx) -> String {
         let cells: Vec<String> = rates(c)
             .into_iter()
-            .map(|(r, h, i, zz)| {
-                format!("ratio {r}: {} vs {} (z = {})", sci(h), sci(i), z_text(zz))
+            .map(|x| {
+                format!(
+                    "ratio {}: {} vs {} (z = {})",
+                    x.at,
+                    sci(x.a),
+                    sci(x.b),
+                    z_text(x.z)
+                )
             })
             .collect();
         format!("rates /MCS, half vs integer: {} (both fits use the same runs, so agreement is expected and the test is weak)", cells.join("; "))
     }
     fn verdict(&self, c: &Ctx) -> Option<bool> {
         // Points without two replicates to compare are left out; two compared points at least.
-        let zs: Vec<f64> = rates(c).into_iter().filter_map(|x| x.3).collect();
+        let zs: Vec<f64> = rates(c).into_iter().filter_map(|x| x.z).collect();
         (zs.len() >= 2).then(|| zs.iter().all(|v| v.abs() <= Z_DIFFERENT))
     }
 }

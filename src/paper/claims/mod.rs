@@ -132,6 +132,27 @@ impl<'a> Ctx<'a> {
     }
 }
 
+/// Two means compared at one angle or size `at`: each, and their difference over the
+/// combined standard error.
+#[derive(Debug, Clone, Copy)]
+pub struct Compared {
+    pub at: f64,
+    pub a: Option<GroupStats>,
+    pub b: Option<GroupStats>,
+    pub z: Option<f64>,
+}
+
+impl Compared {
+    pub fn new(at: f64, a: Option<GroupStats>, b: Option<GroupStats>) -> Self {
+        Self {
+            at,
+            a,
+            b,
+            z: z(a, b),
+        }
+    }
+}
+
 /// Mean ± SE (n) with `digits` decimals; "—" without data.
 pub fn pm(g: Option<GroupStats>, digits: usize) -> String {
     match g {

@@ -1,6 +1,6 @@
 //! Claim 1: rectangular and elliptical cavities round alike after a transient (Fig. 2).
 
-use super::{g_stat, pm, rate, sci, z, z_text, Claim, Ctx};
+use super::{g_stat, pm, rate, sci, z, z_text, Claim, Compared, Ctx};
 use crate::config::CavityShape;
 use crate::paper::data::RunData;
 use crate::regime::thresholds::Z_DIFFERENT;
@@ -8,8 +8,8 @@ use crate::sweep::GroupStats;
 
 pub struct ShapesAlike;
 
-/// Per angle: (angle, ellipse's rate, rectangle's rate, z of their difference).
-fn rates(c: &Ctx) -> Vec<(f64, Option<GroupStats>, Option<GroupStats>, Option<f64>)> {
+/// Per angle: the ellipse's rate (`a`) against the rectangle's (`b`).
+fn rates(c: &Ctx) -> Vec<Compared> {
     c.s.angles
         .iter()
         .map(|&a| {
@@ -18,7 +18,7 @@ fn rates(c: &Ctx) -> Vec<(f64, Option<GroupStats>, Option<GroupStats>, Option<f6
                 c.sheared(CavityShape::Rectangle, c.s.largest_ratio(), false, a),
                 rate,
             );
-            (a, e, r, z(e, r))
+            Compared::new(a, e, r)
         })
         .collect()
 }
@@ -40,12 +40,13 @@ impl Claim for ShapesAlike {
     fn measured(&self, c: &Ctx) -> String {
         let cells: Vec<String> = rates(c)
             .into_iter()
-            .map(|(a, e, r, zz)| {
+            .map(|x| {
                 format!(
-                    "{a}°: ellipse {} vs rectangle {} /MCS (z = {})",
-                    sci(e),
-                    sci(r),
-                    z_text(zz)
+                    "{}°: ellipse {} vs rectangle {} /MCS (z = {})",
+                    x.at,
+                    sci(x.a),
+                    sci(x.b),
+                    z_text(x.z)
                 )
             })
             .collect();
@@ -55,7 +56,7 @@ impl Claim for ShapesAlike {
         super::every(
             rates(c)
                 .into_iter()
-                .map(|(_, _, _, zz)| zz.map(|v| v.abs() <= Z_DIFFERENT)),
+                .map(|x| x.z.map(|v| v.abs() <= Z_DIFFERENT)),
         )
     }
     fn diagnosis(&self, c: &Ctx) -> String {
@@ -76,7 +77,7 @@ impl Claim for ShapesAlike {
         let mut rate_diff = Vec::new();
         let mut trans_diff = Vec::new();
         let mut cells = Vec::new();
-        for (a, _, _, zr) in rates(c) {
+        for Compared { at: a, z: zr, .. } in rates(c) {
             let te = transient(c.ell(a));
             let tq = transient(c.sheared(CavityShape::Rectangle, c.s.largest_ratio(), false, a));
             let zt = z(te, tq);
