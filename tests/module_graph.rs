@@ -13,11 +13,7 @@ use std::path::{Path, PathBuf};
 
 /// Arrows known to point up, each with the change that removes it. The test fails once one is
 /// gone, so that the list empties as they land.
-const KNOWN_UPWARD: &[(&str, &str)] = &[
-    // regime/criterion.rs reads paper::report's thresholds while paper runs the regime map:
-    // removed by the report-as-data change.
-    ("regime", "paper"),
-];
+const KNOWN_UPWARD: &[(&str, &str)] = &[];
 
 /// The binary's top-level module: `src/main.rs` and `src/cli`.
 const BINARY: &str = "cli";
