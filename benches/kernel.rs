@@ -25,17 +25,15 @@ fn study_mcs(c: &mut Criterion) {
             |b| b.iter(|| sim.run_mcs(1, 2.0)),
         );
     }
-    let peer = froth::bench::default_peer_labels();
-    if peer.exists() {
-        for sampler in [Sampler::Naive, Sampler::Skip] {
-            let mut sim = init::prepare(&froth::bench::peer_config(&peer)).unwrap();
-            sim.sampler = sampler;
-            sim.run_mcs(200, 1.0);
-            g.throughput(Throughput::Elements(sim.grid.sites() as u64));
-            g.bench_function(format!("peer-foam {sampler:?}, 1 MCS at T=1"), |b| {
-                b.iter(|| sim.run_mcs(1, 1.0))
-            });
-        }
+    let peer = froth::bench::peer_labels(None).unwrap();
+    for sampler in [Sampler::Naive, Sampler::Skip] {
+        let mut sim = init::prepare_labels(&froth::bench::peer_config(), &peer).unwrap();
+        sim.sampler = sampler;
+        sim.run_mcs(200, 1.0);
+        g.throughput(Throughput::Elements(sim.grid.sites() as u64));
+        g.bench_function(format!("peer-foam {sampler:?}, 1 MCS at T=1"), |b| {
+            b.iter(|| sim.run_mcs(1, 1.0))
+        });
     }
     g.finish();
 }

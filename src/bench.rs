@@ -1,6 +1,6 @@
 //! `froth bench`: fixed workloads timed on the engine, one line of results each.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use serde::Serialize;
@@ -10,6 +10,7 @@ use crate::engine::Sampler;
 use crate::error::Result;
 use crate::experiment::Experiment;
 use crate::init;
+use crate::io::npy::{decode_labels, read_labels, Labels};
 
 /// The workloads of `froth bench`.
 pub const WORKLOADS: [&str; 5] = ["peer-foam", "study-63", "study-99", "large", "coarsening"];
@@ -50,9 +51,24 @@ pub struct BenchResult {
     pub cpu_level: &'static str,
 }
 
-/// The peers' work: the shared 168×168 periodic start state, J = 1, λ = 1, T = 1, Moore
-/// neighbours for energy and copy.
-pub fn peer_config(labels: &Path) -> Config {
+/// The peers' start state, built into the binary (`assets/peers/init_labels.npy`): uint32
+/// `[y, x]`, 168×168, periodic; 0 = a cavity disk of 3024 sites, 1..400 = bubbles.
+pub const PEER_LABELS_NPY: &[u8] = include_bytes!("../assets/peers/init_labels.npy");
+
+/// The peers' start state: the built-in one, or the `.npy` file at `path`.
+pub fn peer_labels(path: Option<&Path>) -> Result<Labels> {
+    match path {
+        Some(p) => read_labels(p),
+        None => decode_labels(PEER_LABELS_NPY).map_err(|m| {
+            crate::error::FrothError::Init(format!("the built-in peer start state: {m}"))
+        }),
+    }
+}
+
+/// The peers' work on their start state (see [`peer_labels`]): periodic, J = 1, λ = 1,
+/// T = 1, Moore neighbours for energy and copy. Build its simulation with
+/// [`init::prepare_labels`].
+pub fn peer_config() -> Config {
     let mut c = Config::default();
     c.model.boundary_y = BoundaryY::Periodic;
     c.model.neighbor_order = 2;
@@ -61,17 +77,9 @@ pub fn peer_config(labels: &Path) -> Config {
     c.model.j_bubble_cavity = 1.0;
     c.model.lambda_bubble = 1.0;
     c.model.lambda_cavity = 0.0;
-    c.foam.init = InitSource::FromNpy {
-        from_npy: labels.to_path_buf(),
-    };
     c.foam.bubble_area = 63;
     c.protocol.temperature = 1.0;
     c
-}
-
-/// Default location of the peers' start state: `../shared/peers/` beside the checkout.
-pub fn default_peer_labels() -> PathBuf {
-    PathBuf::from("../shared/peers/init_labels.npy")
 }
 
 /// A `/proc/self/status` memory line (`VmHWM`, `VmRSS`) in bytes; 0 where there is none.
@@ -200,18 +208,19 @@ fn mean_bubble_area(sim: &crate::Simulation) -> f64 {
 }
 
 /// Runs one workload for `mcs` timed MCS (after its warm-up) with the given engine.
+/// `peer_labels` is the peer-foam workload's start state ([`peer_labels`]).
 pub fn run_workload(
     name: &str,
     mcs: u64,
-    peer_labels: &Path,
+    peer_labels: &Labels,
     engine: &EngineConfig,
 ) -> Result<BenchResult> {
     // Each arm reads the resident memory while its simulation still exists.
     let (sites, done, seconds, rss) = match name {
         "peer-foam" => {
-            let mut cfg = peer_config(peer_labels);
+            let mut cfg = peer_config();
             cfg.engine = engine.clone();
-            let mut sim = init::prepare(&cfg)?;
+            let mut sim = init::prepare_labels(&cfg, peer_labels)?;
             sim.run_mcs(1000, 1.0);
             let t = Instant::now();
             sim.run_mcs(mcs, 1.0);

@@ -36,14 +36,27 @@ fn a_run_can_start_from_a_saved_lattice() {
 
 #[test]
 fn the_peer_start_state_loads() {
+    // The copy in the repository and the one built into the binary are the same foam.
     let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/peers/init_labels.npy");
-    if !path.exists() {
-        return; // shared/ sits beside the checkout on the project's machines and in CI
-    }
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/peers/init_labels.npy");
     let labels = read_labels(&path).unwrap();
+    assert_eq!(std::fs::read(&path).unwrap(), froth::bench::PEER_LABELS_NPY);
+    assert_eq!(froth::bench::peer_labels(None).unwrap().ids, labels.ids);
     assert_eq!((labels.width, labels.height), (168, 168));
+    // Labels 0..=400, each present: the cavity and 400 bubbles.
+    let mut areas = vec![0usize; 401];
+    for &id in &labels.ids {
+        areas[id as usize] += 1;
+    }
     assert_eq!(*labels.ids.iter().max().unwrap(), 400);
+    assert!(areas.iter().all(|&a| a > 0), "every label present");
+    assert_eq!(areas[0], 3024, "the cavity disk");
+    // The bubbles share the rest: a mean area of (168² − 3024) / 400 = 63.
+    assert_eq!(areas[1..].iter().sum::<usize>(), 168 * 168 - 3024);
+    // The workload's foam builds from it: every site and bubble kept.
+    let sim = init::prepare_labels(&froth::bench::peer_config(), &labels).unwrap();
+    assert_eq!(sim.grid.sites(), 168 * 168);
+    assert_eq!(sim.cells.area(0), 3024);
 }
 
 #[test]

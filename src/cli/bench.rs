@@ -31,7 +31,8 @@ pub(super) fn bench(
             "must be at least 1",
         ));
     }
-    let labels = peer_labels.unwrap_or_else(froth::bench::default_peer_labels);
+    // Read before anything is timed: a bad --peer-labels file is one line at once.
+    let labels = froth::bench::peer_labels(peer_labels.as_deref())?;
     if !json {
         println!(
             "# inner loops: {} (every level gives the same trajectory)",

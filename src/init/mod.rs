@@ -259,12 +259,8 @@ fn merge_fragments(sim: &mut Simulation) -> usize {
 /// Builds the initial foam of a config, relaxed and checked, ready for MCS 0.
 pub fn prepare(config: &Config) -> Result<Simulation> {
     let dynamics_seed = derive_seed(config.seed, stream::DYNAMICS);
-    let mut sim = match &config.foam.init {
-        InitSource::FromNpy { from_npy } => {
-            let mut sim = assemble(config, &read_labels(from_npy)?, None, dynamics_seed)?;
-            apply_targets(&mut sim, config)?;
-            sim
-        }
+    let sim = match &config.foam.init {
+        InitSource::FromNpy { from_npy } => return prepare_labels(config, &read_labels(from_npy)?),
         InitSource::FromPng {
             from_png,
             cavity_rgb,
@@ -299,10 +295,24 @@ pub fn prepare(config: &Config) -> Result<Simulation> {
             sim
         }
     };
+    Ok(settled(sim))
+}
+
+/// Builds the foam of a config from a label field already in memory, as `prepare` does for
+/// `foam.init = { from_npy = … }` (which `foam.init` the config names plays no part).
+pub fn prepare_labels(config: &Config, labels: &Labels) -> Result<Simulation> {
+    let dynamics_seed = derive_seed(config.seed, stream::DYNAMICS);
+    let mut sim = assemble(config, labels, None, dynamics_seed)?;
+    apply_targets(&mut sim, config)?;
+    Ok(settled(sim))
+}
+
+/// The cavity's target is its area at MCS 0; the energy is summed afresh.
+fn settled(mut sim: Simulation) -> Simulation {
     let cavity_area = sim.cells.area(0) as f64;
     sim.cells.set_target(0, cavity_area);
     sim.resync_energy();
-    Ok(sim)
+    sim
 }
 
 /// Sets every bubble's target area by `foam.targets` (uniform ones are already set).
