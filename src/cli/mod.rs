@@ -36,7 +36,8 @@ pub enum Command {
     Run {
         /// TOML config; `froth config` prints every key with its default.
         config: Option<PathBuf>,
-        /// Run directory (default: runs/<UTC time>-seed<seed>).
+        /// Run directory (default: a new runs/<UTC time to the millisecond>-seed<seed>, e.g.
+        /// runs/20261218-135713.482-seed1; never one that exists).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Override the config's seed.
@@ -127,7 +128,8 @@ pub enum Command {
         /// Timed MCS per workload (default: 2000; `large` and `coarsening` run a tenth).
         #[arg(long, default_value_t = 2000)]
         mcs: u64,
-        /// The peers' start state.
+        /// The peer-foam workload's start state (default: the one built into froth,
+        /// assets/peers/init_labels.npy).
         #[arg(long, value_name = "NPY")]
         peer_labels: Option<PathBuf>,
         /// One JSON object per line instead of a table.
@@ -253,8 +255,10 @@ pub fn execute(cli: Cli) -> Result<i32> {
             ..
         } => {
             let cfg = run_config(config.as_deref(), seed, &set)?;
-            let out = out.unwrap_or_else(|| run::default_run_dir(cfg.seed));
-            run::run(Some(&cfg), &out)
+            match out {
+                Some(out) => run::run(Some(&cfg), &out),
+                None => run::run_in_default_dir(&cfg),
+            }
         }
     }
 }

@@ -1,7 +1,7 @@
 //! `froth run`: start or resume one experiment, with a progress bar; signals stop it at a checkpoint.
 
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -10,8 +10,16 @@ use froth::{Config, Result};
 
 use super::signals::{interrupted_code, STOP};
 
-pub(super) fn default_run_dir(seed: u64) -> PathBuf {
-    PathBuf::from("runs").join(format!("{}-seed{seed}", froth::io::clock::utc_stamp()))
+/// Starts `cfg` in a new directory under `runs/` ([`froth::experiment::output::claim_run_dir`]);
+/// a run that cannot start takes its empty directory away again.
+pub(super) fn run_in_default_dir(cfg: &Config) -> Result<i32> {
+    let out = froth::experiment::output::claim_run_dir(Path::new("runs"), cfg.seed)?;
+    let result = run(Some(cfg), &out);
+    if result.is_err() {
+        // Only an empty directory goes: nothing the run wrote is removed.
+        let _ = std::fs::remove_dir(&out);
+    }
+    result
 }
 
 /// Starts `cfg` in `out`, or resumes the run in `out` when `cfg` is `None`.

@@ -376,13 +376,49 @@ fn check_empty(root: &Path, locked: bool) -> Result<()> {
         .flatten()
         .any(|e| !(locked && e.file_name() == lock::FILE_NAME));
     if occupied {
+        let message = if is_complete(root) {
+            "output directory holds a complete run already (its meta.json says so); choose another --out, or remove it to run it again".to_string()
+        } else if root.join("config.toml").is_file() {
+            format!(
+                "output directory holds an unfinished run; continue it with `froth run --resume {}`, or choose another --out",
+                root.display()
+            )
+        } else {
+            "output directory exists and is not empty; choose another --out or remove it".into()
+        };
         return Err(FrothError::Input {
             path: root.to_path_buf(),
-            message: "output directory exists and is not empty; choose another --out or remove it"
-                .into(),
+            message,
         });
     }
     Ok(())
+}
+
+/// A new run directory `parent/<UTC time to the millisecond>-seed<seed>` (e.g.
+/// `runs/20261218-135713.482-seed1`), created here so that no other run takes it, another
+/// process started in the same millisecond included: a name already taken gets `-2`, `-3`, …
+pub fn claim_run_dir(parent: &Path, seed: u64) -> Result<PathBuf> {
+    std::fs::create_dir_all(parent)
+        .map_err(|e| FrothError::io(format!("cannot create {}", parent.display()), e))?;
+    let base = format!("{}-seed{seed}", crate::io::clock::utc_stamp_millis());
+    let mut n = 1;
+    loop {
+        let dir = if n == 1 {
+            parent.join(&base)
+        } else {
+            parent.join(format!("{base}-{n}"))
+        };
+        match std::fs::create_dir(&dir) {
+            Ok(()) => return Ok(dir),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => n += 1,
+            Err(e) => {
+                return Err(FrothError::io(
+                    format!("cannot create {}", dir.display()),
+                    e,
+                ))
+            }
+        }
+    }
 }
 
 /// Whether the run directory `root` holds a finished run (its `meta.json` says complete).

@@ -8,6 +8,23 @@ pub fn utc_stamp() -> String {
     stamp_of(secs)
 }
 
+/// `YYYYmmdd-HHMMSS.mmm` in UTC, from the system clock: [`utc_stamp`] to the millisecond.
+pub fn utc_stamp_millis() -> String {
+    let ms = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis() as i64);
+    stamp_millis_of(ms)
+}
+
+/// `YYYYmmdd-HHMMSS.mmm` of `ms` milliseconds after the Unix epoch, in UTC.
+pub fn stamp_millis_of(ms: i64) -> String {
+    format!(
+        "{}.{:03}",
+        stamp_of(ms.div_euclid(1000)),
+        ms.rem_euclid(1000)
+    )
+}
+
 /// `YYYYmmdd-HHMMSS` of `secs` seconds after the Unix epoch, in UTC.
 pub fn stamp_of(secs: i64) -> String {
     let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
@@ -36,5 +53,9 @@ mod tests {
         assert_eq!(super::stamp_of(0), "19700101-000000");
         assert_eq!(super::stamp_of(951_782_400), "20000229-000000");
         assert_eq!(super::stamp_of(1_797_379_199), "20261215-235959");
+        assert_eq!(
+            super::stamp_millis_of(1_797_379_199_007),
+            "20261215-235959.007"
+        );
     }
 }
