@@ -2,6 +2,7 @@
 //! validation and a commented TOML rendering that parses back to the same values.
 
 mod render;
+pub mod suggest;
 mod validate;
 
 use std::path::{Path, PathBuf};

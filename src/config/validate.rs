@@ -323,6 +323,7 @@ pub(super) fn describe_toml_error(e: &toml::de::Error, text: &str, file: &str) -
             "expected a non-negative integer",
         );
     }
+    let mut message = super::suggest::in_words(&message, &key);
     if let Some(n) = line_no {
         message = format!("{message} (line {n})");
     }

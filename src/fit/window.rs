@@ -37,6 +37,18 @@ pub enum EndRule {
     Full,
 }
 
+impl EndRule {
+    /// What closed the window, in words (`froth fit`'s line).
+    pub fn describe(self) -> &'static str {
+        match self {
+            EndRule::End => "closed by the end of the run",
+            EndRule::NoiseFloor => "closed by the noise floor",
+            EndRule::Saturation => "closed by saturation",
+            EndRule::Full => "the whole series after the transient: no clear decay",
+        }
+    }
+}
+
 /// Indices `start..end` (end exclusive) into the series.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Window {

@@ -81,24 +81,26 @@ pub fn apply_overrides(
         let (last, sections) = parts.split_last().expect("split gives at least one part");
         let mut t = &mut table;
         for s in sections {
+            let sections: Vec<&str> = t
+                .iter()
+                .filter(|(_, v)| v.is_table())
+                .map(|(k, _)| k.as_str())
+                .collect();
+            let message = match crate::config::suggest::nearest(s, sections) {
+                Some(n) => format!("no such config key: `{s}` is not a config section; did you mean `{n}`? (see `froth config`)"),
+                None => format!("no such config key (`{s}` is not a config section; see `froth config`)"),
+            };
             t = match t.get_mut(*s) {
                 Some(toml::Value::Table(inner)) => inner,
-                _ => {
-                    return Err(FrothError::config(
-                        file,
-                        &named(key),
-                        format!(
-                        "no such config key (`{s}` is not a config section; see `froth config`)"
-                    ),
-                    ))
-                }
+                _ => return Err(FrothError::config(file, &named(key), message)),
             };
         }
         let Some(old) = t.get(*last) else {
+            let hint = crate::config::suggest::did_you_mean(key, t.keys().map(String::as_str));
             return Err(FrothError::config(
                 file,
                 &named(key),
-                "no such config key (see `froth config` for every key)",
+                format!("no such config key{hint} (see `froth config` for every key)"),
             ));
         };
         let new = match (old, value) {
