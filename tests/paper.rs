@@ -54,6 +54,67 @@ fn paper_quick_writes_every_figure_and_the_report() {
         assert!(report.contains(needle), "report lacks {needle}");
     }
     assert!(out.join("runs/sweep.csv").is_file() && out.join("runs/groups.csv").is_file());
+    // Every link of the report resolves in its output directory (regime.md included).
+    for link in report.split("](").skip(1) {
+        let target = &link[..link.find(')').unwrap()];
+        assert!(
+            out.join(target).is_file(),
+            "the report links {target}, absent"
+        );
+    }
+    assert!(std::fs::read_to_string(out.join("regime.md"))
+        .unwrap()
+        .contains("## The criterion"));
+    // The console accounts for every run of each set: run now, reused or could not start,
+    // as many as the report says could not start.
+    let console = String::from_utf8_lossy(&o.stderr);
+    let count = |line: &str, after: &str| -> usize {
+        line.split(after).nth(1).map_or(0, |rest| {
+            rest.trim_start()
+                .split(|c: char| !c.is_ascii_digit())
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap()
+        })
+    };
+    let mut not_started = 0;
+    for set in ["runs at the defaults:", "runs at the neighbours:"] {
+        let line = console
+            .lines()
+            .find(|l| l.starts_with(set))
+            .unwrap_or_else(|| panic!("no `{set}` line: {console}"));
+        let total = count(line, set);
+        let (now, reused) = (count(line, "("), count(line, "run now, "));
+        let failed = line
+            .split(", ")
+            .find_map(|part| part.split_once(" could not start: missing data in the report"))
+            .map_or(0, |(n, _)| n.parse().unwrap());
+        assert_eq!(now + reused + failed, total, "{line}");
+        not_started += failed;
+    }
+    let reported: usize = report
+        .split(" could not start")
+        .filter_map(|before| {
+            before
+                .rsplit(|c: char| !c.is_ascii_digit())
+                .next()?
+                .parse::<usize>()
+                .ok()
+        })
+        .sum();
+    assert_eq!(
+        not_started, reported,
+        "console and report agree on the runs that could not start"
+    );
+    if not_started > 0 {
+        assert!(
+            console
+                .lines()
+                .any(|l| l.trim_start().starts_with("could not start: ")),
+            "{console}"
+        );
+    }
 
     // A second call reuses every complete run and makes one figure only.
     let again = Command::new(env!("CARGO_BIN_EXE_froth"))

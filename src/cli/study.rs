@@ -170,19 +170,88 @@ pub(super) fn paper(
     let outcome = froth::paper::paper(&opts, &STOP, &|name, k, n, secs| {
         eprintln!("[{k}/{n}] {name} done in {secs:.1} s");
     })?;
+    for set in &outcome.sets {
+        eprintln!("{}", run_set_line(set));
+        for line in not_started_lines(&set.not_started) {
+            eprintln!("  {line}");
+        }
+    }
     if outcome.interrupted > 0 {
         eprintln!("interrupted; run the same command again to continue");
         return Ok(interrupted_code());
     }
     eprintln!(
-        "{} runs in {:.0} s; {} files written in {:.0} s total under {}",
-        outcome.runs,
-        outcome.run_seconds,
+        "{} files written in {:.0} s total under {}",
         outcome.files.len(),
         started.elapsed().as_secs_f64(),
         opts.out.display()
     );
     Ok(0)
+}
+
+/// `runs at the defaults: 50 (50 run now, 0 complete already) in 4 s`.
+fn run_set_line(set: &froth::paper::RunSet) -> String {
+    let mut line = format!(
+        "runs {}: {} ({} run now, {} complete already",
+        set.name, set.runs, set.finished, set.reused
+    );
+    if !set.not_started.is_empty() {
+        line.push_str(&format!(
+            ", {} could not start: missing data in the report",
+            set.not_started.len()
+        ));
+    }
+    let rest = set.runs - set.finished - set.reused - set.not_started.len();
+    if rest > 0 {
+        line.push_str(&format!(", {rest} stopped or left for later"));
+    }
+    format!("{line}) in {:.0} s", set.seconds)
+}
+
+/// The runs that could not start, one line per kind of reason (its numbers aside): how many,
+/// at which points, and the first one's reason.
+fn not_started_lines(runs: &[froth::paper::NotStarted]) -> Vec<String> {
+    // The reason without the prefix naming what failed, and its numbers as `#`.
+    let kind = |why: &str| -> String {
+        let why = why.split_once(": ").map_or(why, |(_, w)| w);
+        why.chars()
+            .map(|c| if c.is_ascii_digit() { '#' } else { c })
+            .collect()
+    };
+    let mut kinds: Vec<(String, Vec<&froth::paper::NotStarted>)> = Vec::new();
+    for r in runs {
+        let k = kind(&r.why);
+        match kinds.iter_mut().find(|(w, _)| *w == k) {
+            Some((_, v)) => v.push(r),
+            None => kinds.push((k, vec![r])),
+        }
+    }
+    kinds
+        .into_iter()
+        .map(|(_, group)| {
+            let mut points: Vec<(&str, usize)> = Vec::new();
+            for r in &group {
+                match points.iter_mut().find(|(p, _)| *p == r.point) {
+                    Some((_, n)) => *n += 1,
+                    None => points.push((&r.point, 1)),
+                }
+            }
+            let points: Vec<String> = points.iter().map(|(p, n)| format!("{n} at {p}")).collect();
+            let first = &group[0].why;
+            let first = first.split_once(": ").map_or(first.as_str(), |(_, w)| w);
+            let alike = group.iter().all(|r| r.why == group[0].why);
+            format!(
+                "could not start: {} ({}): {}{first}",
+                points.join(", "),
+                if group.len() == 1 {
+                    group[0].run.clone()
+                } else {
+                    format!("{} runs", group.len())
+                },
+                if alike { "" } else { "e.g. " },
+            )
+        })
+        .collect()
 }
 
 pub(super) fn calibrate(
@@ -244,16 +313,22 @@ pub(super) fn fit(dirs: &[PathBuf]) -> Result<i32> {
         let s = experiment::output::refit(dir)?;
         let a = &s.analysis;
         let msd = a.msd.as_ref();
+        let fit = &a.relaxation_half_cycle;
+        let window = match (fit.window_start_mcs, fit.window_end_mcs, fit.ended_by) {
+            (Some(start), Some(end), Some(rule)) => {
+                format!("window {start}..{end} MCS, {}", rule.describe())
+            }
+            _ => {
+                "no relaxation fit (too few half cycles, or not a run of shear cycles)".to_string()
+            }
+        };
         println!(
-            "{}: tau = {} ± {} MCS ({} cycles), R² = {}, window {}..{} MCS ({:?}); MSD slope = {} ± {} sites²/MCS",
+            "{}: tau = {} ± {} MCS ({} cycles), R² = {}, {window}; MSD slope = {} ± {} sites²/MCS",
             dir.display(),
             fmt_opt(a.tau_mcs),
             fmt_opt(a.tau_stderr_mcs),
             fmt_opt(a.tau_cycles),
             fmt_opt(a.r2),
-            a.relaxation_half_cycle.window_start_mcs.unwrap_or(0),
-            a.relaxation_half_cycle.window_end_mcs.unwrap_or(0),
-            a.relaxation_half_cycle.ended_by,
             fmt_opt(msd.map(|m| m.slope)),
             fmt_opt(msd.map(|m| m.slope_stderr)),
         );

@@ -41,6 +41,48 @@ pub struct PaperOutcome {
     pub run_seconds: f64,
     pub runs: usize,
     pub interrupted: usize,
+    /// What became of the runs, set by set: the defaults' points, then (for the report) their
+    /// neighbours in the regime map.
+    pub sets: Vec<RunSet>,
+}
+
+/// What one set of `froth paper`'s runs came to.
+#[derive(Debug, Clone, Default)]
+pub struct RunSet {
+    /// Where the set's runs sit in the regime map ("at the defaults", "at the neighbours").
+    pub name: &'static str,
+    pub runs: usize,
+    /// Runs this call finished.
+    pub finished: usize,
+    /// Runs complete already, reused.
+    pub reused: usize,
+    /// Runs whose foam could not be built at their point: missing data there, as the report
+    /// says, not a failure.
+    pub not_started: Vec<NotStarted>,
+    /// Wall time this call spent on the set's runs.
+    pub seconds: f64,
+}
+
+/// A run that could not start.
+#[derive(Debug, Clone)]
+pub struct NotStarted {
+    pub run: String,
+    /// Its point in the regime map, e.g. `T = 0.5, λ = 0.5`.
+    pub point: String,
+    pub why: String,
+}
+
+impl RunSet {
+    fn of(name: &'static str, runs: usize, report: &sweep::ExecReport, seconds: f64) -> Self {
+        Self {
+            name,
+            runs,
+            finished: report.finished,
+            reused: report.skipped,
+            not_started: Vec::new(),
+            seconds,
+        }
+    }
 }
 
 /// Base seed of the paper's runs.
@@ -122,6 +164,12 @@ pub fn paper(
         &|r, k, n, secs| on_run(&r.name, k, n, secs),
     )?;
     let run_seconds = started.elapsed().as_secs_f64();
+    let mut sets = vec![RunSet::of(
+        "at the defaults",
+        needed.len(),
+        &report,
+        run_seconds,
+    )];
     let mut files = Vec::new();
     if report.stopped() > 0 {
         return Ok(PaperOutcome {
@@ -129,6 +177,7 @@ pub fn paper(
             run_seconds,
             runs: needed.len(),
             interrupted: report.stopped(),
+            sets,
         });
     }
     let groups = data::load(&points, &all_runs, &runs_dir)?;
@@ -151,14 +200,16 @@ pub fn paper(
     }
     if opts.figure.is_none() {
         let neighbours = neighbour_verdicts(&scale, &base, &runs_dir, opts, stop, on_run)?;
-        let Some(neighbours) = neighbours else {
+        let Some((neighbours, set)) = neighbours else {
             return Ok(PaperOutcome {
                 files,
                 run_seconds,
                 runs: needed.len(),
                 interrupted: 1,
+                sets,
             });
         };
+        sets.push(set);
         let md = report::render(
             &groups,
             &scale,
@@ -174,6 +225,13 @@ pub fn paper(
         let path = opts.out.join("reproduction.md");
         write_atomic(&path, md.as_bytes())?;
         files.push(path);
+        // The report links regime.md beside it: `froth calibrate`'s, when it wrote one here
+        // (docs/ has the committed map); otherwise a page with the committed criterion.
+        let regime = opts.out.join("regime.md");
+        if !regime.exists() {
+            write_atomic(&regime, regime_page().as_bytes())?;
+            files.push(regime);
+        }
         let aggregate_keys = vec!["point".to_string()];
         sweep::aggregate(&all_runs, &aggregate_keys, &runs_dir)?;
         // Every run's and every point's numbers beside the figures, for the record.
@@ -194,12 +252,13 @@ pub fn paper(
         run_seconds,
         runs: needed.len(),
         interrupted: 0,
+        sets,
     })
 }
 
 /// The claims' verdicts at each neighbour of the defaults in the regime map (one step in T
 /// and in λ each way), from `scale.neighbour_replicates` seeds per point run under
-/// `runs_dir/neighbours`; `None` if interrupted.
+/// `runs_dir/neighbours`, and what became of those runs; `None` if interrupted.
 fn neighbour_verdicts(
     scale: &Scale,
     base: &Config,
@@ -207,7 +266,7 @@ fn neighbour_verdicts(
     opts: &PaperOptions,
     stop: &Stop,
     on_run: &(dyn Fn(&str, usize, usize, f64) + Sync),
-) -> Result<Option<Vec<report::Neighbour>>> {
+) -> Result<Option<(Vec<report::Neighbour>, RunSet)>> {
     let root = runs_dir.join("neighbours");
     let mut sets = Vec::new();
     let mut all = Vec::new();
@@ -233,6 +292,7 @@ fn neighbour_verdicts(
         all.extend(runs.iter().cloned());
         sets.push((label, nb, points, runs));
     }
+    let started = Instant::now();
     let mut report = sweep::exec::execute_all(
         &all,
         &root,
@@ -246,6 +306,30 @@ fn neighbour_verdicts(
     }
     // A run whose foam cannot be built at a neighbour (too soft a λ for the start-up checks) is
     // missing data there, not a failure of the report; anything else is.
+    let mut set = RunSet::of(
+        "at the neighbours",
+        all.len(),
+        &report,
+        started.elapsed().as_secs_f64(),
+    );
+    set.not_started = report
+        .failed
+        .iter()
+        .filter(|(_, e)| e.is_bad_input())
+        .map(|(name, e)| NotStarted {
+            run: name.clone(),
+            point: sets
+                .iter()
+                .find(|(_, _, _, runs)| runs.iter().any(|r| &r.name == name))
+                .map_or_else(String::new, |(_, nb, _, _)| {
+                    format!(
+                        "T = {}, λ = {}",
+                        nb.protocol.temperature, nb.model.lambda_bubble
+                    )
+                }),
+            why: e.to_string(),
+        })
+        .collect();
     let failed = report.take_bad_input_failures()?;
     let mut out = Vec::new();
     for (label, nb, points, runs) in sets {
@@ -260,7 +344,7 @@ fn neighbour_verdicts(
             failed_starts,
         });
     }
-    Ok(Some(out))
+    Ok(Some((out, set)))
 }
 
 /// Where the defaults come from, when `froth calibrate` wrote its map beside the figures: the
@@ -300,6 +384,28 @@ fn regime_section(fig_dir: &Path, quick: bool, base: &Config) -> Result<Option<S
         None => o.push_str("`froth calibrate`'s map has no point that meets its criterion at any angle; see [regime.md](regime.md).\n\n"),
     }
     Ok(Some(o))
+}
+
+/// The committed regime map's report, as this froth was built with it.
+const COMMITTED_REGIME_MD: &str = include_str!("../../docs/regime.md");
+
+/// `regime.md` for an output directory that has no map of its own: where the defaults come
+/// from, and the committed map's criterion and decision (docs/regime.md's sections).
+pub fn regime_page() -> String {
+    let text = COMMITTED_REGIME_MD;
+    let sections = text.find("## The criterion").map(|start| {
+        let end = text[start..]
+            .find("\n### ")
+            .or_else(|| text[start..].find("\n## The maps"))
+            .map_or(text.len(), |e| start + e);
+        text[start..end].trim_end()
+    });
+    format!(
+        "# Where the defaults come from\n\n`froth paper` wrote this page beside reproduction.md because this directory holds no regime map of its own (`froth calibrate --out` this directory maps the regime here and replaces this page with its report and heat maps). The defaults of the report (start, T, λ; `froth config` prints them) were chosen by `froth calibrate` on its full map, committed with froth as docs/regime.md with its heat maps and every candidate; its criterion and decision as this froth ({}, git {}) was built with them:\n\n{}\n",
+        env!("CARGO_PKG_VERSION"),
+        crate::experiment::output::GIT_REVISION.unwrap_or("unknown"),
+        sections.unwrap_or("(docs/regime.md of froth's repository)")
+    )
 }
 
 /// Whether every file of `outcome` exists and is not empty.
