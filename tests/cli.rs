@@ -330,9 +330,21 @@ fn set_overrides_keys_records_them_and_refuses_bad_ones() {
         std::fs::read(out.join("timeseries.csv")).unwrap(),
         std::fs::read(again.join("timeseries.csv")).unwrap()
     );
-    let cases: [(&str, &str); 5] = [
-        ("protocol.temprature=1", "protocol.temprature"),
+    let cases: [(&str, &str); 8] = [
+        (
+            "protocol.temprature=1",
+            "key `protocol.temprature`: no such config key; did you mean `protocol.temperature`?",
+        ),
+        (
+            "protocl.temperature=1",
+            "`protocl` is not a config section; did you mean `protocol`?",
+        ),
+        ("protocol.zzz=1", "no such config key (see `froth config`"),
         ("protocol.temperature=-1", "≥ 0"),
+        (
+            "protocol.temperature=hot",
+            "invalid type: string \"hot\", expected a number (e.g. 1.5)",
+        ),
         ("protocol.temperature", "KEY=VALUE"),
         ("protocol.cycles=abc", "protocol.cycles"),
         ("seed=3", "--seed"),
@@ -422,4 +434,126 @@ fn a_sweep_run_that_cannot_start_is_named_and_the_rest_are_aggregated() {
         "the header and the run that finished"
     );
     assert!(table.lines().nth(1).unwrap().starts_with("p000-r00,"));
+}
+
+#[test]
+fn bench_peer_foam_needs_nothing_beside_the_checkout() {
+    // From a directory with no ../shared/ beside it: the start state is built in.
+    let tmp = tempfile::tempdir().unwrap();
+    let o = froth()
+        .current_dir(tmp.path())
+        .args(["bench", "--workload", "peer-foam", "--mcs", "5", "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_str(String::from_utf8(o.stdout).unwrap().trim()).unwrap();
+    assert_eq!(v["workload"], "peer-foam");
+    assert_eq!(v["sites"], 168 * 168);
+    assert_eq!(v["mcs"], 5);
+    // Another start state can still be named; a missing one is one line, exit 2.
+    let o = froth()
+        .current_dir(tmp.path())
+        .args([
+            "bench",
+            "--workload",
+            "peer-foam",
+            "--peer-labels",
+            "missing.npy",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("missing.npy: cannot read"), "{err}");
+}
+
+#[test]
+fn default_run_directories_never_collide() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = write_small_config(tmp.path());
+    // Two runs back to back without --out (the same second, most likely the same
+    // millisecond apart from start-up): two directories.
+    for _ in 0..2 {
+        let o = froth()
+            .current_dir(tmp.path())
+            .arg("run")
+            .arg(&cfg)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let names = |dir: &Path| -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    let runs = names(&tmp.path().join("runs"));
+    assert_eq!(runs.len(), 2, "{runs:?}");
+    for name in &runs {
+        // runs/<YYYYmmdd-HHMMSS.mmm>-seed5, with -N when that name was taken.
+        let (stamp, rest) = name.split_at(19);
+        assert!(
+            stamp.chars().enumerate().all(|(i, c)| match i {
+                8 => c == '-',
+                15 => c == '.',
+                _ => c.is_ascii_digit(),
+            }),
+            "{name}"
+        );
+        assert!(rest == "-seed5" || rest.starts_with("-seed5-"), "{name}");
+        assert!(tmp
+            .path()
+            .join("runs")
+            .join(name)
+            .join("meta.json")
+            .is_file());
+    }
+    // Claimed in the same millisecond, names still differ: a counter follows.
+    let parent = tmp.path().join("claims");
+    let dirs: Vec<PathBuf> = (0..3)
+        .map(|_| froth::experiment::output::claim_run_dir(&parent, 9).unwrap())
+        .collect();
+    assert_eq!(names(&parent).len(), 3, "{dirs:?}");
+    // A run that cannot start leaves no directory behind.
+    let bad = tmp.path().join("missing_npy.toml");
+    std::fs::write(&bad, "[foam]\ninit = { from_npy = \"missing.npy\" }\n").unwrap();
+    let o = froth()
+        .current_dir(tmp.path())
+        .arg("run")
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(names(&tmp.path().join("runs")), runs);
+}
+
+#[test]
+fn a_run_directory_in_use_says_what_it_holds() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = write_small_config(tmp.path());
+    let out = tmp.path().join("run");
+    assert!(run_into(&cfg, &out).status.success());
+    let o = run_into(&cfg, &out);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("holds a complete run already") && err.contains("another --out"),
+        "{err}"
+    );
+    // Unfinished (no meta.json saying complete): continue it with --resume.
+    std::fs::remove_file(out.join("meta.json")).unwrap();
+    let o = run_into(&cfg, &out);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(&format!(
+            "holds an unfinished run; continue it with `froth run --resume {}`",
+            out.display()
+        )),
+        "{err}"
+    );
 }

@@ -45,8 +45,23 @@ fn fit_rewrites_the_summary_from_the_run_files() {
         "MCS 0 and 4 cycles"
     );
     std::fs::remove_file(run.join("foam.csv")).unwrap();
-    assert!(froth(&["fit", run.to_str().unwrap()]).status.success());
+    let refit = froth(&["fit", run.to_str().unwrap()]);
+    assert!(refit.status.success());
     assert_eq!(read(), before);
+    // Its line is in words: what closed the window, no Rust debug text.
+    let line = String::from_utf8(refit.stdout).unwrap();
+    let closed = match before["relaxation_half_cycle"]["ended_by"].as_str() {
+        Some("saturation") => "closed by saturation",
+        Some("noise_floor") => "closed by the noise floor",
+        Some("end") => "closed by the end of the run",
+        Some("full") => "the whole series after the transient",
+        _ => "no relaxation fit",
+    };
+    assert!(line.contains(closed), "{line}");
+    assert!(
+        !line.contains("Some(") && !line.contains("(None)"),
+        "{line}"
+    );
     assert_eq!(std::fs::read(run.join("foam.csv")).unwrap(), foam);
     // The default fit follows `analysis.fit_points`.
     let path = run.join("config.toml");
