@@ -3,20 +3,33 @@
 # (checkpoint_every = 4 and the default checkpoint_seconds / checkpoint_budget) and with
 # checkpoint_every = 0, at the same time on two cores (single runs on a VM drift by up to 20 %
 # over minutes), then again with the cores swapped. Usage: benches/checkpoint-cost.sh [froth]
+# Any run that fails stops the script with its output and a non-zero exit.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 FROTH=${1:-$ROOT/target/release/froth}
+[ -x "$FROTH" ] || { echo "no froth binary at $FROTH (cargo build --release first, or pass its path)" >&2; exit 2; }
 CFG="$ROOT/benches/checkpoint_cost.toml"
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 for pair in "4 0" "0 4"; do
     set -- $pair
+    pids=()
     for core in 0 1; do
         every=$([ $core = 0 ] && echo "$1" || echo "$2")
-        taskset -c $core /usr/bin/time -f "checkpoint_every=$every core $core: %e s wall, %U s user" \
+        taskset -c $core /usr/bin/time -o "$WORK/time_$core" \
+            -f "checkpoint_every=$every core $core: %e s wall, %U s user" \
             "$FROTH" run "$CFG" --set output.checkpoint_every=$every --out "$WORK/c${every}_$core" \
-            2>&1 | tail -n 1 &
+            >"$WORK/log_$core" 2>&1 &
+        pids+=($!)
     done
-    wait
+    for core in 0 1; do
+        if ! wait "${pids[$core]}"; then
+            kill "${pids[@]}" 2>/dev/null || true
+            echo "the run on core $core failed:" >&2
+            cat "$WORK/log_$core" >&2
+            exit 1
+        fi
+        cat "$WORK/time_$core"
+    done
     rm -rf "$WORK"/c*
 done

@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
 # Side-by-side speed figures for docs/performance.md: glazier (the fastest peer) and froth on
 # the same machine, one after the other. Run on a quiet machine:  bash benches/compare.sh
-# Needs ../shared/peers (the peer benchmark and its start state) beside the checkout.
+# Needs ../shared/peers (glazier's setup.sh and glazier_bench.py) beside the checkout; froth's
+# own side needs nothing there (the peer foam's start state is built into froth).
 # Shared machines drift by ±15 % from run to run, so froth's one-thread figures are repeated
 # (REPS, default 7) and reported as best and median.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PEERS=../shared/peers
 REPS=${REPS:-7}
+[ -f "$PEERS/setup.sh" ] && [ -f "$PEERS/glazier_bench.py" ] || {
+  echo "no peer benchmark at $PEERS (glazier's setup.sh and glazier_bench.py); froth alone: froth bench --repeat 7" >&2
+  exit 2
+}
 cargo build --release --quiet --bin froth --example scaling
 echo "## glazier 0.3.0 (peer-foam, 4000 timed MCS, median of 3)"
 PY=$(bash "$PEERS/setup.sh")
