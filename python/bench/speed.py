@@ -1,7 +1,7 @@
 """Times froth's Python API against `froth bench` on the same foams, in the same process
 conditions (one core each, alternating, median of repeats), and prints a Markdown table.
 
-    python python/bench/speed.py --froth target/release/froth [--peer-labels ../shared/peers/init_labels.npy]
+    python python/bench/speed.py --froth target/release/froth [--peer-labels assets/peers/init_labels.npy]
 
 Workloads, as `froth bench` defines them (src/bench.rs):
   study-63   the study's protocol on a hexagonal foam of 63-site bubbles, T = 2, λ = 2,

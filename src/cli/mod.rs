@@ -61,7 +61,7 @@ pub enum Command {
     Sweep(study::SweepArgs),
     /// Regenerate the study's figures (SVG, PNG, CSV) and docs-ready reproduction.md.
     Paper {
-        /// A reduced version of everything (small foam, few cycles and replicates): ~1 minute.
+        /// A reduced version of everything (small foam, few cycles and replicates): ~15 s on 2 cores.
         #[arg(long)]
         quick: bool,
         /// Only figure N (1–8 the study's, 9 controls, 10 T1s, 11 calibration); no report.
@@ -80,7 +80,7 @@ pub enum Command {
     /// Map the study's regime over (start, T, λ, angle), pick the default T and λ by the stated
     /// criterion, draw the heat maps and write regime.md (resumable; coarse, then refined).
     Calibrate {
-        /// A reduced map (small foam, few points and cycles): ~1 minute.
+        /// A reduced map (small foam, few points and cycles): ~5 s on 2 cores.
         #[arg(long)]
         quick: bool,
         /// Figures go to OUT/figures, the report to OUT/regime.md.
