@@ -201,7 +201,9 @@ fn run_set_line(set: &froth::paper::RunSet) -> String {
             set.not_started.len()
         ));
     }
-    let rest = set.runs - set.finished - set.reused - set.not_started.len();
+    let rest = set
+        .runs
+        .saturating_sub(set.finished + set.reused + set.not_started.len());
     if rest > 0 {
         line.push_str(&format!(", {rest} stopped or left for later"));
     }
@@ -242,7 +244,7 @@ fn not_started_lines(runs: &[froth::paper::NotStarted]) -> Vec<String> {
             let alike = group.iter().all(|r| r.why == group[0].why);
             format!(
                 "could not start: {} ({}): {}{first}",
-                points.join(", "),
+                points.join("; "),
                 if group.len() == 1 {
                     group[0].run.clone()
                 } else {
