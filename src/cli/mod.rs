@@ -36,7 +36,8 @@ pub enum Command {
     Run {
         /// TOML config; `froth config` prints every key with its default.
         config: Option<PathBuf>,
-        /// Run directory (default: runs/<UTC time>-seed<seed>).
+        /// Run directory (default: a new runs/<UTC time to the millisecond>-seed<seed>, e.g.
+        /// runs/20261218-135713.482-seed1; never one that exists).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Override the config's seed.
@@ -60,7 +61,7 @@ pub enum Command {
     Sweep(study::SweepArgs),
     /// Regenerate the study's figures (SVG, PNG, CSV) and docs-ready reproduction.md.
     Paper {
-        /// A reduced version of everything (small foam, few cycles and replicates): ~1 minute.
+        /// A reduced version of everything (small foam, few cycles and replicates): ~15 s on 2 cores.
         #[arg(long)]
         quick: bool,
         /// Only figure N (1–8 the study's, 9 controls, 10 T1s, 11 calibration); no report.
@@ -79,7 +80,7 @@ pub enum Command {
     /// Map the study's regime over (start, T, λ, angle), pick the default T and λ by the stated
     /// criterion, draw the heat maps and write regime.md (resumable; coarse, then refined).
     Calibrate {
-        /// A reduced map (small foam, few points and cycles): ~1 minute.
+        /// A reduced map (small foam, few points and cycles): ~5 s on 2 cores.
         #[arg(long)]
         quick: bool,
         /// Figures go to OUT/figures, the report to OUT/regime.md.
@@ -127,7 +128,8 @@ pub enum Command {
         /// Timed MCS per workload (default: 2000; `large` and `coarsening` run a tenth).
         #[arg(long, default_value_t = 2000)]
         mcs: u64,
-        /// The peers' start state.
+        /// The peer-foam workload's start state (default: the one built into froth,
+        /// assets/peers/init_labels.npy).
         #[arg(long, value_name = "NPY")]
         peer_labels: Option<PathBuf>,
         /// One JSON object per line instead of a table.
@@ -253,8 +255,10 @@ pub fn execute(cli: Cli) -> Result<i32> {
             ..
         } => {
             let cfg = run_config(config.as_deref(), seed, &set)?;
-            let out = out.unwrap_or_else(|| run::default_run_dir(cfg.seed));
-            run::run(Some(&cfg), &out)
+            match out {
+                Some(out) => run::run(Some(&cfg), &out),
+                None => run::run_in_default_dir(&cfg),
+            }
         }
     }
 }
