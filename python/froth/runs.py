@@ -185,7 +185,7 @@ def run(
     progress: bool = False,
 ) -> Run:
     """Runs ``config`` (a :class:`Config`, a dict of keys, a TOML path, or None for the
-    study's default) into the run directory ``out`` (default ``runs/<UTC time>-seed<seed>``),
+    study's default) into the run directory ``out`` (default ``runs/<UTC time to the millisecond>-seed<seed>``, never shared by two runs),
     exactly as ``froth run`` does, and returns it. Ctrl-C stops the run at a checkpoint and
     raises KeyboardInterrupt; :func:`resume` continues it."""
     return Run(_froth.run_to_dir(config, out, seed, progress))

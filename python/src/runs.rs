@@ -119,7 +119,7 @@ fn with_hooks<T>(
 }
 
 /// Runs `config` into the run directory `out` exactly as `froth run` does (default
-/// `runs/<UTC time>-seed<seed>`); returns the directory.
+/// `runs/<UTC time to the millisecond>-seed<seed>`, claimed at once); returns the directory.
 #[pyfunction]
 #[pyo3(signature = (config = None, out = None, seed = None, progress = false))]
 pub fn run_to_dir(
@@ -133,13 +133,12 @@ pub fn run_to_dir(
     if let Some(s) = seed.filter(|s| !s.is_none()) {
         cfg.seed = crate::unsigned(s, "seed", 0, u64::MAX)?;
     }
-    let out = out.unwrap_or_else(|| {
-        PathBuf::from("runs").join(format!(
-            "{}-seed{}",
-            froth::io::clock::utc_stamp(),
-            cfg.seed
-        ))
-    });
+    // As `froth run`: a default directory is claimed at once, so two runs never share one.
+    let out = match out {
+        Some(out) => out,
+        None => froth::experiment::output::claim_run_dir(std::path::Path::new("runs"), cfg.seed)
+            .map_err(crate::py_err)?,
+    };
     let dir = out.clone();
     let unit = unit_of(&cfg);
     in_background(py, progress, unit, &out, move |stop, tx| {

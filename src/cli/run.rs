@@ -99,7 +99,10 @@ pub(super) fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
             Ok(0)
         }
         Outcome::AlreadyComplete => {
-            eprintln!("{} is already complete; nothing to do", out.display());
+            eprintln!(
+                "{} is already complete; nothing to do (remove it to run it again)",
+                out.display()
+            );
             Ok(0)
         }
         Outcome::Interrupted {

@@ -518,7 +518,22 @@ pub enum Outcome {
 
 /// Starts the experiment of `config` in the run directory `out`. The foam is built before the
 /// directory is created, so a config that cannot be run leaves nothing behind.
+///
+/// A complete run of exactly this config already in `out` is left as it is
+/// ([`Outcome::AlreadyComplete`]: running it again would give the same bytes); a complete run
+/// of another config is refused, naming the first key where they differ.
 pub fn run(config: &Config, out: &Path, hooks: Hooks) -> Result<Outcome> {
+    if output::is_complete(out) {
+        return match output::config_difference(out, config) {
+            None => Ok(Outcome::AlreadyComplete),
+            Some(key) => Err(crate::FrothError::Input {
+                path: out.to_path_buf(),
+                message: format!(
+                    "output directory holds a complete run of another config (they differ at `{key}`); choose another --out, or remove it to run it again"
+                ),
+            }),
+        };
+    }
     let exp = Experiment::new(config)?;
     start(RunDir::create(out)?, exp, hooks)
 }

@@ -429,6 +429,38 @@ pub fn is_complete(root: &Path) -> bool {
         .is_some_and(|v| v["complete"] == serde_json::Value::Bool(true))
 }
 
+/// For a complete run in `root`: `None` when its `config.toml` is exactly `config` rendered
+/// (the same run, seed included: it would come out bit for bit the same), else the first key
+/// where the two differ (`section.key`, or the section alone when one has a section the
+/// other lacks).
+pub fn config_difference(root: &Path, config: &Config) -> Option<String> {
+    let held = std::fs::read_to_string(root.join("config.toml")).unwrap_or_default();
+    let wanted = render_toml(config);
+    if held == wanted {
+        return None;
+    }
+    let mut section = String::new();
+    let mut held_lines = held.lines();
+    for line in wanted.lines() {
+        let other = held_lines.next().unwrap_or("");
+        let trimmed = line.trim();
+        if let Some(name) = trimmed.strip_prefix('[') {
+            section = name.trim_end_matches(']').to_string();
+        }
+        if line != other {
+            let key = trimmed.split('=').next().unwrap_or("").trim();
+            return Some(if key.is_empty() || key.starts_with('[') {
+                section
+            } else if section.is_empty() {
+                key.to_string()
+            } else {
+                format!("{section}.{key}")
+            });
+        }
+    }
+    Some(section)
+}
+
 /// `summary.json`: the run's headline numbers and its fits.
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct Summary {
