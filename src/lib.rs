@@ -7,6 +7,7 @@
 //! (the study's protocol and its run directory), [`io`] and [`config`].
 
 pub mod bench;
+pub mod bounds;
 pub mod cells;
 pub mod config;
 pub mod engine;

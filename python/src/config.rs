@@ -119,11 +119,7 @@ fn seed_value(v: &toml::Value) -> PyResult<u64> {
         toml::Value::String(digits) => digits.parse().ok(),
         _ => None,
     };
-    seed.ok_or_else(|| {
-        bad_argument(format!(
-            "{SOURCE}: key `seed`: must be an integer in 0..=18446744073709551615, got {v}"
-        ))
-    })
+    seed.ok_or_else(|| py_err(froth::bounds::SEED.refuse(v).at_key(SOURCE, "seed")))
 }
 
 /// Pairs `(dotted key, value)` of a dict: `{"protocol.temperature": 1.5}` or nested by

@@ -21,9 +21,9 @@ pub fn to_toml(value: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
             return Ok(toml::Value::String(seed.to_string()));
         }
         if !value.is_instance_of::<PyInt>() {
-            return Err(bad_argument(format!(
-                "config: key `seed`: must be an integer in 0..=18446744073709551615, got {value}"
-            )));
+            return Err(crate::py_err(
+                froth::bounds::SEED.refuse(value).at_key("config", "seed"),
+            ));
         }
     }
     if value.is_instance_of::<PyInt>() {

@@ -12,6 +12,7 @@ mod simulation;
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
+use froth::bounds::{Int, Real};
 use froth::FrothError;
 
 pyo3::create_exception!(
@@ -33,14 +34,14 @@ pub(crate) fn py_err(e: FrothError) -> PyErr {
     }
 }
 
-/// The integer argument `what` in `min..=max`: a `ValueError` naming it and the range when
+/// The integer argument `what` within `bound`: a `ValueError` naming it and the range when
 /// it is an int outside it, a `TypeError` when it is no int.
-pub(crate) fn unsigned(value: &Bound<'_, PyAny>, what: &str, min: u64, max: u64) -> PyResult<u64> {
+pub(crate) fn unsigned(value: &Bound<'_, PyAny>, what: &str, bound: Int) -> PyResult<u64> {
     match value.extract::<u64>() {
-        Ok(v) if (min..=max).contains(&v) => Ok(v),
-        _ if value.is_instance_of::<pyo3::types::PyInt>() => Err(bad_argument(format!(
-            "{what}: must be an integer in {min}..={max}, got {value}"
-        ))),
+        Ok(v) if bound.contains(v) => Ok(v),
+        _ if value.is_instance_of::<pyo3::types::PyInt>() => {
+            Err(bad_argument(format!("{what}: {}", bound.refuse(value))))
+        }
         _ => Err(pyo3::exceptions::PyTypeError::new_err(format!(
             "{what}: must be an integer, got {}",
             value.get_type().name()?
@@ -51,6 +52,14 @@ pub(crate) fn unsigned(value: &Bound<'_, PyAny>, what: &str, min: u64, max: u64)
 /// A `ValueError` naming the argument, what it got and what is allowed.
 pub(crate) fn bad_argument(message: impl Into<String>) -> PyErr {
     PyValueError::new_err(message.into())
+}
+
+/// The real argument `what` within `bound`, else a `ValueError` in the words of froth's
+/// config checks: `what: must be ALLOWED, got VALUE`.
+pub(crate) fn real(v: f64, what: &str, bound: Real) -> PyResult<f64> {
+    bound
+        .check(v)
+        .map_err(|e| bad_argument(format!("{what}: {e}")))
 }
 
 #[pymodule]

@@ -131,7 +131,7 @@ pub fn run_to_dir(
 ) -> PyResult<PathBuf> {
     let mut cfg = config_from(config)?.inner;
     if let Some(s) = seed.filter(|s| !s.is_none()) {
-        cfg.seed = crate::unsigned(s, "seed", 0, u64::MAX)?;
+        cfg.seed = crate::unsigned(s, "seed", froth::bounds::SEED)?;
     }
     let out = out.unwrap_or_else(|| {
         PathBuf::from("runs").join(format!(
@@ -182,7 +182,7 @@ pub fn sweep_to_dir(
     progress: bool,
 ) -> PyResult<PathBuf> {
     let jobs = match jobs.filter(|j| !j.is_none()) {
-        Some(j) => Some(crate::unsigned(j, "jobs", 1, 4096)? as usize),
+        Some(j) => Some(crate::unsigned(j, "jobs", froth::bounds::JOBS)? as usize),
         None => None,
     };
     let mut sweep = SweepSpec::from_file(&spec).map_err(py_err)?;

@@ -11,6 +11,7 @@ use numpy::PyArray2;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
+use froth::bounds;
 use froth::config::{Config, ProtocolKind};
 use froth::experiment::output::{read_tracks, snapshot_files};
 use froth::experiment::TrackPoint;
@@ -21,7 +22,7 @@ use froth::measure::{cell_shape, cell_stats};
 use crate::config::{config_from, PyConfig};
 use crate::convert::{columns, record, to_python};
 use crate::interrupt::{in_slices, Bar};
-use crate::{bad_argument, py_err, unsigned};
+use crate::{bad_argument, py_err, real, unsigned};
 
 /// A snapshot's files, named as in `snapshots/`.
 type SnapshotFiles = Vec<(String, Vec<u8>)>;
@@ -134,26 +135,6 @@ impl PySimulation {
     }
 }
 
-fn check_temperature(t: f64) -> PyResult<f64> {
-    if t.is_finite() && t >= 0.0 {
-        Ok(t)
-    } else {
-        Err(bad_argument(format!(
-            "temperature: must be a finite number ≥ 0, got {t}"
-        )))
-    }
-}
-
-fn check_angle(angle_deg: f64, what: &str) -> PyResult<f64> {
-    if angle_deg.is_finite() && angle_deg.abs() < 90.0 {
-        Ok(angle_deg)
-    } else {
-        Err(bad_argument(format!(
-            "{what}: must be an angle in degrees strictly between -90 and 90, got {angle_deg}"
-        )))
-    }
-}
-
 /// Writes the run directory of `sim` at `dir`, built beside it and renamed into place, so a
 /// failure leaves nothing half-written.
 fn save_run(sim: &PySimulation, dir: &Path) -> froth::Result<()> {
@@ -244,7 +225,7 @@ impl PySimulation {
     ) -> PyResult<Self> {
         let mut cfg = config_from(config)?.inner;
         if let Some(s) = seed.filter(|s| !s.is_none()) {
-            cfg.seed = unsigned(s, "seed", 0, u64::MAX)?;
+            cfg.seed = unsigned(s, "seed", bounds::SEED)?;
         }
         let exp = py.detach(|| Experiment::new(&cfg)).map_err(py_err)?;
         let first = snapshot_files(&exp).map_err(py_err)?;
@@ -311,8 +292,12 @@ impl PySimulation {
         temperature: Option<f64>,
         progress: bool,
     ) -> PyResult<()> {
-        let n = unsigned(n, "n", 0, u64::MAX)?;
-        let t = check_temperature(temperature.unwrap_or(self.exp.config.protocol.temperature))?;
+        let n = unsigned(n, "n", bounds::MCS)?;
+        let t = real(
+            temperature.unwrap_or(self.exp.config.protocol.temperature),
+            "temperature",
+            bounds::TEMPERATURE,
+        )?;
         self.temperature = t;
         let bar = Bar::new(py, progress, n, "MCS")?;
         let done = AtomicU64::new(0);
@@ -341,9 +326,11 @@ impl PySimulation {
     }
 
     /// Slides the rows by hand so that the lattice is sheared to `angle_deg` (strain tan θ),
-    /// as the study's slides do; the energy and sampler follow.
+    /// as the study's slides do; the energy and sampler follow. The angle is strictly between
+    /// -45 and 45 degrees, as a stage's `to_deg` and `froth view --live`'s angle are
+    /// (`shear_to` takes any strain).
     fn slide_to(&mut self, angle_deg: f64) -> PyResult<()> {
-        let a = check_angle(angle_deg, "angle_deg")?;
+        let a = real(angle_deg, "angle_deg", bounds::SHEAR_ANGLE)?;
         self.exp.slide_to_strain(a.to_radians().tan());
         Ok(())
     }
@@ -351,18 +338,18 @@ impl PySimulation {
     /// Slides the rows by hand by `angle_deg` more than the current angle.
     fn slide_by(&mut self, angle_deg: f64) -> PyResult<()> {
         let to = self.exp.shear.angle_deg() + angle_deg;
-        let a = check_angle(to, "the angle slid to (current + angle_deg)")?;
+        let a = real(
+            to,
+            "the angle slid to (current + angle_deg)",
+            bounds::SHEAR_ANGLE,
+        )?;
         self.exp.slide_to_strain(a.to_radians().tan());
         Ok(())
     }
 
     /// Slides the rows by hand to the shear strain `strain` (x is periodic: any finite strain).
     fn shear_to(&mut self, strain: f64) -> PyResult<()> {
-        if !strain.is_finite() {
-            return Err(bad_argument(format!(
-                "strain: must be a finite number, got {strain}"
-            )));
-        }
+        let strain = real(strain, "strain", bounds::STRAIN)?;
         self.exp.slide_to_strain(strain);
         Ok(())
     }
@@ -448,7 +435,7 @@ impl PySimulation {
         scale: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyBytes>> {
         let scale = match scale {
-            Some(s) if !s.is_none() => unsigned(s, "scale", 1, 16)?,
+            Some(s) if !s.is_none() => unsigned(s, "scale", bounds::PNG_SCALE)?,
             _ => 2,
         };
         self.picture(py, scale as usize)

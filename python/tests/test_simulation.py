@@ -169,13 +169,13 @@ def test_bad_arguments(tmp_path, small):
     with pytest.raises(ValueError, match=r"seed: must be an integer in 0"):
         froth.run(small, out=tmp_path / "never", seed=2**64)
     assert not (tmp_path / "never").exists()
-    with pytest.raises(ValueError, match=r"scale: must be an integer in 1..=16, got -1"):
+    with pytest.raises(ValueError, match=r"scale: must be an integer in 1..=32, got -1"):
         sim.foam_png(scale=-1)
     with pytest.raises(ValueError, match=r"temperature: must be a finite number ≥ 0, got -0.5"):
         sim.run_mcs(1, temperature=-0.5)
     with pytest.raises(ValueError, match="temperature"):
         sim.run_mcs(1, temperature=float("nan"))
-    with pytest.raises(ValueError, match="strictly between -90 and 90, got 95"):
+    with pytest.raises(ValueError, match="angle_deg: must be an angle strictly between -45 and 45 degrees, got 95"):
         sim.slide_to(95)
     with pytest.raises(ValueError, match="strain: must be a finite number"):
         sim.shear_to(float("inf"))
@@ -217,7 +217,7 @@ def test_foam_picture(small):
     # The PNG header holds the image's width and height, 3 pixels a site.
     assert int.from_bytes(png[16:20], "big") == 3 * width and int.from_bytes(png[20:24], "big") == 3 * height
     assert sim._repr_png_()[:8] == png[:8]
-    with pytest.raises(ValueError, match=r"scale: must be an integer in 1..=16, got 0"):
+    with pytest.raises(ValueError, match=r"scale: must be an integer in 1..=32, got 0"):
         sim.foam_png(scale=0)
 
 

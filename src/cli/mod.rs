@@ -150,13 +150,9 @@ pub enum Command {
 
 /// Runs the parsed command line; returns the process exit code.
 pub fn execute(cli: Cli) -> Result<i32> {
-    if !(cli.grace.is_finite() && cli.grace >= 0.0) {
-        return Err(FrothError::config(
-            "command line",
-            "--grace",
-            format!("{} is not a number of seconds ≥ 0", cli.grace),
-        ));
-    }
+    froth::bounds::SECONDS
+        .check(cli.grace)
+        .map_err(|e| e.at_key("command line", "--grace"))?;
     if matches!(
         cli.command,
         Command::Run { .. }

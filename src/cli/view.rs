@@ -51,12 +51,9 @@ pub(super) fn view(args: ViewArgs) -> Result<i32> {
             "a row every 0 MCS: give 1 or more",
         ));
     }
-    if !(args.max_mcs_per_second.is_finite() && args.max_mcs_per_second >= 0.0) {
-        return Err(usage(
-            "--max-mcs-per-second",
-            "must be a finite number ≥ 0 (0: no limit)",
-        ));
-    }
+    froth::bounds::MCS_PER_SECOND
+        .check(args.max_mcs_per_second)
+        .map_err(|e| e.at_key("command line", "--max-mcs-per-second"))?;
     let app = if args.live {
         if args.paths.len() > 1 {
             return Err(usage(

@@ -1,8 +1,9 @@
-//! Range checks of every key, and readable messages for TOML syntax and type errors.
+//! Range checks of every key, and readable messages for TOML syntax and type errors. The
+//! bounds themselves live in [`crate::bounds`], shared with the Python API and live mode.
 
 use super::Config;
+use crate::bounds::{self, Int, Real};
 use crate::error::{FrothError, Result};
-use crate::lattice::MAX_ORDER;
 
 fn check(ok: bool, file: &str, key: &str, message: impl FnOnce() -> String) -> Result<()> {
     if ok {
@@ -12,44 +13,32 @@ fn check(ok: bool, file: &str, key: &str, message: impl FnOnce() -> String) -> R
     }
 }
 
-fn finite_at_least(file: &str, key: &str, v: f64, min: f64) -> Result<()> {
-    check(v.is_finite() && v >= min, file, key, || {
-        format!("must be a finite number ≥ {min}, got {v}")
-    })
+fn real_in(file: &str, key: &str, v: f64, bound: Real) -> Result<()> {
+    bound.check(v).map(drop).map_err(|e| e.at_key(file, key))
 }
 
-fn int_in(file: &str, key: &str, v: u64, lo: u64, hi: u64) -> Result<()> {
-    check((lo..=hi).contains(&v), file, key, || {
-        format!("must be an integer in {lo}..={hi}, got {v}")
-    })
+fn int_in(file: &str, key: &str, v: u64, bound: Int) -> Result<()> {
+    bound.check(v).map(drop).map_err(|e| e.at_key(file, key))
 }
 
 pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     let m = &c.model;
-    int_in(
-        file,
-        "model.neighbor_order",
-        m.neighbor_order as u64,
-        1,
-        MAX_ORDER as u64,
-    )?;
-    int_in(
-        file,
-        "model.copy_order",
-        m.copy_order as u64,
-        1,
-        MAX_ORDER as u64,
-    )?;
-    finite_at_least(file, "model.j_bubble_bubble", m.j_bubble_bubble, 0.0)?;
-    finite_at_least(file, "model.j_bubble_cavity", m.j_bubble_cavity, 0.0)?;
-    finite_at_least(file, "model.j_wall", m.j_wall, 0.0)?;
-    finite_at_least(file, "model.lambda_bubble", m.lambda_bubble, 0.0)?;
-    finite_at_least(file, "model.lambda_cavity", m.lambda_cavity, 0.0)?;
+    for (key, order) in [
+        ("model.neighbor_order", m.neighbor_order),
+        ("model.copy_order", m.copy_order),
+    ] {
+        int_in(file, key, order as u64, bounds::NEIGHBOR_ORDER)?;
+    }
+    real_in(file, "model.j_bubble_bubble", m.j_bubble_bubble, bounds::COUPLING)?;
+    real_in(file, "model.j_bubble_cavity", m.j_bubble_cavity, bounds::COUPLING)?;
+    real_in(file, "model.j_wall", m.j_wall, bounds::COUPLING)?;
+    real_in(file, "model.lambda_bubble", m.lambda_bubble, bounds::STIFFNESS)?;
+    real_in(file, "model.lambda_cavity", m.lambda_cavity, bounds::STIFFNESS)?;
 
     let f = &c.foam;
-    int_in(file, "foam.bubbles_x", f.bubbles_x as u64, 1, 100_000)?;
-    int_in(file, "foam.bubbles_y", f.bubbles_y as u64, 1, 100_000)?;
-    int_in(file, "foam.bubble_area", f.bubble_area as u64, 4, 1_000_000)?;
+    int_in(file, "foam.bubbles_x", f.bubbles_x as u64, bounds::BUBBLES_PER_SIDE)?;
+    int_in(file, "foam.bubbles_y", f.bubbles_y as u64, bounds::BUBBLES_PER_SIDE)?;
+    int_in(file, "foam.bubble_area", f.bubble_area as u64, bounds::BUBBLE_AREA)?;
     check(
         (f.bubbles_x as u64) * (f.bubbles_y as u64) * (f.bubble_area as u64) <= 1 << 30,
         file,
@@ -67,8 +56,8 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
         })?;
     }
     if f.width > 0 || f.height > 0 {
-        int_in(file, "foam.width", f.width as u64, 8, 1 << 16)?;
-        int_in(file, "foam.height", f.height as u64, 8, 1 << 16)?;
+        int_in(file, "foam.width", f.width as u64, bounds::LATTICE_SIDE)?;
+        int_in(file, "foam.height", f.height as u64, bounds::LATTICE_SIDE)?;
         check(
             (f.width as u64) * (f.height as u64) <= 1 << 30,
             file,
@@ -84,22 +73,12 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
             f.bubbles
         )
     })?;
-    check(
-        f.dispersity.is_finite() && (0.0..=2.0).contains(&f.dispersity),
-        file,
-        "foam.dispersity",
-        || {
-            format!(
-                "must be in [0, 2] (the SD of log size), got {}",
-                f.dispersity
-            )
-        },
-    )?;
-    int_in(file, "foam.relax_mcs", f.relax_mcs, 0, 1_000_000)?;
-    finite_at_least(file, "foam.relax_temperature", f.relax_temperature, 0.0)?;
+    real_in(file, "foam.dispersity", f.dispersity, bounds::DISPERSITY)?;
+    int_in(file, "foam.relax_mcs", f.relax_mcs, bounds::RELAX_MCS)?;
+    real_in(file, "foam.relax_temperature", f.relax_temperature, bounds::TEMPERATURE)?;
 
     let cav = &c.cavity;
-    finite_at_least(file, "cavity.area_ratio", cav.area_ratio, 0.0)?;
+    real_in(file, "cavity.area_ratio", cav.area_ratio, bounds::AREA_RATIO)?;
     check(
         cav.area_ratio <= 0.5 * f.seed_count() as f64,
         file,
@@ -113,40 +92,37 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
             )
         },
     )?;
-    finite_at_least(file, "cavity.aspect", cav.aspect, 1.0)?;
-    check(cav.angle_deg.is_finite(), file, "cavity.angle_deg", || {
-        format!("must be a finite angle in degrees, got {}", cav.angle_deg)
-    })?;
+    real_in(file, "cavity.aspect", cav.aspect, bounds::ASPECT)?;
+    real_in(file, "cavity.angle_deg", cav.angle_deg, bounds::ORIENTATION)?;
 
     let p = &c.protocol;
-    finite_at_least(file, "protocol.temperature", p.temperature, 0.0)?;
+    real_in(file, "protocol.temperature", p.temperature, bounds::TEMPERATURE)?;
     match p.kind {
         super::ProtocolKind::Cycles => {
-            check(
-                p.max_angle_deg.is_finite() && (0.0..45.0).contains(&p.max_angle_deg),
+            real_in(
                 file,
                 "protocol.max_angle_deg",
-                || format!("must be in [0, 45) degrees, got {}", p.max_angle_deg),
+                p.max_angle_deg,
+                bounds::SHEAR_AMPLITUDE,
             )?;
-            int_in(file, "protocol.cycles", p.cycles, 1, 10_000_000)?;
-            int_in(file, "protocol.hot_mcs", p.hot_mcs, 0, 100_000_000)?;
-            int_in(file, "protocol.cold_mcs", p.cold_mcs, 0, 100_000_000)?;
+            int_in(file, "protocol.cycles", p.cycles, bounds::CYCLES)?;
+            int_in(file, "protocol.hot_mcs", p.hot_mcs, bounds::PHASE_MCS)?;
+            int_in(file, "protocol.cold_mcs", p.cold_mcs, bounds::PHASE_MCS)?;
             check(p.hot_mcs + p.cold_mcs > 0, file, "protocol.hot_mcs", || {
                 "hot_mcs + cold_mcs must be at least 1".into()
             })?;
-            int_in(file, "protocol.incremental", p.incremental, 1, 10_000)?;
+            int_in(file, "protocol.incremental", p.incremental, bounds::INCREMENTS)?;
         }
         super::ProtocolKind::Coarsening => {
-            int_in(file, "protocol.mcs", p.mcs, 1, 1_000_000_000_000)?;
+            int_in(file, "protocol.mcs", p.mcs, bounds::RUN_MCS)?;
             int_in(
                 file,
                 "protocol.measurements",
                 p.measurements,
-                1,
-                p.mcs.min(100_000),
+                Int::new(1, p.mcs.min(100_000)),
             )?;
             if p.spacing == super::Spacing::Geometric {
-                int_in(file, "protocol.first_mcs", p.first_mcs, 1, p.mcs)?;
+                int_in(file, "protocol.first_mcs", p.first_mcs, Int::new(1, p.mcs))?;
             }
             check_stop_bubbles(c, file)?;
         }
@@ -162,7 +138,7 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
         check_fits(c, file)?;
     }
 
-    int_in(file, "engine.threads", c.engine.threads as u64, 0, 1024)?;
+    int_in(file, "engine.threads", c.engine.threads as u64, bounds::THREADS)?;
     check(
         !(c.model.connectivity && c.engine.sampler == crate::engine::Sampler::Stripes),
         file,
@@ -173,66 +149,34 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     )?;
 
     let o = &c.output;
-    int_in(file, "output.png_scale", o.png_scale as u64, 1, 32)?;
-    finite_at_least(file, "output.checkpoint_seconds", o.checkpoint_seconds, 0.0)?;
-    finite_at_least(
+    int_in(file, "output.png_scale", o.png_scale as u64, bounds::PNG_SCALE)?;
+    real_in(file, "output.checkpoint_seconds", o.checkpoint_seconds, bounds::SECONDS)?;
+    real_in(
         file,
         "output.checkpoint_inside_seconds",
         o.checkpoint_inside_seconds,
-        0.0,
+        bounds::SECONDS,
     )?;
-    check(
-        o.checkpoint_budget.is_finite() && o.checkpoint_budget > 0.0 && o.checkpoint_budget <= 1.0,
+    real_in(
         file,
         "output.checkpoint_budget",
-        || format!("{} is not a fraction in (0, 1]", o.checkpoint_budget),
+        o.checkpoint_budget,
+        bounds::CHECKPOINT_BUDGET,
     )?;
 
     let a = &c.analysis;
-    check(
-        a.fit_skip_cycles.is_finite() && (0.0..=1e6).contains(&a.fit_skip_cycles),
-        file,
-        "analysis.fit_skip_cycles",
-        || {
-            format!(
-                "must be a number of cycles in 0..=1e6, got {}",
-                a.fit_skip_cycles
-            )
-        },
-    )?;
-    check(
-        a.fit_noise_floor.is_finite() && (0.0..1.0).contains(&a.fit_noise_floor),
-        file,
-        "analysis.fit_noise_floor",
-        || {
-            format!(
-                "must be an eccentricity in [0, 1), got {}",
-                a.fit_noise_floor
-            )
-        },
-    )?;
-    check(
-        a.fit_saturation_margin.is_finite() && a.fit_saturation_margin >= 0.0,
-        file,
-        "analysis.fit_saturation_margin",
-        || {
-            format!(
-                "must be a finite number ≥ 0 (in ln e), got {}",
-                a.fit_saturation_margin
-            )
-        },
-    )?;
-    check(
-        a.fit_smooth_cycles.is_finite() && (0.0..=1e6).contains(&a.fit_smooth_cycles),
-        file,
-        "analysis.fit_smooth_cycles",
-        || {
-            format!(
-                "must be a number of cycles in 0..=1e6, got {}",
-                a.fit_smooth_cycles
-            )
-        },
-    )?;
+    for (key, v, bound) in [
+        ("analysis.fit_skip_cycles", a.fit_skip_cycles, bounds::FIT_CYCLES),
+        ("analysis.fit_noise_floor", a.fit_noise_floor, bounds::NOISE_FLOOR),
+        (
+            "analysis.fit_saturation_margin",
+            a.fit_saturation_margin,
+            bounds::LOG_MARGIN,
+        ),
+        ("analysis.fit_smooth_cycles", a.fit_smooth_cycles, bounds::FIT_CYCLES),
+    ] {
+        real_in(file, key, v, bound)?;
+    }
     Ok(())
 }
 

@@ -165,19 +165,15 @@ impl Fields<'_> {
             {
                 Ok(*v as u64)
             }
-            (Some(other), _) => Err(self.error(
-                key,
-                format!("must be an integer in {lo}..={hi}, got {other}"),
-            )),
+            (Some(other), _) => Err(self.error(key, crate::bounds::Int::new(lo, hi).refuse(other))),
         }
     }
 
     fn temperature(&self) -> Result<Option<f64>> {
         let t = self.float("temperature")?;
-        match t {
-            Some(v) if v < 0.0 => Err(self.error("temperature", format!("must be ≥ 0, got {v}"))),
-            _ => Ok(t),
-        }
+        t.map(|v| crate::bounds::TEMPERATURE.check(v))
+            .transpose()
+            .map_err(|e| self.error("temperature", e))
     }
 
     fn measure_every(&self, mcs: u64) -> Result<u64> {
@@ -328,12 +324,9 @@ fn parse_slide(f: &Fields) -> Result<Stage> {
     let v = f.float(key)?.unwrap_or(0.0);
     let target = match key {
         "to_deg" | "by_deg" => {
-            if v.abs() >= 90.0 {
-                return Err(f.error(
-                    key,
-                    format!("must be an angle in (−90, 90) degrees, got {v}"),
-                ));
-            }
+            crate::bounds::SHEAR_ANGLE
+                .check(v)
+                .map_err(|e| f.error(key, e))?;
             if key == "to_deg" {
                 SlideTarget::ToDeg(v)
             } else {

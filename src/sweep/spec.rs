@@ -93,23 +93,13 @@ impl SweepSpec {
             }
             None => (Config::default(), dir.map(Path::to_path_buf)),
         };
-        let replicates = raw.replicates.unwrap_or(1);
-        if !(1..=10_000).contains(&replicates) {
-            return Err(FrothError::config(
-                file,
-                "replicates",
-                format!("must be an integer in 1..=10000, got {replicates}"),
-            ));
-        }
+        let replicates = crate::bounds::REPLICATES
+            .check_wide(raw.replicates.unwrap_or(1).into())
+            .map_err(|e| e.at_key(file, "replicates"))?;
         let seed = match raw.seed {
-            Some(s) if s < 0 => {
-                return Err(FrothError::config(
-                    file,
-                    "seed",
-                    format!("must be ≥ 0, got {s}"),
-                ))
-            }
-            Some(s) => s as u64,
+            Some(s) => crate::bounds::SEED
+                .check_wide(s.into())
+                .map_err(|e| e.at_key(file, "seed"))?,
             None => base.seed,
         };
         let sections: toml::Table = toml::from_str(&render_toml(&Config::default()))

@@ -270,22 +270,18 @@ impl Live {
 
     /// From now on the MCS run at `t` (the program is left).
     pub fn set_temperature(&self, t: f64) -> std::result::Result<(), Refused> {
-        if !(t.is_finite() && t >= 0.0) {
-            return Err(Refused(format!(
-                "temperature must be a finite number ≥ 0 (0 = no fluctuations); got {t}"
-            )));
-        }
+        let t = crate::bounds::TEMPERATURE
+            .check(t)
+            .map_err(|e| Refused(format!("temperature: {e}")))?;
         self.control(|c| c.temperature = Some(t));
         Ok(())
     }
 
     /// Slides the rows to shear angle `deg` (the program is left).
     pub fn set_angle(&self, deg: f64) -> std::result::Result<(), Refused> {
-        if !(deg.is_finite() && deg.abs() < 45.0) {
-            return Err(Refused(format!(
-                "angle_deg must be a number of degrees strictly between -45 and 45; got {deg}"
-            )));
-        }
+        let deg = crate::bounds::SHEAR_ANGLE
+            .check(deg)
+            .map_err(|e| Refused(format!("angle_deg: {e}")))?;
         self.control(|c| c.angle_deg = Some(deg));
         Ok(())
     }

@@ -239,9 +239,12 @@ fn post(live: &Live, action: &str, request: Request) -> Reply {
             _ => return Reply::error(400, "the body must be a JSON object"),
         }
     };
-    let number = |key: &str, allowed: &str| -> Result<f64, Reply> {
+    let number = |key: &str, bound: crate::bounds::Real| -> Result<f64, Reply> {
         body.get(key).and_then(Value::as_f64).ok_or_else(|| {
-            Reply::error(400, &format!("expected {{\"{key}\": <number>}}, {allowed}"))
+            Reply::error(
+                400,
+                &format!("expected {{\"{key}\": <number>}}, {}", bound.allowed()),
+            )
         })
     };
     let done = || Reply::json(&json!({ "ok": true }));
@@ -258,14 +261,14 @@ fn post(live: &Live, action: &str, request: Request) -> Reply {
             live.step();
             done()
         }
-        "temperature" => match number("temperature", "a finite number ≥ 0") {
+        "temperature" => match number("temperature", crate::bounds::TEMPERATURE) {
             Ok(t) => match live.set_temperature(t) {
                 Ok(()) => done(),
                 Err(e) => Reply::error(400, &e.0),
             },
             Err(r) => r,
         },
-        "angle" => match number("angle_deg", "degrees strictly between -45 and 45") {
+        "angle" => match number("angle_deg", crate::bounds::SHEAR_ANGLE) {
             Ok(a) => match live.set_angle(a) {
                 Ok(()) => done(),
                 Err(e) => Reply::error(400, &e.0),
