@@ -230,21 +230,18 @@ impl ProtocolKind {
     /// The kind a written `[protocol]` table asks for (its `kind`, "cycles" when absent or not
     /// a kind; serde reports the latter).
     pub fn written(protocol: &toml::Table) -> Self {
-        match protocol.get("kind").and_then(|v| v.as_str()) {
-            Some("coarsening") => Self::Coarsening,
-            Some("stages") => Self::Stages,
-            _ => Self::Cycles,
-        }
+        protocol
+            .get("kind")
+            .and_then(|v| v.as_str())
+            .and_then(crate::io::names::from_variant_name)
+            .unwrap_or(Self::Cycles)
     }
 
     pub const ALL: [Self; 3] = [Self::Cycles, Self::Coarsening, Self::Stages];
 
+    /// The kind's name in a config (`kind = "cycles"`), as serde spells it.
     pub fn name(self) -> &'static str {
-        match self {
-            Self::Cycles => "cycles",
-            Self::Coarsening => "coarsening",
-            Self::Stages => "stages",
-        }
+        crate::io::names::variant_name(&self)
     }
 
     /// The `[protocol]` keys of this kind (besides `kind` and `temperature`, which all have).
@@ -515,13 +512,11 @@ impl<'de> Deserialize<'de> for InitSource {
                 self,
                 s: &str,
             ) -> std::result::Result<Self::Value, E> {
-                match s {
-                    "hexagonal" => Ok(InitSource::Generated(Arrangement::Hexagonal)),
-                    "voronoi" => Ok(InitSource::Generated(Arrangement::Voronoi)),
-                    other => Err(E::custom(format!(
-                        "unknown arrangement `{other}`; allowed: \"hexagonal\", \"voronoi\" or {{ from_npy = \"labels.npy\" }}"
-                    ))),
-                }
+                crate::io::names::from_variant_name(s)
+                    .map(InitSource::Generated)
+                    .ok_or_else(|| E::custom(format!(
+                        "unknown arrangement `{s}`; allowed: \"hexagonal\", \"voronoi\" or {{ from_npy = \"labels.npy\" }}"
+                    )))
             }
             fn visit_map<A: serde::de::MapAccess<'de>>(
                 self,
@@ -578,13 +573,11 @@ impl<'de> Deserialize<'de> for Targets {
                 self,
                 s: &str,
             ) -> std::result::Result<Self::Value, E> {
-                match s {
-                    "uniform" => Ok(Targets::Rule(TargetRule::Uniform)),
-                    "as_seeded" => Ok(Targets::Rule(TargetRule::AsSeeded)),
-                    other => Err(E::custom(format!(
-                        "unknown target rule `{other}`; allowed: \"uniform\", \"as_seeded\" or {{ from_npy = \"targets.npy\" }}"
-                    ))),
-                }
+                crate::io::names::from_variant_name(s)
+                    .map(Targets::Rule)
+                    .ok_or_else(|| E::custom(format!(
+                        "unknown target rule `{s}`; allowed: \"uniform\", \"as_seeded\" or {{ from_npy = \"targets.npy\" }}"
+                    )))
             }
             fn visit_map<A: serde::de::MapAccess<'de>>(
                 self,

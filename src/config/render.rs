@@ -3,10 +3,8 @@
 
 use std::fmt::Write;
 
-use super::{
-    Arrangement, BoundaryY, CavityShape, Config, FitPoints, InitSource, MsdPoints, ProtocolConfig,
-    ProtocolKind, Sampler, Spacing, TargetRule, Targets,
-};
+use super::{Config, InitSource, ProtocolConfig, ProtocolKind, Targets};
+use crate::io::names::variant_name;
 
 /// A TOML float literal that parses back to exactly `v`.
 pub(crate) fn float(v: f64) -> String {
@@ -24,13 +22,8 @@ fn string(s: &str) -> String {
 
 pub fn render_toml(c: &Config) -> String {
     let mut s = String::new();
-    let boundary = match c.model.boundary_y {
-        BoundaryY::Walls => "walls",
-        BoundaryY::Periodic => "periodic",
-    };
     let init = match &c.foam.init {
-        InitSource::Generated(Arrangement::Hexagonal) => string("hexagonal"),
-        InitSource::Generated(Arrangement::Voronoi) => string("voronoi"),
+        InitSource::Generated(a) => string(variant_name(a)),
         InitSource::FromNpy { from_npy } => {
             format!(
                 "{{ from_npy = {} }}",
@@ -46,16 +39,11 @@ pub fn render_toml(c: &Config) -> String {
         ),
     };
     let targets = match &c.foam.targets {
-        Targets::Rule(TargetRule::Uniform) => string("uniform"),
-        Targets::Rule(TargetRule::AsSeeded) => string("as_seeded"),
+        Targets::Rule(rule) => string(variant_name(rule)),
         Targets::FromNpy { from_npy } => format!(
             "{{ from_npy = {} }}",
             string(&from_npy.display().to_string())
         ),
-    };
-    let shape = match c.cavity.shape {
-        CavityShape::Ellipse => "ellipse",
-        CavityShape::Rectangle => "rectangle",
     };
     let m = &c.model;
     let f = &c.foam;
@@ -63,10 +51,6 @@ pub fn render_toml(c: &Config) -> String {
     let p = &c.protocol;
     let o = &c.output;
     let a = &c.analysis;
-    let fit_points = match a.fit_points {
-        FitPoints::HalfCycle => "half_cycle",
-        FitPoints::IntegerCycle => "integer_cycle",
-    };
     // `write!` into a String cannot fail.
     let _ = write!(
         s,
@@ -190,7 +174,7 @@ msd_from_mcs = {mf}
 msd_exclude_boundary = {mx}
 "#,
         seed = c.seed,
-        boundary = string(boundary),
+        boundary = string(variant_name(&m.boundary_y)),
         neighbor_order = m.neighbor_order,
         copy_order = m.copy_order,
         jbb = float(m.j_bubble_bubble),
@@ -209,7 +193,7 @@ msd_exclude_boundary = {mx}
         fd = float(f.dispersity),
         rm = f.relax_mcs,
         rt = float(f.relax_temperature),
-        shape = string(shape),
+        shape = string(variant_name(&cav.shape)),
         ar = float(cav.area_ratio),
         aspect = float(cav.aspect),
         angle = float(cav.angle_deg),
@@ -222,23 +206,14 @@ msd_exclude_boundary = {mx}
         cb = float(o.checkpoint_budget),
         cis = float(o.checkpoint_inside_seconds),
         tracks = o.tracks,
-        sampler = string(match c.engine.sampler {
-            Sampler::Auto => "auto",
-            Sampler::Naive => "naive",
-            Sampler::Skip => "skip",
-            Sampler::Stripes => "stripes",
-        }),
+        sampler = string(variant_name(&c.engine.sampler)),
         threads = c.engine.threads,
         fsk = float(a.fit_skip_cycles),
         fnf = float(a.fit_noise_floor),
         fsm = float(a.fit_saturation_margin),
         fsc = float(a.fit_smooth_cycles),
-        fp = string(fit_points),
-        mp = string(match a.msd_points {
-            MsdPoints::Auto => "auto",
-            MsdPoints::All => "all",
-            MsdPoints::ZeroStrain => "zero_strain",
-        }),
+        fp = string(variant_name(&a.fit_points)),
+        mp = string(variant_name(&a.msd_points)),
         mf = a.msd_from_mcs,
         mx = a.msd_exclude_boundary,
     );
@@ -296,10 +271,7 @@ stop_bubbles = {stop}
             temp = float(p.temperature),
             mcs = p.mcs,
             n = p.measurements,
-            spacing = string(match p.spacing {
-                Spacing::Even => "even",
-                Spacing::Geometric => "geometric",
-            }),
+            spacing = string(variant_name(&p.spacing)),
             first = p.first_mcs,
             stop = p.stop_bubbles,
         ),

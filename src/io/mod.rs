@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod clock;
 pub mod image;
+pub mod names;
 pub mod npy;
 pub mod png_labels;
 

@@ -6,7 +6,9 @@ use std::path::Path;
 use crate::config::{Arrangement, Config, InitSource};
 use crate::error::{FrothError, Result};
 use crate::experiment::Summary;
-use crate::io::{csv_number, csv_records};
+use serde::{Deserialize, Serialize};
+
+use crate::io::{csv_bytes, csv_number};
 use crate::sweep::GroupStats;
 
 /// One point of the map.
@@ -44,12 +46,9 @@ impl MapPoint {
     }
 }
 
-/// The name of a start in tables and file names.
+/// The name of a start in tables and file names (its name in a config's `foam.init`).
 pub fn start_name(a: Arrangement) -> &'static str {
-    match a {
-        Arrangement::Hexagonal => "hexagonal",
-        Arrangement::Voronoi => "voronoi",
-    }
+    crate::io::names::variant_name(&a)
 }
 
 /// What one run contributes to its cell.
@@ -208,152 +207,119 @@ pub fn area_spread_of_cells_csv(path: &Path, target: f64) -> Result<f64> {
     Ok((ratios.iter().map(|r| (r - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt())
 }
 
-/// `map.csv`: one row per cell.
-pub fn csv(cells: &[Cell]) -> Result<Vec<u8>> {
-    let header = [
-        "start",
-        "lambda",
-        "temperature",
-        "angle_deg",
-        "runs",
-        "runs_with_cavity",
-        "log_e_drop_mean",
-        "log_e_drop_se",
-        "r2_mean",
-        "t1_per_substep_mean",
-        "fragmented_runs",
-        "fragmented_max",
-        "area_over_target_mean",
-        "area_over_target_spread",
-        "cavity_vanished",
-        "failed_start",
-    ];
-    let num = csv_number;
-    let rows: Vec<Vec<String>> = cells
-        .iter()
-        .map(|c| {
-            let p = c.point;
-            vec![
-                start_name(p.start).to_string(),
-                format!("{}", p.lambda),
-                format!("{}", p.temperature),
-                format!("{}", p.angle),
-                c.runs.to_string(),
-                c.drop.map_or(0, |g| g.n).to_string(),
-                num(c.drop.map(|g| g.mean)),
-                num(c.drop.map(|g| g.stderr)),
-                num(c.r2.map(|g| g.mean)),
-                num(c.t1.map(|g| g.mean)),
-                c.fragmented_runs.to_string(),
-                c.fragmented_max.to_string(),
-                num(c.area_mean.map(|g| g.mean)),
-                num(c.area_spread.map(|g| g.mean)),
-                c.vanished.to_string(),
-                c.failed_runs.to_string(),
-            ]
-        })
-        .collect();
-    csv_records(&header, &rows)
+/// A row of `map.csv`, one per cell; its fields are the columns, written and read by name.
+/// Numbers are written as `{}` writes them (a missing or non-finite mean: an empty field).
+#[derive(Debug, Serialize, Deserialize)]
+struct MapRow {
+    start: Arrangement,
+    #[serde(serialize_with = "plain")]
+    lambda: f64,
+    #[serde(serialize_with = "plain")]
+    temperature: f64,
+    #[serde(serialize_with = "plain")]
+    angle_deg: f64,
+    runs: usize,
+    runs_with_cavity: usize,
+    #[serde(serialize_with = "number")]
+    log_e_drop_mean: Option<f64>,
+    #[serde(serialize_with = "number")]
+    log_e_drop_se: Option<f64>,
+    #[serde(serialize_with = "number")]
+    r2_mean: Option<f64>,
+    #[serde(serialize_with = "number")]
+    t1_per_substep_mean: Option<f64>,
+    fragmented_runs: usize,
+    fragmented_max: usize,
+    #[serde(serialize_with = "number")]
+    area_over_target_mean: Option<f64>,
+    #[serde(serialize_with = "number")]
+    area_over_target_spread: Option<f64>,
+    cavity_vanished: usize,
+    failed_start: usize,
 }
 
-/// Reads back a `map.csv` written by [`csv`]: the cells with their means, standard errors and
-/// counts (enough for the criterion; per-run values are not kept).
-pub fn read_csv(bytes: &[u8], file: &str) -> Result<Vec<Cell>> {
-    let bad = |m: String| FrothError::Input {
-        path: file.into(),
-        message: m,
-    };
-    let mut r = csv::Reader::from_reader(bytes);
-    let headers = r
-        .headers()
-        .map_err(|e| bad(format!("cannot read the header: {e}")))?
-        .clone();
-    let col = |name: &str| {
-        headers
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| bad(format!("no `{name}` column")))
-    };
-    let names = [
-        "start",
-        "lambda",
-        "temperature",
-        "angle_deg",
-        "runs",
-        "runs_with_cavity",
-        "log_e_drop_mean",
-        "log_e_drop_se",
-        "fragmented_runs",
-        "fragmented_max",
-        "area_over_target_mean",
-        "area_over_target_spread",
-        "cavity_vanished",
-        "failed_start",
-    ];
-    let idx: Vec<usize> = names.iter().map(|n| col(n)).collect::<Result<_>>()?;
-    let mut cells = Vec::new();
-    for (line, rec) in r.records().enumerate() {
-        let rec = rec.map_err(|e| bad(format!("row {}: {e}", line + 2)))?;
-        let get = |k: usize| rec.get(idx[k]).unwrap_or("");
-        let f = |k: usize| -> Result<Option<f64>> {
-            let s = get(k);
-            if s.is_empty() {
-                return Ok(None);
-            }
-            s.parse::<f64>().map(Some).map_err(|_| {
-                bad(format!(
-                    "row {}: `{}` is not a number: {s}",
-                    line + 2,
-                    names[k]
-                ))
-            })
-        };
-        let u = |k: usize| -> Result<usize> {
-            get(k)
-                .parse::<usize>()
-                .map_err(|_| bad(format!("row {}: `{}` is not a count", line + 2, names[k])))
-        };
-        let start = match get(0) {
-            "hexagonal" => Arrangement::Hexagonal,
-            "voronoi" => Arrangement::Voronoi,
-            other => return Err(bad(format!("row {}: unknown start `{other}`", line + 2))),
-        };
-        let need = |v: Option<f64>, k: usize| {
-            v.ok_or_else(|| bad(format!("row {}: `{}` is empty", line + 2, names[k])))
-        };
-        let point = MapPoint {
-            start,
-            lambda: need(f(1)?, 1)?,
-            temperature: need(f(2)?, 2)?,
-            angle: need(f(3)?, 3)?,
-        };
-        let with_cavity = u(5)?;
-        let drop = f(6)?.map(|mean| GroupStats {
-            n: with_cavity,
-            mean,
-            stderr: f(7).ok().flatten().unwrap_or(f64::NAN),
-        });
-        let runs = u(4)?;
-        let stat = |v: Option<f64>| {
-            v.map(|mean| GroupStats {
-                n: runs,
+fn plain<S: serde::Serializer>(v: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
+    s.collect_str(v)
+}
+
+fn number<S: serde::Serializer>(v: &Option<f64>, s: S) -> std::result::Result<S::Ok, S::Error> {
+    s.serialize_str(&csv_number(*v))
+}
+
+impl MapRow {
+    fn of(c: &Cell) -> Self {
+        let mean = |g: Option<GroupStats>| g.map(|g| g.mean);
+        Self {
+            start: c.point.start,
+            lambda: c.point.lambda,
+            temperature: c.point.temperature,
+            angle_deg: c.point.angle,
+            runs: c.runs,
+            runs_with_cavity: c.drop.map_or(0, |g| g.n),
+            log_e_drop_mean: mean(c.drop),
+            log_e_drop_se: c.drop.map(|g| g.stderr),
+            r2_mean: mean(c.r2),
+            t1_per_substep_mean: mean(c.t1),
+            fragmented_runs: c.fragmented_runs,
+            fragmented_max: c.fragmented_max,
+            area_over_target_mean: mean(c.area_mean),
+            area_over_target_spread: mean(c.area_spread),
+            cavity_vanished: c.vanished,
+            failed_start: c.failed_runs,
+        }
+    }
+
+    /// The cell back, with its means, standard errors and counts (the per-run values, and so
+    /// R² and T1s, are not kept).
+    fn cell(self) -> Cell {
+        let stat = |mean: Option<f64>| {
+            mean.map(|mean| GroupStats {
+                n: self.runs,
                 mean,
                 stderr: f64::NAN,
             })
         };
-        cells.push(Cell {
-            point,
-            runs,
-            drop,
+        Cell {
+            point: MapPoint {
+                start: self.start,
+                lambda: self.lambda,
+                temperature: self.temperature,
+                angle: self.angle_deg,
+            },
+            runs: self.runs,
+            drop: self.log_e_drop_mean.map(|mean| GroupStats {
+                n: self.runs_with_cavity,
+                mean,
+                stderr: self.log_e_drop_se.unwrap_or(f64::NAN),
+            }),
             r2: None,
             t1: None,
-            fragmented_runs: u(8)?,
-            fragmented_max: u(9)?,
-            area_mean: stat(f(10)?),
-            area_spread: stat(f(11)?),
-            vanished: u(12)?,
-            failed_runs: u(13)?,
-        });
+            fragmented_runs: self.fragmented_runs,
+            fragmented_max: self.fragmented_max,
+            area_mean: stat(self.area_over_target_mean),
+            area_spread: stat(self.area_over_target_spread),
+            vanished: self.cavity_vanished,
+            failed_runs: self.failed_start,
+        }
     }
-    Ok(cells)
+}
+
+/// `map.csv`: one row per cell.
+pub fn csv(cells: &[Cell]) -> Result<Vec<u8>> {
+    let rows: Vec<MapRow> = cells.iter().map(MapRow::of).collect();
+    csv_bytes(&rows)
+}
+
+/// Reads back a `map.csv` written by [`csv`], by column name: the cells with their means,
+/// standard errors and counts (enough for the criterion; per-run values are not kept).
+pub fn read_csv(bytes: &[u8], file: &str) -> Result<Vec<Cell>> {
+    csv::Reader::from_reader(bytes)
+        .deserialize::<MapRow>()
+        .map(|row| {
+            row.map(MapRow::cell).map_err(|e| FrothError::Input {
+                path: file.into(),
+                message: e.to_string(),
+            })
+        })
+        .collect()
 }
