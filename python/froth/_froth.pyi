@@ -83,7 +83,8 @@ class Simulation:
         """Runs ``n`` MCS by hand at ``temperature`` (default ``protocol.temperature``), one at
         a time as the protocol does: ``run_mcs(a); run_mcs(b)`` is ``run_mcs(a + b)``."""
     def slide_to(self, angle_deg: float) -> None:
-        """Slides the rows so that the lattice is sheared to ``angle_deg`` (strain tan θ)."""
+        """Slides the rows so that the lattice is sheared to ``angle_deg`` (strain tan θ),
+        strictly between -45 and 45 degrees (as a stage's ``to_deg`` and ``froth view --live``)."""
     def slide_by(self, angle_deg: float) -> None:
         """Slides the rows by ``angle_deg`` more than the current angle."""
     def shear_to(self, strain: float) -> None:
