@@ -131,8 +131,16 @@ impl Real {
             (End::Unbounded, End::Open(b)) => format!(" < {b}"),
             (End::Open(a), End::Open(b)) => format!(" strictly between {a} and {b}"),
             (End::Closed(a) | End::Open(a), End::Closed(b) | End::Open(b)) => {
-                let open = if matches!(self.lo, End::Closed(_)) { '[' } else { '(' };
-                let close = if matches!(self.hi, End::Closed(_)) { ']' } else { ')' };
+                let open = if matches!(self.lo, End::Closed(_)) {
+                    '['
+                } else {
+                    '('
+                };
+                let close = if matches!(self.hi, End::Closed(_)) {
+                    ']'
+                } else {
+                    ')'
+                };
                 format!(" in {open}{a}, {b}{close}")
             }
         };
@@ -326,7 +334,10 @@ mod tests {
         );
         assert_eq!(SHEAR_AMPLITUDE.allowed(), "an angle in [0, 45) degrees");
         assert_eq!(CHECKPOINT_BUDGET.allowed(), "a fraction in (0, 1]");
-        assert_eq!(DISPERSITY.allowed(), "a number in [0, 2] (the SD of log size)");
+        assert_eq!(
+            DISPERSITY.allowed(),
+            "a number in [0, 2] (the SD of log size)"
+        );
         assert_eq!(STRAIN.allowed(), "a finite number");
         assert_eq!(BUBBLE_AREA.allowed(), "an integer in 4..=1000000");
         for (v, ok) in [(-45.0, false), (-44.9, true), (0.0, true), (45.0, false)] {

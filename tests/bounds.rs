@@ -4,12 +4,12 @@
 
 mod common;
 
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{Read, Write};
 use std::net::TcpStream;
-use std::process::{Child, Stdio};
+use std::process::Child;
 use std::time::Duration;
 
-use common::process::froth;
+use common::process::{froth, spawn_view};
 use froth::bounds::{self, Real};
 
 /// The one message of `bound` refusing `v`.
@@ -46,25 +46,13 @@ struct Live {
 impl Live {
     fn start() -> Self {
         let save = tempfile::tempdir().unwrap();
-        let mut child = froth()
-            .args(["view", "--live", "--port", "0", "--save-dir"])
-            .arg(save.path())
-            .args(["--set", "foam.bubbles_x=8", "--set", "foam.bubbles_y=8"])
-            .args(["--set", "cavity.area_ratio=4"])
-            .stdout(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut line)
-            .unwrap();
-        let port = line
-            .trim()
-            .trim_end_matches('/')
-            .rsplit(':')
-            .next()
-            .and_then(|p| p.parse().ok())
-            .unwrap_or_else(|| panic!("no port in {line:?}"));
+        let (child, port) = spawn_view(
+            froth()
+                .args(["view", "--live", "--port", "0", "--save-dir"])
+                .arg(save.path())
+                .args(["--set", "foam.bubbles_x=8", "--set", "foam.bubbles_y=8"])
+                .args(["--set", "cavity.area_ratio=4"]),
+        );
         Self {
             child,
             port,
@@ -105,7 +93,10 @@ fn a_bad_temperature_gets_one_message_from_a_config_set_a_stage_and_live_mode() 
     assert_eq!(want, "must be a finite number ≥ 0, got -1");
 
     let file = run_refuses(&[], Some("[protocol]\ntemperature = -1.0\n"));
-    assert!(file.contains("bad.toml: key `protocol.temperature`: "), "{file}");
+    assert!(
+        file.contains("bad.toml: key `protocol.temperature`: "),
+        "{file}"
+    );
     let set = run_refuses(&["--set", "protocol.temperature=-1"], None);
     assert!(set.contains("key `protocol.temperature`: "), "{set}");
     let relax = run_refuses(&["--set", "foam.relax_temperature=-1"], None);
@@ -114,7 +105,10 @@ fn a_bad_temperature_gets_one_message_from_a_config_set_a_stage_and_live_mode() 
         &[],
         Some("[protocol]\nkind = \"stages\"\nstages = [{ do = \"hold\", mcs = 10, temperature = -1.0 }]\n"),
     );
-    assert!(stage.contains("key `protocol.stages[1].temperature`: (hold stage) "), "{stage}");
+    assert!(
+        stage.contains("key `protocol.stages[1].temperature`: (hold stage) "),
+        "{stage}"
+    );
 
     let live = Live::start();
     let (status, control) = live.control("temperature", r#"{"temperature": -1}"#);
@@ -125,7 +119,10 @@ fn a_bad_temperature_gets_one_message_from_a_config_set_a_stage_and_live_mode() 
     assert!(typed.ends_with(&bounds::TEMPERATURE.allowed()), "{typed}");
 
     for message in [&file, &set, &relax, &stage, &control] {
-        assert!(message.ends_with(&want), "`{message}` does not end `{want}`");
+        assert!(
+            message.ends_with(&want),
+            "`{message}` does not end `{want}`"
+        );
     }
     assert_eq!(live.control("temperature", r#"{"temperature": 0}"#).0, 200);
 }
@@ -140,9 +137,14 @@ fn a_bad_shear_angle_gets_one_message_from_a_stage_set_and_live_mode() {
     let stages = "[{ do = \"slide\", to_deg = 50.0 }]";
     let file = run_refuses(
         &[],
-        Some(&format!("[protocol]\nkind = \"stages\"\nstages = {stages}\n")),
+        Some(&format!(
+            "[protocol]\nkind = \"stages\"\nstages = {stages}\n"
+        )),
     );
-    assert!(file.contains("key `protocol.stages[1].to_deg`: (slide stage) "), "{file}");
+    assert!(
+        file.contains("key `protocol.stages[1].to_deg`: (slide stage) "),
+        "{file}"
+    );
     let set = run_refuses(
         &[
             "--set",
@@ -164,7 +166,10 @@ fn a_bad_shear_angle_gets_one_message_from_a_stage_set_and_live_mode() {
     assert_eq!(status, 400);
     assert_eq!(control, format!("angle_deg: {want}"));
     for message in [&file, &set, &control] {
-        assert!(message.ends_with(&want), "`{message}` does not end `{want}`");
+        assert!(
+            message.ends_with(&want),
+            "`{message}` does not end `{want}`"
+        );
     }
     assert_eq!(live.control("angle", r#"{"angle_deg": 44.5}"#).0, 200);
 }
@@ -186,10 +191,7 @@ fn counts_and_the_command_line_take_the_same_bounds() {
         area.ends_with(&bounds::BUBBLE_AREA.check(2).unwrap_err().to_string()),
         "{area}"
     );
-    let o = froth()
-        .args(["--grace=-1", "config"])
-        .output()
-        .unwrap();
+    let o = froth().args(["--grace=-1", "config"]).output().unwrap();
     let err = String::from_utf8(o.stderr).unwrap();
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(

@@ -29,16 +29,36 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     ] {
         int_in(file, key, order as u64, bounds::NEIGHBOR_ORDER)?;
     }
-    real_in(file, "model.j_bubble_bubble", m.j_bubble_bubble, bounds::COUPLING)?;
-    real_in(file, "model.j_bubble_cavity", m.j_bubble_cavity, bounds::COUPLING)?;
-    real_in(file, "model.j_wall", m.j_wall, bounds::COUPLING)?;
-    real_in(file, "model.lambda_bubble", m.lambda_bubble, bounds::STIFFNESS)?;
-    real_in(file, "model.lambda_cavity", m.lambda_cavity, bounds::STIFFNESS)?;
+    for (key, v, bound) in [
+        ("model.j_bubble_bubble", m.j_bubble_bubble, bounds::COUPLING),
+        ("model.j_bubble_cavity", m.j_bubble_cavity, bounds::COUPLING),
+        ("model.j_wall", m.j_wall, bounds::COUPLING),
+        ("model.lambda_bubble", m.lambda_bubble, bounds::STIFFNESS),
+        ("model.lambda_cavity", m.lambda_cavity, bounds::STIFFNESS),
+    ] {
+        real_in(file, key, v, bound)?;
+    }
 
     let f = &c.foam;
-    int_in(file, "foam.bubbles_x", f.bubbles_x as u64, bounds::BUBBLES_PER_SIDE)?;
-    int_in(file, "foam.bubbles_y", f.bubbles_y as u64, bounds::BUBBLES_PER_SIDE)?;
-    int_in(file, "foam.bubble_area", f.bubble_area as u64, bounds::BUBBLE_AREA)?;
+    for (key, v, bound) in [
+        (
+            "foam.bubbles_x",
+            f.bubbles_x as u64,
+            bounds::BUBBLES_PER_SIDE,
+        ),
+        (
+            "foam.bubbles_y",
+            f.bubbles_y as u64,
+            bounds::BUBBLES_PER_SIDE,
+        ),
+        (
+            "foam.bubble_area",
+            f.bubble_area as u64,
+            bounds::BUBBLE_AREA,
+        ),
+    ] {
+        int_in(file, key, v, bound)?;
+    }
     check(
         (f.bubbles_x as u64) * (f.bubbles_y as u64) * (f.bubble_area as u64) <= 1 << 30,
         file,
@@ -75,10 +95,20 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     })?;
     real_in(file, "foam.dispersity", f.dispersity, bounds::DISPERSITY)?;
     int_in(file, "foam.relax_mcs", f.relax_mcs, bounds::RELAX_MCS)?;
-    real_in(file, "foam.relax_temperature", f.relax_temperature, bounds::TEMPERATURE)?;
+    real_in(
+        file,
+        "foam.relax_temperature",
+        f.relax_temperature,
+        bounds::TEMPERATURE,
+    )?;
 
     let cav = &c.cavity;
-    real_in(file, "cavity.area_ratio", cav.area_ratio, bounds::AREA_RATIO)?;
+    real_in(
+        file,
+        "cavity.area_ratio",
+        cav.area_ratio,
+        bounds::AREA_RATIO,
+    )?;
     check(
         cav.area_ratio <= 0.5 * f.seed_count() as f64,
         file,
@@ -96,7 +126,12 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     real_in(file, "cavity.angle_deg", cav.angle_deg, bounds::ORIENTATION)?;
 
     let p = &c.protocol;
-    real_in(file, "protocol.temperature", p.temperature, bounds::TEMPERATURE)?;
+    real_in(
+        file,
+        "protocol.temperature",
+        p.temperature,
+        bounds::TEMPERATURE,
+    )?;
     match p.kind {
         super::ProtocolKind::Cycles => {
             real_in(
@@ -111,7 +146,12 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
             check(p.hot_mcs + p.cold_mcs > 0, file, "protocol.hot_mcs", || {
                 "hot_mcs + cold_mcs must be at least 1".into()
             })?;
-            int_in(file, "protocol.incremental", p.incremental, bounds::INCREMENTS)?;
+            int_in(
+                file,
+                "protocol.incremental",
+                p.incremental,
+                bounds::INCREMENTS,
+            )?;
         }
         super::ProtocolKind::Coarsening => {
             int_in(file, "protocol.mcs", p.mcs, bounds::RUN_MCS)?;
@@ -138,7 +178,12 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
         check_fits(c, file)?;
     }
 
-    int_in(file, "engine.threads", c.engine.threads as u64, bounds::THREADS)?;
+    int_in(
+        file,
+        "engine.threads",
+        c.engine.threads as u64,
+        bounds::THREADS,
+    )?;
     check(
         !(c.model.connectivity && c.engine.sampler == crate::engine::Sampler::Stripes),
         file,
@@ -149,8 +194,18 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     )?;
 
     let o = &c.output;
-    int_in(file, "output.png_scale", o.png_scale as u64, bounds::PNG_SCALE)?;
-    real_in(file, "output.checkpoint_seconds", o.checkpoint_seconds, bounds::SECONDS)?;
+    int_in(
+        file,
+        "output.png_scale",
+        o.png_scale as u64,
+        bounds::PNG_SCALE,
+    )?;
+    real_in(
+        file,
+        "output.checkpoint_seconds",
+        o.checkpoint_seconds,
+        bounds::SECONDS,
+    )?;
     real_in(
         file,
         "output.checkpoint_inside_seconds",
@@ -166,14 +221,26 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
 
     let a = &c.analysis;
     for (key, v, bound) in [
-        ("analysis.fit_skip_cycles", a.fit_skip_cycles, bounds::FIT_CYCLES),
-        ("analysis.fit_noise_floor", a.fit_noise_floor, bounds::NOISE_FLOOR),
+        (
+            "analysis.fit_skip_cycles",
+            a.fit_skip_cycles,
+            bounds::FIT_CYCLES,
+        ),
+        (
+            "analysis.fit_noise_floor",
+            a.fit_noise_floor,
+            bounds::NOISE_FLOOR,
+        ),
         (
             "analysis.fit_saturation_margin",
             a.fit_saturation_margin,
             bounds::LOG_MARGIN,
         ),
-        ("analysis.fit_smooth_cycles", a.fit_smooth_cycles, bounds::FIT_CYCLES),
+        (
+            "analysis.fit_smooth_cycles",
+            a.fit_smooth_cycles,
+            bounds::FIT_CYCLES,
+        ),
     ] {
         real_in(file, key, v, bound)?;
     }

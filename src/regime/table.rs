@@ -333,7 +333,10 @@ mod tests {
         let written = "start,lambda,temperature,angle_deg,runs,runs_with_cavity,log_e_drop_mean,log_e_drop_se,r2_mean,t1_per_substep_mean,fragmented_runs,fragmented_max,area_over_target_mean,area_over_target_spread,cavity_vanished,failed_start\n\
                        voronoi,1,0.5,9,3,2,0.25,0.01,,4.5,1,2,0.98,0.05,1,0\n";
         let cells = read_csv(written.as_bytes(), "map.csv").unwrap();
-        assert_eq!(csv(&cells).unwrap(), written.replace(",4.5,", ",,").as_bytes());
+        assert_eq!(
+            csv(&cells).unwrap(),
+            written.replace(",4.5,", ",,").as_bytes()
+        );
         // The same columns in another order are the same cells.
         let shuffled = "failed_start,cavity_vanished,area_over_target_spread,area_over_target_mean,fragmented_max,fragmented_runs,t1_per_substep_mean,r2_mean,log_e_drop_se,log_e_drop_mean,runs_with_cavity,runs,angle_deg,temperature,lambda,start\n\
                         0,1,0.05,0.98,2,1,4.5,,0.01,0.25,2,3,9,0.5,1,voronoi\n";
@@ -341,13 +344,21 @@ mod tests {
         let (a, b) = (&cells[0], &again[0]);
         assert_eq!(a.point, b.point);
         assert_eq!(a.point.start, Arrangement::Voronoi);
-        assert_eq!((a.point.lambda, a.point.temperature, a.point.angle), (1.0, 0.5, 9.0));
+        assert_eq!(
+            (a.point.lambda, a.point.temperature, a.point.angle),
+            (1.0, 0.5, 9.0)
+        );
         let drop = b.drop.unwrap();
         assert_eq!((drop.n, drop.mean, drop.stderr), (2, 0.25, 0.01));
         assert_eq!(b.area_mean.unwrap().mean, 0.98);
         assert_eq!(b.area_spread.unwrap().n, 3);
         assert_eq!(
-            (b.fragmented_runs, b.fragmented_max, b.vanished, b.failed_runs),
+            (
+                b.fragmented_runs,
+                b.fragmented_max,
+                b.vanished,
+                b.failed_runs
+            ),
             (1, 2, 1, 0)
         );
         // A missing column or an unknown start is refused, naming the file.

@@ -97,3 +97,22 @@ pub fn start_run(cfg: &Path, out: &Path, extra: &[&str]) -> Child {
     wait_for(&out.join("checkpoint.bin"), &mut child);
     child
 }
+
+/// Starts `cmd` (a `froth view` command line) with its stdout piped and returns it with the
+/// port of the address it prints first (`froth view: http://127.0.0.1:PORT/`).
+pub fn spawn_view(cmd: &mut Command) -> (Child, u16) {
+    use std::io::BufRead;
+    let mut child = cmd.stdout(Stdio::piped()).spawn().unwrap();
+    let mut line = String::new();
+    std::io::BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let port = line
+        .trim()
+        .trim_end_matches('/')
+        .rsplit(':')
+        .next()
+        .and_then(|p| p.parse().ok())
+        .unwrap_or_else(|| panic!("no port in {line:?}"));
+    (child, port)
+}
