@@ -9,8 +9,9 @@
 //!   the copies with ΔH ≤ 0): `protocol.temperature`, `foam.relax_temperature`, a stage's
 //!   `temperature`, `Simulation.run_mcs(temperature=)`, the live `temperature` control.
 //! - [`SHEAR_ANGLE`]: an instantaneous shear angle set by hand, open (−45°, 45°): a stage's
-//!   `slide` `to_deg` / `by_deg`, `Simulation.slide_to` / `slide_by` (the angle slid to) and the
-//!   live `angle` control. The rows can slide to any finite strain (x is periodic; strains go
+//!   `slide` `to_deg`, `Simulation.slide_to` / `slide_by` (the angle slid to) and the live
+//!   `angle` control. A stage's `by_deg` is a step from a strain only known when it runs,
+//!   bounded by [`SLIDE_STEP`], (−90°, 90°). The rows can slide to any finite strain (x is periodic; strains go
 //!   anywhere through `to_strain`, `shear` and `Simulation.shear_to`); an *angle* is bounded
 //!   where the study's cycles are, below 45° (a strain below 1: rows displaced by less than
 //!   the lattice's height).
@@ -213,11 +214,17 @@ impl Int {
 /// stage's `temperature`, Python's `run_mcs(temperature=)`, the live `temperature` control.
 pub const TEMPERATURE: Real = Real::at_least(0.0);
 
-/// An instantaneous shear angle set by hand, degrees: a stage's slide `to_deg` / `by_deg`,
-/// Python's `slide_to` / `slide_by` (the angle slid to), the live `angle` control.
+/// An instantaneous shear angle set by hand, degrees: a stage's slide `to_deg`, Python's `slide_to` / `slide_by` (the angle slid to), the live `angle` control.
 pub const SHEAR_ANGLE: Real = Real::finite("an angle")
     .lo(End::Open(-MAX_SHEAR_DEG))
     .hi(End::Open(MAX_SHEAR_DEG))
+    .unit(" degrees");
+
+/// A slide by an angle, degrees: a stage's slide `by_deg`. It is a step from wherever the
+/// strain stands (a stage protocol's strain is unbounded), so it is bounded only where tan is.
+pub const SLIDE_STEP: Real = Real::finite("an angle")
+    .lo(End::Open(-90.0))
+    .hi(End::Open(90.0))
     .unit(" degrees");
 
 /// The amplitude of the study's shear cycles, degrees: `protocol.max_angle_deg`.

@@ -155,11 +155,14 @@ fn a_bad_shear_angle_gets_one_message_from_a_stage_set_and_live_mode() {
         None,
     );
     assert!(set.contains("protocol.stages[1].to_deg"), "{set}");
-    let by = run_refuses(
+    let edge = run_refuses(
         &[],
-        Some("[protocol]\nkind = \"stages\"\nstages = [{ do = \"slide\", by_deg = -45.0 }]\n"),
+        Some("[protocol]\nkind = \"stages\"\nstages = [{ do = \"slide\", to_deg = -45.0 }]\n"),
     );
-    assert!(by.ends_with(&refusal(bounds::SHEAR_ANGLE, -45.0)), "{by}");
+    assert!(
+        edge.ends_with(&refusal(bounds::SHEAR_ANGLE, -45.0)),
+        "{edge}"
+    );
 
     let live = Live::start();
     let (status, control) = live.control("angle", r#"{"angle_deg": 50}"#);

@@ -323,15 +323,17 @@ fn parse_slide(f: &Fields) -> Result<Stage> {
     let key = given[0];
     let v = f.float(key)?.unwrap_or(0.0);
     let target = match key {
-        "to_deg" | "by_deg" => {
+        "to_deg" => {
             crate::bounds::SHEAR_ANGLE
                 .check(v)
                 .map_err(|e| f.error(key, e))?;
-            if key == "to_deg" {
-                SlideTarget::ToDeg(v)
-            } else {
-                SlideTarget::ByDeg(v)
-            }
+            SlideTarget::ToDeg(v)
+        }
+        "by_deg" => {
+            crate::bounds::SLIDE_STEP
+                .check(v)
+                .map_err(|e| f.error(key, e))?;
+            SlideTarget::ByDeg(v)
         }
         _ => {
             if v.abs() > 1e6 {
