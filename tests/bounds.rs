@@ -80,6 +80,22 @@ impl Live {
     }
 }
 
+impl Live {
+    /// The reply's `error` to a control that must be refused (400).
+    fn refuses(&self, action: &str, body: &str) -> String {
+        let (status, error) = self.control(action, body);
+        assert_eq!(status, 400, "{action} {body}: {error}");
+        error
+    }
+}
+
+/// Every path's message ends with the bound's words.
+fn all_end_with(messages: &[&String], want: &str) {
+    for m in messages {
+        assert!(m.ends_with(want), "`{m}` does not end `{want}`");
+    }
+}
+
 impl Drop for Live {
     fn drop(&mut self) {
         let _ = self.child.kill();
@@ -111,19 +127,11 @@ fn a_bad_temperature_gets_one_message_from_a_config_set_a_stage_and_live_mode() 
     );
 
     let live = Live::start();
-    let (status, control) = live.control("temperature", r#"{"temperature": -1}"#);
-    assert_eq!(status, 400);
+    let control = live.refuses("temperature", r#"{"temperature": -1}"#);
     assert_eq!(control, format!("temperature: {want}"));
-    let (status, typed) = live.control("temperature", r#"{"temperature": "hot"}"#);
-    assert_eq!(status, 400);
+    let typed = live.refuses("temperature", r#"{"temperature": "hot"}"#);
     assert!(typed.ends_with(&bounds::TEMPERATURE.allowed()), "{typed}");
-
-    for message in [&file, &set, &relax, &stage, &control] {
-        assert!(
-            message.ends_with(&want),
-            "`{message}` does not end `{want}`"
-        );
-    }
+    all_end_with(&[&file, &set, &relax, &stage, &control], &want);
     assert_eq!(live.control("temperature", r#"{"temperature": 0}"#).0, 200);
 }
 
@@ -165,15 +173,9 @@ fn a_bad_shear_angle_gets_one_message_from_a_stage_set_and_live_mode() {
     );
 
     let live = Live::start();
-    let (status, control) = live.control("angle", r#"{"angle_deg": 50}"#);
-    assert_eq!(status, 400);
+    let control = live.refuses("angle", r#"{"angle_deg": 50}"#);
     assert_eq!(control, format!("angle_deg: {want}"));
-    for message in [&file, &set, &control] {
-        assert!(
-            message.ends_with(&want),
-            "`{message}` does not end `{want}`"
-        );
-    }
+    all_end_with(&[&file, &set, &control], &want);
     assert_eq!(live.control("angle", r#"{"angle_deg": 44.5}"#).0, 200);
 }
 
