@@ -55,6 +55,7 @@
 //!   library.
 
 pub mod bench;
+pub mod bounds;
 pub mod cells;
 pub mod config;
 pub mod engine;

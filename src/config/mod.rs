@@ -350,13 +350,11 @@ impl<'de> Deserialize<'de> for InitSource {
                 self,
                 s: &str,
             ) -> std::result::Result<Self::Value, E> {
-                match s {
-                    "hexagonal" => Ok(InitSource::Generated(Arrangement::Hexagonal)),
-                    "voronoi" => Ok(InitSource::Generated(Arrangement::Voronoi)),
-                    other => Err(E::custom(format!(
-                        "unknown arrangement `{other}`; allowed: \"hexagonal\", \"voronoi\" or {{ from_npy = \"labels.npy\" }}"
-                    ))),
-                }
+                crate::io::names::from_variant_name(s)
+                    .map(InitSource::Generated)
+                    .ok_or_else(|| E::custom(format!(
+                        "unknown arrangement `{s}`; allowed: \"hexagonal\", \"voronoi\" or {{ from_npy = \"labels.npy\" }}"
+                    )))
             }
             fn visit_map<A: serde::de::MapAccess<'de>>(
                 self,
@@ -413,13 +411,11 @@ impl<'de> Deserialize<'de> for Targets {
                 self,
                 s: &str,
             ) -> std::result::Result<Self::Value, E> {
-                match s {
-                    "uniform" => Ok(Targets::Rule(TargetRule::Uniform)),
-                    "as_seeded" => Ok(Targets::Rule(TargetRule::AsSeeded)),
-                    other => Err(E::custom(format!(
-                        "unknown target rule `{other}`; allowed: \"uniform\", \"as_seeded\" or {{ from_npy = \"targets.npy\" }}"
-                    ))),
-                }
+                crate::io::names::from_variant_name(s)
+                    .map(Targets::Rule)
+                    .ok_or_else(|| E::custom(format!(
+                        "unknown target rule `{s}`; allowed: \"uniform\", \"as_seeded\" or {{ from_npy = \"targets.npy\" }}"
+                    )))
             }
             fn visit_map<A: serde::de::MapAccess<'de>>(
                 self,

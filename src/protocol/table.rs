@@ -51,21 +51,18 @@ impl ProtocolKind {
     /// The kind a written `[protocol]` table asks for (its `kind`, "cycles" when absent or not
     /// a kind; serde reports the latter).
     pub fn written(protocol: &toml::Table) -> Self {
-        match protocol.get("kind").and_then(|v| v.as_str()) {
-            Some("coarsening") => Self::Coarsening,
-            Some("stages") => Self::Stages,
-            _ => Self::Cycles,
-        }
+        protocol
+            .get("kind")
+            .and_then(|v| v.as_str())
+            .and_then(crate::io::names::from_variant_name)
+            .unwrap_or(Self::Cycles)
     }
 
     pub const ALL: [Self; 3] = [Self::Cycles, Self::Coarsening, Self::Stages];
 
+    /// The kind's name in a config (`kind = "cycles"`), as serde spells it.
     pub fn name(self) -> &'static str {
-        match self {
-            Self::Cycles => "cycles",
-            Self::Coarsening => "coarsening",
-            Self::Stages => "stages",
-        }
+        crate::io::names::variant_name(&self)
     }
 
     /// The `[protocol]` keys of this kind (besides `kind` and `temperature`, which all have).
