@@ -20,6 +20,15 @@ use crate::measure::topology::{
 /// their rate is set by the lattice more than by their sides.
 pub const VON_NEUMANN_MIN_AREA: f64 = 10.0;
 
+/// Why the growth laws of a coarsening foam (von Neumann's dA/dt = k (n − n₀), and N, ⟨A⟩ ∝ tᵅ)
+/// mean nothing for the run of `config`, if they don't: an area constraint (λ > 0) holds every
+/// bubble at its target area, so areas change only by fluctuations about it and a fit measures
+/// noise. `foam.csv` and the summary keep the numbers; figures draw no fit and say this instead.
+pub fn no_growth_law(config: &Config) -> Option<String> {
+    let lambda = config.model.lambda_bubble;
+    (lambda > 0.0).then(|| format!("areas held by λ = {lambda}: no growth law"))
+}
+
 /// One row of `foam.csv`. Topological columns are over the bulk bubbles (not touching a wall
 /// or the cavity/medium); empty where undefined.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -71,8 +71,8 @@ pub fn write_panels(panels: &[(String, Rgb)], stem: &Path) -> Result<()> {
         x0 += p.width + GAP;
     }
     {
-        let root =
-            BitMapBackend::with_buffer(&mut canvas, (w as u32, h as u32)).into_drawing_area();
+        let root = super::raster::PngBackend::with_buffer(&mut canvas, (w as u32, h as u32))
+            .into_drawing_area();
         let mut x0 = GAP;
         for (title, p) in panels {
             let style = TextStyle::from((FAMILY, 16).into_font()).pos(

@@ -55,6 +55,10 @@ const VIRIDIS: [(u8, u8, u8); 9] = [
     (253, 231, 37),
 ];
 
+/// The colour of a cell without a value, and its key.
+pub const NO_VALUE: RGBColor = RGBColor(225, 225, 225);
+pub const NO_VALUE_LABEL: &str = "no value";
+
 fn lerp(a: (u8, u8, u8), b: (u8, u8, u8), t: f64) -> RGBColor {
     let f = |x: u8, y: u8| (f64::from(x) + (f64::from(y) - f64::from(x)) * t).round() as u8;
     RGBColor(f(a.0, b.0), f(a.1, b.1), f(a.2, b.2))
@@ -64,7 +68,7 @@ impl Scale {
     /// The colour of `v`, and whether text on it should be white.
     pub fn color(&self, v: f64) -> (RGBColor, bool) {
         if !v.is_finite() {
-            return (RGBColor(225, 225, 225), false);
+            return (NO_VALUE, false);
         }
         match *self {
             Scale::Sequential { lo, hi } => {
@@ -213,6 +217,20 @@ fn draw_panel<DB: DrawingBackend>(
             centred(HPos::Left),
         ))
         .map_err(|e| err(&e))?;
+    }
+    // Grey cells (no value there: no runs, or a quantity undefined at that point) get a key
+    // under the bar.
+    if p.values.iter().flatten().any(|v| v.is_nan()) {
+        let y = bottom + 16;
+        bar.draw(&Rectangle::new([(8, y), (26, y + 14)], NO_VALUE.filled()))
+            .map_err(|e| err(&e))?;
+        bar.draw(&Rectangle::new(
+            [(8, y), (26, y + 14)],
+            RGBColor(150, 150, 150).stroke_width(1),
+        ))
+        .map_err(|e| err(&e))?;
+        bar.draw(&Text::new(NO_VALUE_LABEL, (30, y + 7), centred(HPos::Left)))
+            .map_err(|e| err(&e))?;
     }
     bar.draw(&Text::new(
         map.bar_label.clone(),

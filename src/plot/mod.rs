@@ -4,6 +4,7 @@
 pub mod chart;
 pub mod foam;
 pub mod heatmap;
+pub mod raster;
 pub mod rheology;
 pub mod run;
 
@@ -11,10 +12,11 @@ use std::path::Path;
 use std::sync::Once;
 
 use plotters::coord::Shift;
-use plotters::prelude::{BitMapBackend, DrawingArea, IntoDrawingArea, SVGBackend};
+use plotters::prelude::{DrawingArea, IntoDrawingArea, SVGBackend};
 
 use crate::error::{FrothError, Result};
 use crate::io::{image::encode_png, write_atomic};
+use raster::PngBackend;
 
 pub use chart::{Chart, Figure, Series, Style};
 
@@ -40,7 +42,7 @@ pub(crate) fn write_svg_and_png(
     stem: &Path,
     (w, h): (u32, u32),
     svg: impl for<'b> FnOnce(DrawingArea<SVGBackend<'b>, Shift>) -> std::result::Result<(), String>,
-    png: impl for<'b> FnOnce(DrawingArea<BitMapBackend<'b>, Shift>) -> std::result::Result<(), String>,
+    png: impl for<'b> FnOnce(DrawingArea<PngBackend<'b>, Shift>) -> std::result::Result<(), String>,
 ) -> Result<()> {
     ensure_font();
     let fail = |m: String| {
@@ -51,9 +53,15 @@ pub(crate) fn write_svg_and_png(
     };
     let mut text = String::new();
     svg(SVGBackend::with_string(&mut text, (w, h)).into_drawing_area()).map_err(fail)?;
+    // The SVG names the font the PNG is drawn with, so a viewer that has it shows the same
+    // glyphs.
+    let text = text.replace(
+        "font-family=\"sans-serif\"",
+        "font-family=\"DejaVu Sans, sans-serif\"",
+    );
     write_atomic(&stem.with_extension("svg"), text.as_bytes())?;
     let mut rgb = vec![255u8; (w * h * 3) as usize];
-    png(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area()).map_err(fail)?;
+    png(PngBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area()).map_err(fail)?;
     write_atomic(
         &stem.with_extension("png"),
         &encode_png(w as usize, h as usize, &rgb)?,

@@ -5,9 +5,10 @@
 //!   and the shear angle against MCS (the cavity panels only when the run has one);
 //! - `sides`: the first, middle and last snapshots coloured by number of sides, with a key,
 //!   and `sides.gif` through every snapshot;
-//! - `foam` (two snapshots or more): N(t) and ⟨A⟩(t) on log–log axes with their growth
-//!   exponents, μ₂(t), p(n) at three times, von Neumann's dA/dt against n between the last two
-//!   snapshots with its fit, Lewis's and the Aboav–Weaire law at the last snapshot;
+//! - `foam` (two snapshots or more): N(t) and the mean area Ā(t) on log–log axes with their growth
+//!   exponents (Ā, not ⟨A⟩: the font's ⟨ ⟩ read as parentheses at figure sizes), μ₂(t), p(n) at three times, von Neumann's dA/dt against n between the last two
+//!   snapshots with its fit, Lewis's and the Aboav–Weaire law at the last snapshot (no growth
+//!   law where an area constraint holds the areas: `experiment::foam::no_growth_law`);
 //! - `rheology` and `diffusion`: see `plot::rheology`.
 
 use std::path::{Path, PathBuf};
@@ -21,7 +22,8 @@ use crate::cells::{kind, Cells};
 use crate::config::{Config, FitPoints, ProtocolKind};
 use crate::error::{FrothError, Result};
 use crate::experiment::foam::{
-    area_of, bulk_bubbles, foam_rows, snapshot_lattices, FoamRow, VON_NEUMANN_MIN_AREA,
+    area_of, bulk_bubbles, foam_rows, no_growth_law, snapshot_lattices, FoamRow,
+    VON_NEUMANN_MIN_AREA,
 };
 use crate::experiment::output::{read_summary, read_whole_rows};
 use crate::experiment::{Row, Summary};
@@ -260,7 +262,7 @@ fn growth(points: &[(f64, f64)], what: &str, color: usize) -> Option<Series> {
     let at = |t: f64| (t, g.prefactor * t.powf(g.alpha), f64::NAN);
     Some(series(
         &format!(
-            "{what} ∝ t^α, α = {:.3} ± {:.3} (t ≥ {:.0})",
+            "{what} ∝ tᵅ, α = {:.3} ± {:.3} (t ≥ {:.0})",
             g.alpha, g.alpha_stderr, g.from
         ),
         vec![at(g.from), at(g.to)],
@@ -277,6 +279,8 @@ fn topology_of(config: &Config, labels: &Labels) -> Result<(Grid, Cells, Topolog
 
 fn foam_figure(config: &Config, snapshots: &[(u64, Labels)], foam: &[FoamRow]) -> Result<Figure> {
     let t = |r: &FoamRow| r.mcs as f64;
+    // Held areas: no growth law is drawn, and the von Neumann panel says why.
+    let held = no_growth_law(config);
     let n_points: Vec<(f64, f64)> = foam.iter().map(|r| (t(r), r.bubbles as f64)).collect();
     let a_points: Vec<(f64, f64)> = foam
         .iter()
@@ -289,11 +293,15 @@ fn foam_figure(config: &Config, snapshots: &[(u64, Labels)], foam: &[FoamRow]) -
         Style::LineMarkers,
         0,
     )];
-    n_series.extend(growth(&n_points, "N", 1));
-    let mut a_series = vec![series("⟨A⟩", with_nan(&a_points), Style::LineMarkers, 2)];
-    a_series.extend(growth(&a_points, "⟨A⟩", 1));
+    if held.is_none() {
+        n_series.extend(growth(&n_points, "N", 1));
+    }
+    let mut a_series = vec![series("Ā", with_nan(&a_points), Style::LineMarkers, 2)];
+    if held.is_none() {
+        a_series.extend(growth(&a_points, "Ā", 1));
+    }
     let mut n_chart = chart("Bubbles N(t)", "MCS", "N", n_series);
-    let mut a_chart = chart("Mean area ⟨A⟩(t)", "MCS", "sites", a_series);
+    let mut a_chart = chart("Mean area Ā(t)", "MCS", "sites", a_series);
     for c in [&mut n_chart, &mut a_chart] {
         c.log_x = true;
         c.log_y = true;
@@ -351,8 +359,17 @@ fn foam_figure(config: &Config, snapshots: &[(u64, Labels)], foam: &[FoamRow]) -
         })
         .map(|&(id, a0, n)| (f64::from(n), (after(id) - a0) / dt, f64::NAN))
         .collect();
-    let mut vn = vec![series("bubbles", scatter, Style::Markers, 6)];
-    if let Some(v) = von_neumann(&before, &after, dt, VON_NEUMANN_MIN_AREA) {
+    let mut vn = vec![series(
+        held.as_deref().unwrap_or("bubbles"),
+        scatter,
+        Style::Markers,
+        6,
+    )];
+    let fit = held
+        .is_none()
+        .then(|| von_neumann(&before, &after, dt, VON_NEUMANN_MIN_AREA))
+        .flatten();
+    if let Some(v) = fit {
         let at = |n: f64| (n, v.k * (n - v.n0), f64::NAN);
         vn.push(series(
             &format!(
@@ -413,7 +430,7 @@ fn foam_figure(config: &Config, snapshots: &[(u64, Labels)], foam: &[FoamRow]) -
             chart(
                 &format!("Lewis, {at_last}"),
                 "sides n",
-                "⟨A⟩ₙ / ⟨A⟩",
+                "Āₙ / Ā",
                 vec![series("bulk bubbles", lewis_points, Style::LineMarkers, 8)],
             ),
             chart(&format!("Aboav–Weaire, {at_last}"), "sides n", "n·m(n)", aw),
@@ -476,7 +493,8 @@ fn side_key(height: usize) -> Result<Rgb> {
     let (w, h) = (180usize, height.max(9 * 26 + 20));
     let mut buf = vec![255u8; w * h * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (w as u32, h as u32)).into_drawing_area();
+        let root = super::raster::PngBackend::with_buffer(&mut buf, (w as u32, h as u32))
+            .into_drawing_area();
         let fail = |e: &dyn std::fmt::Debug| {
             FrothError::io(
                 "cannot draw the key",
