@@ -4,8 +4,11 @@
 use std::path::Path;
 use std::process::Command;
 
-use froth::experiment::foam::snapshot_lattices;
+use froth::experiment::foam::{no_growth_law, snapshot_lattices};
 use froth::measure::topology::topology;
+use froth::plot::chart::{axis_ticks, format_ticks, ticks_for, Tick};
+use froth::plot::heatmap::{HeatMap, Panel, Scale, NO_VALUE_LABEL};
+use froth::plot::raster::missing_glyphs;
 use froth::plot::run::{side_colour, sides_picture};
 use froth::Config;
 
@@ -145,4 +148,214 @@ fn side_pictures_colour_bubbles_by_their_measured_sides() {
         classes += usize::from(expected > 0);
     }
     assert!(classes >= 3, "a disordered foam has several side classes");
+}
+
+fn labels(ticks: &[Tick]) -> Vec<String> {
+    ticks.iter().map(|t| t.label.clone()).collect()
+}
+
+/// Whether every label has the same number of decimals and the same notation.
+fn alike(labels: &[String]) -> bool {
+    let shape = |l: &String| {
+        let mantissa = l.split('e').next().unwrap_or("");
+        let decimals = mantissa.split('.').nth(1).map_or(0, str::len);
+        (l.contains('e'), decimals)
+    };
+    let nonzero: Vec<_> = labels.iter().filter(|l| *l != "0").map(shape).collect();
+    nonzero.windows(2).all(|w| w[0] == w[1])
+}
+
+fn distinct(labels: &[String]) -> bool {
+    let mut v = labels.to_vec();
+    v.sort();
+    v.dedup();
+    v.len() == labels.len()
+}
+
+/// The axes of issue 28: a mean area held near 63 (labelled "63, 63, 63, 63, 62, 62, 62"
+/// before), a log axis from 6e5 to 3e6 (read "3.2e6" beside "794328, 630957").
+#[test]
+fn tick_labels_are_distinct_and_formatted_alike() {
+    let held: Vec<f64> = (0..=9).map(|k| 62.1 + 0.1 * f64::from(k)).collect();
+    for log in [false, true] {
+        let t = ticks_for(&held, log);
+        let l = labels(&t);
+        assert!(t.len() >= 3, "log {log}: {l:?}");
+        assert!(distinct(&l) && alike(&l), "log {log}: {l:?}");
+        assert_eq!(
+            l.first().map(String::as_str),
+            Some("62.2"),
+            "log {log}: {l:?}"
+        );
+        // Each label is its tick's value.
+        for tick in &t {
+            let v: f64 = tick.label.parse().unwrap();
+            let at = if log { v.log10() } else { v };
+            assert!((at - tick.at).abs() < 1e-9, "{tick:?}");
+        }
+    }
+    let wide = ticks_for(&[6e5, 1.2e6, 3e6], true);
+    assert_eq!(labels(&wide), ["1e6", "2e6", "3e6"]);
+    let energy = ticks_for(&[1.4e6, 2.2e6, 3.5e6], true);
+    let l = labels(&energy);
+    assert!(
+        l.iter().all(|x| x.contains('e')) && alike(&l) && distinct(&l),
+        "{l:?}"
+    );
+    // Decades, and 1-2-5 steps where there are fewer than three of them.
+    assert_eq!(
+        labels(&ticks_for(&[0.5, 20.0, 3000.0], true)),
+        ["1", "10", "100", "1000"]
+    );
+    assert_eq!(
+        labels(&ticks_for(&[10.0, 510.0], true)),
+        ["10", "20", "50", "100", "200", "500"]
+    );
+    // Linear axes: one number of decimals, scientific for the whole axis or none.
+    let l = labels(&ticks_for(&[-0.92, -0.7], false));
+    assert_eq!(l, ["-0.90", "-0.85", "-0.80", "-0.75", "-0.70"]);
+    assert!(alike(&labels(&ticks_for(&[1.0e5, 3.4e5], false))));
+    assert_eq!(
+        format_ticks(&[0.0, 5e5, 1e6, 1.5e6], true),
+        ["0", "0.5e6", "1.0e6", "1.5e6"]
+    );
+    // Integer data (sides n) get no ticks between integers.
+    assert_eq!(labels(&ticks_for(&[5.0, 6.0, 7.0], false)), ["5", "6", "7"]);
+    assert!(
+        axis_ticks(1.0, 1.0, false, false).is_empty(),
+        "an empty range has no ticks"
+    );
+}
+
+#[test]
+fn growth_laws_are_drawn_only_where_areas_may_grow() {
+    let mut cfg = Config::from_toml_str(COARSENING, "c.toml", None).unwrap();
+    assert_eq!(no_growth_law(&cfg), None, "λ = 0: a coarsening foam");
+    cfg.model.lambda_bubble = 1.0;
+    assert_eq!(
+        no_growth_law(&cfg).as_deref(),
+        Some("areas held by λ = 1: no growth law")
+    );
+
+    // The figures of both: the dry foam's fits are drawn, the held foam's are not.
+    let tmp = tempfile::tempdir().unwrap();
+    let mut series_of = Vec::new();
+    // Five cycles: enough snapshots for late_growth's window (three in its later half), of a
+    // foam large enough to keep bulk bubbles for von Neumann's fit to the end.
+    let dry = COARSENING.replace("cycles = 3", "cycles = 5").replace(
+        "bubbles_x = 10\nbubbles_y = 10",
+        "bubbles_x = 20\nbubbles_y = 20",
+    );
+    assert!(dry.contains("bubbles_x = 20") && dry.contains("cycles = 5"));
+    for (name, text) in [
+        ("dry", dry.clone()),
+        (
+            "held",
+            dry.replace("lambda_bubble = 0.0", "lambda_bubble = 1.0"),
+        ),
+    ] {
+        let cfg = tmp.path().join(format!("{name}.toml"));
+        std::fs::write(&cfg, text).unwrap();
+        let run = tmp.path().join(name);
+        let o = Command::new(env!("CARGO_BIN_EXE_froth"))
+            .arg("run")
+            .arg(&cfg)
+            .arg("--out")
+            .arg(&run)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let o = froth(&["plot"], &run);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let mut reader = csv::Reader::from_path(run.join("plots/foam.csv")).unwrap();
+        let mut series: Vec<(String, String)> = reader
+            .records()
+            .map(|r| {
+                let r = r.unwrap();
+                (r[0].to_string(), r[1].to_string())
+            })
+            .collect();
+        series.dedup();
+        series_of.push(series);
+        // Every glyph of the figures' text is in the font the PNG is drawn with, and no text
+        // writes an exponent with a caret.
+        for f in ["foam.svg", "timeseries.svg"] {
+            let svg = std::fs::read_to_string(run.join("plots").join(f)).unwrap();
+            assert!(
+                svg.contains("font-family=\"DejaVu Sans, sans-serif\""),
+                "{f}"
+            );
+            for text in svg_texts(&svg) {
+                assert_eq!(missing_glyphs(&text), Vec::<char>::new(), "{f}: {text}");
+                assert!(!text.contains('^'), "{f}: {text}");
+            }
+        }
+    }
+    let has = |s: &[(String, String)], panel: &str, label: &str| {
+        s.iter()
+            .any(|(p, l)| p.starts_with(panel) && l.starts_with(label))
+    };
+    let (dry, held) = (&series_of[0], &series_of[1]);
+    assert!(has(dry, "von Neumann", "k = "), "{dry:?}");
+    assert!(has(dry, "Mean area", "Ā ∝ tᵅ, α = "), "{dry:?}");
+    assert!(has(dry, "Bubbles", "N ∝ tᵅ, α = "), "{dry:?}");
+    assert!(!has(held, "von Neumann", "k = "), "{held:?}");
+    assert!(!held.iter().any(|(_, l)| l.contains('∝')), "{held:?}");
+    assert!(
+        has(held, "von Neumann", "areas held by λ = 1: no growth law"),
+        "the panel says why: {held:?}"
+    );
+}
+
+/// The text of every `<text>` element of an SVG, unescaped.
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = &t[t.find('>')? + 1..];
+            Some(body[..body.find("</text>")?].trim().to_string())
+        })
+        .map(|t| {
+            t.replace("&lt;", "<")
+                .replace("&gt;", ">")
+                .replace("&quot;", "\"")
+                .replace("&#39;", "'")
+                .replace("&amp;", "&")
+        })
+        .collect()
+}
+
+/// A heat map's grey cells (no value) are keyed under its colour bar; one without them has no
+/// such key.
+#[test]
+fn heat_maps_key_their_grey_cells() {
+    let tmp = tempfile::tempdir().unwrap();
+    let map = |values: Vec<Vec<f64>>| HeatMap {
+        panels: vec![Panel {
+            title: "t".into(),
+            x_label: "T".into(),
+            y_label: "λ".into(),
+            columns: vec!["0".into(), "1".into()],
+            rows: vec!["1".into()],
+            values,
+            marked: Vec::new(),
+        }],
+        scale: Scale::Sequential { lo: 0.0, hi: 1.0 },
+        bar_label: "v".into(),
+        digits: 2,
+        panel_size: (460, 420),
+    };
+    map(vec![vec![0.5, f64::NAN]])
+        .write(&tmp.path().join("gap"))
+        .unwrap();
+    map(vec![vec![0.5, 0.25]])
+        .write(&tmp.path().join("full"))
+        .unwrap();
+    let text = |stem: &str| svg_texts(&std::fs::read_to_string(tmp.path().join(stem)).unwrap());
+    assert!(text("gap.svg").iter().any(|t| t == NO_VALUE_LABEL));
+    assert!(!text("full.svg").iter().any(|t| t == NO_VALUE_LABEL));
+    assert!(
+        text("full.svg").iter().any(|t| t == "0.25"),
+        "cells are labelled"
+    );
 }

@@ -185,3 +185,43 @@ impl<'a> DrawingBackend for PngBackend<'a> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// plotters drew every glyph from the pen's position; a glyph with a left side bearing
+    /// ("." and "i" have a wide one) starts that far right of it.
+    #[test]
+    fn glyphs_keep_their_side_bearings() {
+        let first_ink = |t: &str| glyph_pixels(t, 40.0).iter().map(|p| p.0).min().unwrap();
+        let lsb = |c: char| {
+            let f = font().as_scaled(40.0);
+            f.h_side_bearing(f.glyph_id(c))
+        };
+        assert!(lsb('.') > 3.0 && lsb('i') > 3.0);
+        assert_eq!(first_ink("."), lsb('.').floor() as i32);
+        assert_eq!(first_ink("i"), lsb('i').floor() as i32);
+        // The second glyph of "0." starts one advance in, plus its own bearing.
+        let f = font().as_scaled(40.0);
+        let zero = f.h_advance(f.glyph_id('0'));
+        let dot: Vec<i32> = glyph_pixels("0.", 40.0)
+            .iter()
+            .map(|p| p.0)
+            .filter(|&x| x as f32 >= zero)
+            .collect();
+        assert_eq!(
+            dot.iter().min().copied(),
+            Some((zero + lsb('.')).floor() as i32)
+        );
+        assert_eq!(
+            missing_glyphs("Ā ∝ tᵅ α n₀ μ₂ σxx − σyy ≥ ∞ λ τ γ sites²"),
+            Vec::<char>::new()
+        );
+        assert_eq!(
+            missing_glyphs("〈A〉"),
+            ['〈', '〉'],
+            "CJK brackets are not in the font"
+        );
+    }
+}
