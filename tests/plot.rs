@@ -215,6 +215,12 @@ fn tick_labels_are_distinct_and_formatted_alike() {
     let l = labels(&ticks_for(&[-0.92, -0.7], false));
     assert_eq!(l, ["-0.90", "-0.85", "-0.80", "-0.75", "-0.70"]);
     assert!(alike(&labels(&ticks_for(&[1.0e5, 3.4e5], false))));
+    let l = labels(&ticks_for(&[-0.0095, 0.0095], false));
+    assert_eq!(
+        l,
+        ["-0.010", "-0.005", "0.000", "0.005", "0.010"],
+        "zero written alike"
+    );
     assert_eq!(
         format_ticks(&[0.0, 5e5, 1e6, 1.5e6], true),
         ["0", "0.5e6", "1.0e6", "1.5e6"]

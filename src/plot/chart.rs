@@ -176,7 +176,8 @@ fn decimals(values: &[f64], unit: f64) -> usize {
 /// The labels of an axis's tick `values`, all in one format: plain numbers, or scientific
 /// notation (1.5e6) for the whole axis when its values reach 10⁵ or stay below 10⁻³. With
 /// `common` (evenly spaced ticks) every label has the same number of decimals, enough to tell
-/// the ticks apart; without (the powers of a log axis), each is written shortest. Zero is "0".
+/// the ticks apart; without (the powers of a log axis), each is written shortest. Zero is "0"
+/// on a scientific axis.
 pub fn format_ticks(values: &[f64], common: bool) -> Vec<String> {
     let nonzero: Vec<f64> = values
         .iter()
@@ -193,9 +194,10 @@ pub fn format_ticks(values: &[f64], common: bool) -> Vec<String> {
         .fold(f64::INFINITY, f64::min);
     let exponent = |v: f64| (v.abs().log10() + 1e-9).floor() as i32;
     let label = |v: f64| -> String {
-        if v == 0.0 {
+        if v == 0.0 && scientific {
             return "0".into();
         }
+        let v = if v == 0.0 { 0.0 } else { v };
         let (m, e, unit) = match (scientific, common) {
             (false, true) => (v, None, step),
             (false, false) => (v, None, v.abs()),
@@ -654,7 +656,10 @@ mod tests {
         assert_eq!(l(-0.93, -0.68, false), "-0.90 -0.85 -0.80 -0.75 -0.70");
         assert_eq!(l(62.05, 63.05, false), "62.2 62.4 62.6 62.8 63.0");
         assert_eq!(l(1.3e6, 3.6e6, false), "1.5e6 2.0e6 2.5e6 3.0e6 3.5e6");
-        assert_eq!(l(-0.0012, 0.0013, false), "-0.0010 -0.0005 0 0.0005 0.0010");
+        assert_eq!(
+            l(-0.0012, 0.0013, false),
+            "-0.0010 -0.0005 0.0000 0.0005 0.0010"
+        );
         assert_eq!(l(1e-5, 3.3e-4, false), "1e-4 2e-4 3e-4");
         assert_eq!(l(4.9, 7.1, true), "5 6 7", "integer data: no ticks between");
         assert_eq!(l(0.0, 16000.0, false), "0 5000 10000 15000");
