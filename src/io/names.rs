@@ -158,16 +158,24 @@ impl ser::Serializer for VariantName {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::{Arrangement, FitPoints, ProtocolKind, TargetRule};
+    use serde::{Deserialize, Serialize};
+
+    // A stand-in for the config's enums (io sits below config): the same derives and renames.
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+    #[serde(rename_all = "snake_case")]
+    enum Rule {
+        Uniform,
+        AsSeeded,
+        IntegerCycle,
+    }
 
     #[test]
     fn names_are_the_derives_and_read_back() {
-        assert_eq!(variant_name(&Arrangement::Voronoi), "voronoi");
-        assert_eq!(variant_name(&TargetRule::AsSeeded), "as_seeded");
-        assert_eq!(variant_name(&FitPoints::IntegerCycle), "integer_cycle");
-        for k in ProtocolKind::ALL {
-            assert_eq!(from_variant_name::<ProtocolKind>(variant_name(&k)), Some(k));
+        assert_eq!(variant_name(&Rule::AsSeeded), "as_seeded");
+        assert_eq!(variant_name(&Rule::IntegerCycle), "integer_cycle");
+        for r in [Rule::Uniform, Rule::AsSeeded, Rule::IntegerCycle] {
+            assert_eq!(from_variant_name::<Rule>(variant_name(&r)), Some(r));
         }
-        assert_eq!(from_variant_name::<Arrangement>("square"), None);
+        assert_eq!(from_variant_name::<Rule>("square"), None);
     }
 }
