@@ -2,12 +2,17 @@
 # What checkpoints cost a long run: benches/checkpoint_cost.toml with its checkpoints
 # (checkpoint_every = 4 and the default checkpoint_seconds / checkpoint_budget) and with
 # checkpoint_every = 0, at the same time on two cores (single runs on a VM drift by up to 20 %
-# over minutes), then again with the cores swapped. Usage: benches/checkpoint-cost.sh [froth]
+# over minutes), then again with the cores swapped. Usage: benches/checkpoint-cost.sh [FROTH_BINARY]
 # Any run that fails stops the script with its output and a non-zero exit.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
-FROTH=${1:-$ROOT/target/release/froth}
-[ -x "$FROTH" ] || { echo "no froth binary at $FROTH (cargo build --release first, or pass its path)" >&2; exit 2; }
+# The binary: the argument, else the checkout's release build, else `froth` on the PATH.
+FROTH=${1:-}
+if [ -z "$FROTH" ]; then
+    FROTH=$ROOT/target/release/froth
+    [ -x "$FROTH" ] || FROTH=$(command -v froth || echo "$FROTH")
+fi
+[ -x "$FROTH" ] || { echo "no froth binary at $FROTH (cargo install --locked --path . or cargo build --release first, or pass its path)" >&2; exit 2; }
 CFG="$ROOT/benches/checkpoint_cost.toml"
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT

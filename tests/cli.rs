@@ -537,13 +537,41 @@ fn a_run_directory_in_use_says_what_it_holds() {
     let cfg = write_small_config(tmp.path());
     let out = tmp.path().join("run");
     assert!(run_into(&cfg, &out).status.success());
+    let before = std::fs::read(out.join("timeseries.csv")).unwrap();
+    // The same config again: the complete run would come out the same, so it is left alone.
     let o = run_into(&cfg, &out);
+    assert_eq!(o.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("is already complete; nothing to do"), "{err}");
+    assert_eq!(std::fs::read(out.join("timeseries.csv")).unwrap(), before);
+    // Another config (here another seed): refused, naming where they differ.
+    let o = froth()
+        .arg("run")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&out)
+        .args(["--seed", "8"])
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("holds a complete run already") && err.contains("another --out"),
+        err.contains("holds a complete run of another config (they differ at `seed`)")
+            && err.contains("another --out"),
         "{err}"
     );
+    let o = froth()
+        .arg("run")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&out)
+        .args(["--set", "protocol.temperature=0.25"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("they differ at `protocol.temperature`"), "{err}");
+    assert_eq!(std::fs::read(out.join("timeseries.csv")).unwrap(), before);
     // Unfinished (no meta.json saying complete): continue it with --resume.
     std::fs::remove_file(out.join("meta.json")).unwrap();
     let o = run_into(&cfg, &out);
