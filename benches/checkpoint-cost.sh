@@ -2,12 +2,15 @@
 # What checkpoints cost a long run: benches/checkpoint_cost.toml with its checkpoints
 # (checkpoint_every = 4 and the default checkpoint_seconds / checkpoint_budget) and with
 # checkpoint_every = 0, at the same time on two cores (single runs on a VM drift by up to 20 %
-# over minutes), then again with the cores swapped. Usage: benches/checkpoint-cost.sh [FROTH_BINARY]
+# over minutes), then again with the cores swapped. Usage: benches/checkpoint-cost.sh [FROTH_BINARY] [--set KEY=VALUE ...]
+# (the --set arguments go to every run, e.g. `--set protocol.cycles=600` for a shorter one)
 # Any run that fails stops the script with its output and a non-zero exit.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 # The binary: the argument, else the checkout's release build, else `froth` on the PATH.
-FROTH=${1:-}
+FROTH=
+if [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; then FROTH=$1; shift; fi
+EXTRA=("$@")
 if [ -z "$FROTH" ]; then
     FROTH=$ROOT/target/release/froth
     [ -x "$FROTH" ] || FROTH=$(command -v froth || echo "$FROTH")
@@ -17,13 +20,13 @@ CFG="$ROOT/benches/checkpoint_cost.toml"
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 for pair in "4 0" "0 4"; do
-    set -- $pair
+    read -r first second <<<"$pair"
     pids=()
     for core in 0 1; do
-        every=$([ $core = 0 ] && echo "$1" || echo "$2")
+        every=$([ $core = 0 ] && echo "$first" || echo "$second")
         taskset -c $core /usr/bin/time -o "$WORK/time_$core" \
             -f "checkpoint_every=$every core $core: %e s wall, %U s user" \
-            "$FROTH" run "$CFG" --set output.checkpoint_every=$every --out "$WORK/c${every}_$core" \
+            "$FROTH" run "$CFG" ${EXTRA[@]+"${EXTRA[@]}"} --set output.checkpoint_every=$every --out "$WORK/c${every}_$core" \
             >"$WORK/log_$core" 2>&1 &
         pids+=($!)
     done

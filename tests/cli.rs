@@ -570,7 +570,10 @@ fn a_run_directory_in_use_says_what_it_holds() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("they differ at `protocol.temperature`"), "{err}");
+    assert!(
+        err.contains("they differ at `protocol.temperature`"),
+        "{err}"
+    );
     assert_eq!(std::fs::read(out.join("timeseries.csv")).unwrap(), before);
     // Unfinished (no meta.json saying complete): continue it with --resume.
     std::fs::remove_file(out.join("meta.json")).unwrap();
