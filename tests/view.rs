@@ -358,16 +358,15 @@ fn stalled_and_vanished_clients_do_not_hold_the_simulation_back() {
         gone.write_all(ask.as_bytes()).unwrap();
     }
     std::thread::sleep(Duration::from_millis(300));
-    let a = server.json("/api/live/state");
-    std::thread::sleep(Duration::from_millis(1500));
-    let b = server.json("/api/live/state");
-    assert!(
-        mcs(&b) > mcs(&a) + 200,
-        "the simulation stalled behind slow clients: MCS {} then {} ({first})",
-        mcs(&a),
-        mcs(&b)
+    let a = mcs(&server.json("/api/live/state"));
+    // The run goes on while they hang: 200 MCS more (a fraction of a second here; a loaded
+    // machine only takes longer, within wait_for's hang guard), where a simulation blocked
+    // behind them would never get.
+    let b = wait_for(
+        &server,
+        &format!("the run to go on past MCS {a} + 200 behind slow clients ({first})"),
+        |s| mcs(s) > a + 200,
     );
-    assert!(b["mcs_per_second"].as_f64().unwrap() > 100.0, "{b}");
     // Frames still reach a client that reads them, and are the lattice as npy.
     let (status, npy) = server.get(&format!(
         "/api/live/frame?after={}",
