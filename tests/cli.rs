@@ -9,11 +9,17 @@ fn froth() -> Command {
 
 /// `froth run CONFIG --out OUT`, its exit status and output.
 fn run_into(config: &Path, out: &Path) -> std::process::Output {
+    run_into_with(config, out, &[])
+}
+
+/// `froth run CONFIG --out OUT` with more arguments after it.
+fn run_into_with(config: &Path, out: &Path, more: &[&str]) -> std::process::Output {
     froth()
         .arg("run")
         .arg(config)
         .arg("--out")
         .arg(out)
+        .args(more)
         .output()
         .unwrap()
 }
@@ -545,14 +551,7 @@ fn a_run_directory_in_use_says_what_it_holds() {
     assert!(err.contains("is already complete; nothing to do"), "{err}");
     assert_eq!(std::fs::read(out.join("timeseries.csv")).unwrap(), before);
     // Another config (here another seed): refused, naming where they differ.
-    let o = froth()
-        .arg("run")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&out)
-        .args(["--seed", "8"])
-        .output()
-        .unwrap();
+    let o = run_into_with(&cfg, &out, &["--seed", "8"]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
@@ -560,14 +559,7 @@ fn a_run_directory_in_use_says_what_it_holds() {
             && err.contains("another --out"),
         "{err}"
     );
-    let o = froth()
-        .arg("run")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&out)
-        .args(["--set", "protocol.temperature=0.25"])
-        .output()
-        .unwrap();
+    let o = run_into_with(&cfg, &out, &["--set", "protocol.temperature=0.25"]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(

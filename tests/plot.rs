@@ -27,20 +27,25 @@ fn froth(args: &[&str], dir: &Path) -> std::process::Output {
         .unwrap()
 }
 
+/// `froth run CONFIG --out RUN`, which must succeed.
+fn run_config(cfg: &Path, run: &Path) {
+    let o = Command::new(env!("CARGO_BIN_EXE_froth"))
+        .arg("run")
+        .arg(cfg)
+        .arg("--out")
+        .arg(run)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
 #[test]
 fn plot_draws_every_figure_of_a_run_with_its_numbers() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = tmp.path().join("c.toml");
     std::fs::write(&cfg, COARSENING).unwrap();
     let run = tmp.path().join("run");
-    let o = Command::new(env!("CARGO_BIN_EXE_froth"))
-        .arg("run")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&run)
-        .output()
-        .unwrap();
-    assert!(o.status.success());
+    run_config(&cfg, &run);
     let o = froth(&["plot"], &run);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let plots = run.join("plots");
@@ -263,14 +268,7 @@ fn growth_laws_are_drawn_only_where_areas_may_grow() {
         let cfg = tmp.path().join(format!("{name}.toml"));
         std::fs::write(&cfg, text).unwrap();
         let run = tmp.path().join(name);
-        let o = Command::new(env!("CARGO_BIN_EXE_froth"))
-            .arg("run")
-            .arg(&cfg)
-            .arg("--out")
-            .arg(&run)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        run_config(&cfg, &run);
         let o = froth(&["plot"], &run);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let mut reader = csv::Reader::from_path(run.join("plots/foam.csv")).unwrap();
