@@ -127,7 +127,7 @@ async function liveRun(browser) {
   // A temperature the engine cannot take is refused with a message.
   await page.fill("#temp", "-1");
   await page.click("#apply-temp");
-  await page.waitForFunction(() => /temperature must be/.test(document.getElementById("live-msg").textContent), null, { timeout: 5000 });
+  await page.waitForFunction(() => /temperature: must be a finite number ≥ 0, got -1/.test(document.getElementById("live-msg").textContent), null, { timeout: 5000 });
 
   const T = 1.75;
   await page.fill("#temp", String(T));
