@@ -429,36 +429,38 @@ pub fn is_complete(root: &Path) -> bool {
         .is_some_and(|v| v["complete"] == serde_json::Value::Bool(true))
 }
 
-/// For a complete run in `root`: `None` when its `config.toml` is exactly `config` rendered
-/// (the same run, seed included: it would come out bit for bit the same), else the first key
-/// where the two differ (`section.key`, or the section alone when one has a section the
-/// other lacks).
+/// For a complete run in `root`: `None` when its `config.toml` holds exactly the values of
+/// `config` (the same run, seed included: it would come out bit for bit the same; comments
+/// play no part), else the first key (`section.key`, in the TOML's key order) whose value
+/// differs or stands in one only; a `config.toml` that does not parse differs as a whole.
 pub fn config_difference(root: &Path, config: &Config) -> Option<String> {
     let held = std::fs::read_to_string(root.join("config.toml")).unwrap_or_default();
     let wanted = render_toml(config);
     if held == wanted {
         return None;
     }
-    let mut section = String::new();
-    let mut held_lines = held.lines();
-    for line in wanted.lines() {
-        let other = held_lines.next().unwrap_or("");
-        let trimmed = line.trim();
-        if let Some(name) = trimmed.strip_prefix('[') {
-            section = name.trim_end_matches(']').to_string();
-        }
-        if line != other {
-            let key = trimmed.split('=').next().unwrap_or("").trim();
-            return Some(if key.is_empty() || key.starts_with('[') {
-                section
-            } else if section.is_empty() {
-                key.to_string()
-            } else {
-                format!("{section}.{key}")
-            });
+    match (held.parse::<toml::Table>(), wanted.parse::<toml::Table>()) {
+        (Ok(h), Ok(w)) => first_difference(&h, &w, ""),
+        _ => Some("config.toml".into()),
+    }
+}
+
+/// The first key path where the tables `a` and `b` differ, nested tables walked into.
+fn first_difference(a: &toml::Table, b: &toml::Table, prefix: &str) -> Option<String> {
+    let keys = a.keys().chain(b.keys().filter(|k| !a.contains_key(*k)));
+    for key in keys {
+        let path = format!("{prefix}{key}");
+        match (a.get(key), b.get(key)) {
+            (Some(toml::Value::Table(x)), Some(toml::Value::Table(y))) => {
+                if let Some(inner) = first_difference(x, y, &format!("{path}.")) {
+                    return Some(inner);
+                }
+            }
+            (x, y) if x != y => return Some(path),
+            _ => {}
         }
     }
-    Some(section)
+    None
 }
 
 /// `summary.json`: the run's headline numbers and its fits.
@@ -638,5 +640,36 @@ impl Meta {
             mcs_per_second: attempts as f64 / g.sites() as f64 / secs,
             complete: true,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_difference;
+
+    fn table(text: &str) -> toml::Table {
+        text.parse().unwrap()
+    }
+
+    #[test]
+    fn the_first_difference_is_named_by_its_key_path() {
+        let base = "seed = 1\n[protocol]\nkind = \"stages\"\nstages = [\n  { kind = \"hold\", mcs = 100 },\n]\n[model]\nlambda_bubble = 1.0\n";
+        let same = table(base);
+        assert_eq!(first_difference(&same, &table(base), ""), None);
+        let stage = base.replace("mcs = 100", "mcs = 200");
+        assert_eq!(
+            first_difference(&same, &table(&stage), "").as_deref(),
+            Some("protocol.stages")
+        );
+        let seed = base.replace("seed = 1", "seed = 2");
+        assert_eq!(
+            first_difference(&same, &table(&seed), "").as_deref(),
+            Some("seed")
+        );
+        let extra = format!("{base}j_wall = 2.0\n");
+        assert_eq!(
+            first_difference(&same, &table(&extra), "").as_deref(),
+            Some("model.j_wall")
+        );
     }
 }
