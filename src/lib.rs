@@ -40,24 +40,29 @@
 //! Floor 6, the experiment:
 //! - [`experiment`]: the driver over a program, measured into a run directory, resumable.
 //!
-//! Floor 7, tools over runs:
+//! Floor 7, what a run shows:
+//! - [`catalogue`]: the one catalogue of a run directory's figures, colourings and summary
+//!   columns, chosen by what it holds; `plot` and `view` both read it.
+//!
+//! Floor 8, tools over runs:
 //! - [`plot`]: figures, charts, foam panels, the GIF of a shear cycle.
 //! - [`sweep`]: parameter sweeps, grid × seeds in parallel, shards, aggregation.
 //! - [`bench`]: `froth bench`, fixed workloads timed on the engine.
 //! - [`view`]: `froth view`, the web server that plays a run or steers a live one.
 //!
-//! Floor 8, the regime map:
+//! Floor 9, the regime map:
 //! - [`regime`]: `froth calibrate`, the regime map, its criterion, heat maps and report.
 //!
-//! Floor 9, the study:
+//! Floor 10, the study:
 //! - [`paper`]: `froth paper`, every run behind the study's figures and its report.
 //!
-//! Floor 10, the binary:
+//! Floor 11, the binary:
 //! - `cli` (`src/main.rs`, `src/cli`): the command line, arguments into settings, then the
 //!   library.
 
 pub mod bench;
 pub mod bounds;
+pub mod catalogue;
 pub mod cells;
 pub mod config;
 pub mod engine;

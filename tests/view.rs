@@ -128,6 +128,16 @@ fn make_run(out: &Path, seed: u64) {
     assert!(status.success());
 }
 
+/// The column `key` of a run's line in the list.
+fn column<'a>(run: &'a Value, key: &str) -> &'a Value {
+    run["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["key"] == key)
+        .unwrap_or_else(|| panic!("no column {key} in {run}"))
+}
+
 fn finished_run() -> (tempfile::TempDir, PathBuf) {
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("run");
@@ -144,9 +154,23 @@ fn the_runs_and_their_files_are_served_as_they_are_on_disk() {
         serde_json::from_slice(&std::fs::read(run.join("summary.json")).unwrap()).unwrap();
     assert_eq!(runs.as_array().unwrap().len(), 1);
     assert_eq!(runs[0]["complete"], Value::Bool(true));
-    assert_eq!(runs[0]["eccentricity_final"], summary["eccentricity_final"]);
-    assert_eq!(runs[0]["bubbles_x"], 8);
-    assert_eq!(runs[0]["cycles"], 2);
+    assert_eq!(runs[0]["kind"], "study");
+    assert_eq!(
+        column(&runs[0], "eccentricity_final")["value"],
+        summary["eccentricity_final"]
+    );
+    assert_eq!(column(&runs[0], "max_angle_deg")["value"], 9.0);
+    let keys: Vec<&str> = runs[0]["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["label"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        keys,
+        ["T", "θ", "τ (cyc)", "R²", "e final"],
+        "the study's columns"
+    );
 
     let snapshots = server.json("/api/run/0/snapshots");
     let mut on_disk: Vec<String> = std::fs::read_dir(run.join("snapshots"))
@@ -504,6 +528,9 @@ fn a_seed_beyond_i64_still_lists_the_run_parameters() {
     let server = Server::start(&[tmp.path().join("big").to_str().unwrap()]);
     let runs = server.json("/api/runs");
     assert_eq!(runs[0]["seed"].as_u64(), Some(seed), "{runs}");
-    assert_eq!(runs[0]["temperature"].as_f64(), Some(0.5), "{runs}");
-    assert_eq!(runs[0]["cycles"], 2, "{runs}");
+    assert_eq!(
+        column(&runs[0], "temperature")["value"].as_f64(),
+        Some(0.5),
+        "{runs}"
+    );
 }

@@ -8,7 +8,7 @@ use froth::{FrothError, Result};
 
 #[derive(clap::Args, Debug)]
 pub struct ViewArgs {
-    /// Run directories, or directories holding them one or two levels down (a sweep's
+    /// Run directories, or directories holding them up to three levels down (a sweep's
     /// output); with --live, the config to run (default: the built-in one).
     pub paths: Vec<PathBuf>,
     /// Run a simulation in the server and watch and steer it from the page.

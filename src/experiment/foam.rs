@@ -240,6 +240,14 @@ pub fn snapshot_lattices(root: &Path) -> Result<Vec<(u64, Labels)>> {
         .collect()
 }
 
+/// The MCS of the snapshot lattices of `root`, in increasing order (the files not read).
+pub fn snapshot_times(root: &Path) -> Result<Vec<u64>> {
+    Ok(snapshot_files(root)?
+        .into_iter()
+        .map(|(mcs, _)| mcs)
+        .collect())
+}
+
 /// The snapshot lattice files of `root`, as (MCS, path) in increasing MCS.
 fn snapshot_files(root: &Path) -> Result<Vec<(u64, std::path::PathBuf)>> {
     let dir = root.join("snapshots");

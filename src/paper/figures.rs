@@ -110,6 +110,7 @@ fn time_panel(
         series: out,
         log_x: false,
         log_y: false,
+        ..Default::default()
     }
 }
 
@@ -317,6 +318,7 @@ fn fig3(groups: &[Group], s: &Scale, t: f64, path: &dyn Fn(&str) -> PathBuf) -> 
         series,
         log_x: false,
         log_y: false,
+        ..Default::default()
     }))
 }
 
@@ -354,6 +356,7 @@ fn fig5(groups: &[Group], s: &Scale, t: f64, path: &dyn Fn(&str) -> PathBuf) -> 
         series: vec![half, int],
         log_x: false,
         log_y: false,
+        ..Default::default()
     }))
 }
 
@@ -400,6 +403,7 @@ fn fig6(groups: &[Group], s: &Scale, t: f64, path: &dyn Fn(&str) -> PathBuf) -> 
         series,
         log_x: false,
         log_y: false,
+        ..Default::default()
     }))
 }
 
@@ -528,5 +532,6 @@ fn fig11(groups: &[Group], s: &Scale, t: f64, path: &dyn Fn(&str) -> PathBuf) ->
         series,
         log_x: false,
         log_y: false,
+        ..Default::default()
     }))
 }

@@ -349,6 +349,7 @@ fn figure(thermal: &[&Group], sheared: &[&Group]) -> Figure {
                 ],
                 log_x: false,
                 log_y: true,
+                ..Default::default()
             },
             Chart {
                 title: "Cavity centre diffusion".into(),
@@ -365,6 +366,7 @@ fn figure(thermal: &[&Group], sheared: &[&Group]) -> Figure {
                 ],
                 log_x: false,
                 log_y: true,
+                ..Default::default()
             },
         ],
         columns: 2,

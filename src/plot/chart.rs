@@ -1,4 +1,5 @@
-//! Charts of (x, y ± error) series, one or several panels per figure, drawn to SVG and PNG.
+//! Charts of (x, y ± error) series (`catalogue::chart`, the data), one or several panels per
+//! figure, drawn to SVG and PNG.
 
 use std::path::Path;
 
@@ -10,87 +11,12 @@ use plotters::prelude::*;
 use super::{write_svg_and_png, FAMILY};
 use crate::error::Result;
 
-/// How a series is drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Style {
-    /// Points joined by a line, with error bars.
-    LineMarkers,
-    /// A line only (long time series).
-    Line,
-    /// Points with error bars, no line.
-    Markers,
-}
+pub use crate::catalogue::chart::{chart, series, Chart, Figure, Series, Style};
 
-#[derive(Debug, Clone)]
-pub struct Series {
-    pub label: String,
-    /// (x, y, y standard error); a NaN or zero error draws no bar.
-    pub points: Vec<(f64, f64, f64)>,
-    pub style: Style,
-    /// Index into the palette; series of one figure keep their colour across panels.
-    pub color: usize,
-    /// Filled (true) or open (false) markers.
-    pub filled: bool,
-}
-
-#[derive(Debug, Clone)]
-pub struct Chart {
-    pub title: String,
-    pub x_label: String,
-    pub y_label: String,
-    pub series: Vec<Series>,
-    /// Logarithmic axes (for values spanning decades); points ≤ 0 are left out of them.
-    pub log_x: bool,
-    pub log_y: bool,
-}
-
-/// A series of filled markers (or a line) in palette colour `color`.
-pub fn series(label: &str, points: Vec<(f64, f64, f64)>, style: Style, color: usize) -> Series {
-    Series {
-        label: label.into(),
-        points,
-        style,
-        color,
-        filled: true,
-    }
-}
-
-/// A panel on linear axes.
-pub fn chart(title: &str, x: &str, y: &str, series: Vec<Series>) -> Chart {
-    Chart {
-        title: title.into(),
-        x_label: x.into(),
-        y_label: y.into(),
-        series,
-        log_x: false,
-        log_y: false,
-    }
-}
-
-#[derive(Debug, Clone)]
-pub struct Figure {
-    pub panels: Vec<Chart>,
-    pub columns: usize,
-    pub panel_size: (u32, u32),
-}
-
-/// Paul Tol's "muted" scheme (distinct under the common colour-vision deficiencies) and a grey:
-/// ten colours, so no figure needs to reuse one.
-const PALETTE: [RGBColor; 10] = [
-    RGBColor(51, 34, 136),
-    RGBColor(204, 102, 119),
-    RGBColor(17, 119, 51),
-    RGBColor(136, 204, 238),
-    RGBColor(153, 153, 51),
-    RGBColor(136, 34, 85),
-    RGBColor(68, 170, 153),
-    RGBColor(221, 204, 119),
-    RGBColor(170, 68, 153),
-    RGBColor(119, 119, 119),
-];
-
+/// Colour `i` of the one palette (`catalogue::chart::PALETTE`).
 pub fn color(i: usize) -> RGBColor {
-    PALETTE[i % PALETTE.len()]
+    let [r, g, b] = crate::catalogue::chart::rgb(i);
+    RGBColor(r, g, b)
 }
 
 /// One tick of an axis: where it sits in drawing space (log10 of the value on a log axis) and
@@ -435,6 +361,20 @@ fn draw_chart<DB: DrawingBackend>(
     chart: &Chart,
 ) -> std::result::Result<(), String> {
     let err = |e: &dyn std::fmt::Debug| format!("{e:?}");
+    if let (false, Some(why)) = (chart.has_data(), &chart.empty) {
+        // Said in the panel, where the data would be.
+        let (w, h) = area.dim_in_pixel();
+        area.draw(&Text::new(chart.title.as_str(), (12, 8), (FAMILY, 18)))
+            .map_err(|e| err(&e))?;
+        area.draw(&Text::new(
+            why.as_str(),
+            (24, (h / 2) as i32),
+            (FAMILY, 14).into_font().color(&RGBColor(100, 100, 100)),
+        ))
+        .map_err(|e| err(&e))?;
+        let _ = w;
+        return Ok(());
+    }
     // A log axis is drawn as a linear one over log10 of the values, its ticks labelled with
     // the values themselves.
     let chart = &in_drawing_space(chart);

@@ -5,7 +5,6 @@ pub mod chart;
 pub mod foam;
 pub mod heatmap;
 pub mod raster;
-pub mod rheology;
 pub mod run;
 
 use std::path::Path;

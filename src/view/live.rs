@@ -147,7 +147,9 @@ pub struct Live {
     /// A control is waiting: the engine returns at the end of its MCS to take it.
     pending: AtomicBool,
     status: Mutex<Status>,
-    rows: Mutex<Vec<LiveRow>>,
+    /// The rows measured so far, whole: the catalogue's figures are drawn from them.
+    rows: Mutex<Vec<Row>>,
+    config: Config,
     pub config_toml: String,
 }
 
@@ -198,8 +200,9 @@ impl Live {
             wake: Condvar::new(),
             pending: AtomicBool::new(false),
             status: Mutex::new(status),
-            rows: Mutex::new(exp.rows.iter().map(LiveRow::from).collect()),
+            rows: Mutex::new(exp.rows.clone()),
             config_toml: crate::config::render_toml(&config),
+            config: config.clone(),
         });
         let engine = Engine::new(live.clone(), exp, options);
         std::thread::Builder::new()
@@ -230,7 +233,17 @@ impl Live {
     /// Rows from index `from` on.
     pub fn rows_from(&self, from: usize) -> Vec<LiveRow> {
         let rows = lock(&self.rows);
-        rows.get(from..).map_or_else(Vec::new, <[LiveRow]>::to_vec)
+        rows.get(from..)
+            .map_or_else(Vec::new, |r| r.iter().map(LiveRow::from).collect())
+    }
+
+    /// The catalogue of the simulation so far (`catalogue::run::of_rows`): its frames can be
+    /// coloured every way a run's snapshots can.
+    pub fn figures(&self) -> serde_json::Value {
+        let rows = lock(&self.rows);
+        let mut c = crate::catalogue::run::of_rows(&self.config, &rows, None);
+        c.colourings = crate::catalogue::run::FOAM_COLOURINGS.to_vec();
+        c.to_json()
     }
 
     /// A viewer has arrived: the run starts if it was waiting for one.
@@ -459,7 +472,7 @@ impl Engine {
     fn push_rows(&self) {
         let mut rows = lock(&self.live.rows);
         let new = self.exp.rows.get(rows.len()..).unwrap_or_default();
-        rows.extend(new.iter().map(LiveRow::from));
+        rows.extend(new.iter().cloned());
     }
 
     fn publish_now(&mut self) {

@@ -8,12 +8,12 @@ use std::time::Duration;
 use serde_json::{json, Value};
 
 use super::live::Live;
-use super::runs::{self, Run};
+use super::runs::{self, Listing, Run};
 use super::target::{digits, Target};
 
 /// What `froth view` serves: finished (or growing) run directories, or a live simulation.
 pub enum App {
-    Runs(Vec<Run>),
+    Runs(Listing),
     Live(Arc<Live>),
 }
 
@@ -99,21 +99,35 @@ fn get(app: &App, target: &Target) -> Reply {
             "version": env!("CARGO_PKG_VERSION"),
         })),
         ["api", "runs"] => match app {
-            App::Runs(runs) => Reply::json(&Value::Array(
-                runs.iter()
+            App::Runs(listing) => Reply::json(&Value::Array(
+                listing
+                    .runs
+                    .iter()
                     .enumerate()
-                    .map(|(i, r)| runs::info(i, r))
+                    .map(|(i, r)| runs::info(i, r, listing))
                     .collect(),
             )),
             App::Live(_) => Reply::json(&json!([])),
         },
+        ["api", "sweeps"] => match app {
+            App::Runs(listing) => Reply::json(&listing.sweeps_json()),
+            App::Live(_) => Reply::json(&json!([])),
+        },
         ["api", "run", index, rest @ ..] => match app {
-            App::Runs(runs) => {
-                let Some(run) = digits(index).and_then(|i| runs.get(usize::try_from(i).ok()?))
+            App::Runs(listing) => {
+                let Some(i) = digits(index)
+                    .and_then(|i| usize::try_from(i).ok())
+                    .filter(|&i| i < listing.len())
                 else {
                     return Reply::not_found();
                 };
-                run_file(run, rest)
+                if rest == ["figures"] {
+                    return match listing.figures(i) {
+                        Ok(v) => Reply::json(&v),
+                        Err(e) => Reply::error(422, &e.to_string()),
+                    };
+                }
+                run_file(&listing.runs[i], rest)
             }
             App::Live(_) => Reply::not_found(),
         },
@@ -196,6 +210,7 @@ fn live_get(live: &Live, rest: &[&str], target: &Target) -> Reply {
                 Err(_) => Reply::error(500, "cannot encode the rows"),
             }
         }
+        ["figures"] => Reply::json(&live.figures()),
         ["config"] => Reply::ok(
             "text/plain; charset=utf-8",
             live.config_toml.clone().into_bytes(),

@@ -2,13 +2,18 @@
 //! request (a run still going gains rows and snapshots). Only the fixed file names of a run
 //! directory and the snapshot files its listing holds are ever opened.
 
-use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 use serde_json::{json, Value};
 
+use crate::catalogue::columns::{columns, Brief};
+use crate::catalogue::sweep::{is_sweep, of_sweep, Groups};
+use crate::catalogue::{RunFiles, RunKind};
 use crate::error::{FrothError, Result};
-use crate::experiment::output::{is_complete, TIMESERIES};
+use crate::experiment::output::TIMESERIES;
 
 /// One run directory.
 #[derive(Debug, Clone)]
@@ -16,6 +21,115 @@ pub struct Run {
     pub root: PathBuf,
     /// The path as the user would write it (the argument, joined with what was found in it).
     pub name: String,
+    /// The sweep directory holding it, an index into [`Listing::sweeps`].
+    pub sweep: Option<usize>,
+}
+
+/// A sweep's output directory among the runs served (it holds `groups.csv`).
+#[derive(Debug, Clone)]
+pub struct SweepDir {
+    pub root: PathBuf,
+    pub name: String,
+    /// Its grid keys, read once at start (the run list's first columns for its runs).
+    pub keys: Vec<String>,
+}
+
+/// Everything `froth view` serves in runs mode, with the figures it has drawn, kept while the
+/// files they came from stay the same.
+#[derive(Debug, Default)]
+pub struct Listing {
+    pub runs: Vec<Run>,
+    pub sweeps: Vec<SweepDir>,
+    figures: Mutex<HashMap<usize, (FilesSeen, Arc<Value>)>>,
+}
+
+/// What a run's figures were drawn from: the sizes of the files they read.
+type FilesSeen = Vec<Option<u64>>;
+
+fn files_seen(run: &Run) -> FilesSeen {
+    let size = |name: &str| std::fs::metadata(run.root.join(name)).ok().map(|m| m.len());
+    let mut seen: FilesSeen = [
+        "config.toml",
+        TIMESERIES,
+        "summary.json",
+        "msd.csv",
+        "meta.json",
+    ]
+    .iter()
+    .map(|n| size(n))
+    .collect();
+    seen.push(Some(snapshots(run).len() as u64));
+    seen
+}
+
+impl Listing {
+    pub fn len(&self) -> usize {
+        self.runs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.runs.is_empty()
+    }
+
+    /// The catalogue of run `index` as the page reads it, drawn again only when its files
+    /// changed.
+    pub fn figures(&self, index: usize) -> Result<Arc<Value>> {
+        let run = &self.runs[index];
+        let seen = files_seen(run);
+        if let Some((s, v)) = self.lock().get(&index) {
+            if *s == seen {
+                return Ok(v.clone());
+            }
+        }
+        let files = RunFiles::read(&run.root)?;
+        let value = Arc::new(crate::catalogue::run::of_run(&files)?.to_json());
+        self.lock().insert(index, (seen, value.clone()));
+        Ok(value)
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<usize, (FilesSeen, Arc<Value>)>> {
+        self.figures.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The sweeps, each with its `groups.csv` read now, its figures and its runs.
+    pub fn sweeps_json(&self) -> Value {
+        Value::Array(
+            self.sweeps
+                .iter()
+                .enumerate()
+                .map(|(i, sweep)| {
+                    let runs: Vec<usize> = self
+                        .runs
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, r)| r.sweep == Some(i))
+                        .map(|(k, _)| k)
+                        .collect();
+                    match Groups::read(&sweep.root) {
+                        Ok(g) => json!({
+                            "index": i,
+                            "name": sweep.name,
+                            "keys": g.keys,
+                            "quantities": g.quantities,
+                            "rows": g.rows.iter().map(|row| {
+                                g.header.iter().zip(row).map(|(h, v)| {
+                                    let value = if v.is_empty() { Value::Null } else { v.parse::<f64>().map_or(json!(v), |x| json!(x)) };
+                                    (h.clone(), value)
+                                }).collect::<serde_json::Map<_, _>>()
+                            }).collect::<Vec<_>>(),
+                            "runs": runs,
+                            "figures": of_sweep(&g).to_json(),
+                        }),
+                        Err(e) => json!({
+                            "index": i, "name": sweep.name, "keys": sweep.keys, "quantities": [],
+                            "rows": [], "runs": runs, "error": e.to_string(),
+                            "figures": crate::catalogue::Catalogue::default().to_json(),
+                        }),
+                    }
+                })
+                .collect(),
+        )
+    }
 }
 
 /// The files of a run that may be served, by route name.
@@ -44,9 +158,27 @@ fn subdirs(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
+/// The run directories at `dir` or up to `depth` levels under it, by name (a run's own
+/// subdirectories are not looked into).
+fn find_runs(dir: &Path, depth: usize, runs: &mut Vec<PathBuf>) {
+    if is_run(dir) {
+        runs.push(dir.to_path_buf());
+    } else if depth > 0 {
+        for child in subdirs(dir) {
+            find_runs(&child, depth - 1, runs);
+        }
+    }
+}
+
+/// The sweep directory holding the run in `root`: `<sweep>/runs/<run>`.
+fn sweep_of(root: &Path) -> Option<&Path> {
+    root.parent().and_then(Path::parent).filter(|p| is_sweep(p))
+}
+
 /// The runs of `paths`: each a run directory (it holds `config.toml`), or a directory holding
-/// runs one or two levels down (a sweep's output, a folder of sweeps).
-pub fn discover(paths: &[PathBuf]) -> Result<Vec<Run>> {
+/// runs up to three levels down (a sweep's output, `<sweep>/runs/<run>`, a folder of
+/// sweeps).
+pub fn discover(paths: &[PathBuf]) -> Result<Listing> {
     let mut runs = Vec::new();
     for path in paths {
         let bad = |message: &str| FrothError::Input {
@@ -62,33 +194,45 @@ pub fn discover(paths: &[PathBuf]) -> Result<Vec<Run>> {
             ));
         }
         let before = runs.len();
-        if is_run(path) {
-            runs.push(path.clone());
-        } else {
-            for child in subdirs(path) {
-                if is_run(&child) {
-                    runs.push(child);
-                } else {
-                    runs.extend(subdirs(&child).into_iter().filter(|g| is_run(g)));
-                }
-            }
-        }
+        find_runs(path, 3, &mut runs);
         if runs.len() == before {
             return Err(bad(
-                "not a froth run directory (no config.toml), nor a directory holding any one or two levels down",
+                "not a froth run directory (no config.toml), nor a directory holding any up to three levels down",
             ));
         }
     }
     // The same run given twice (or inside a sweep given too) is listed once.
     let mut seen = std::collections::HashSet::new();
-    Ok(runs
-        .into_iter()
-        .filter(|r| seen.insert(r.canonicalize().unwrap_or_else(|_| r.clone())))
-        .map(|root| Run {
-            name: root.display().to_string(),
-            root,
-        })
-        .collect())
+    let mut sweeps: Vec<SweepDir> = Vec::new();
+    let runs =
+        runs.into_iter()
+            .filter(|r| seen.insert(r.canonicalize().unwrap_or_else(|_| r.clone())))
+            .map(|root| {
+                let sweep = sweep_of(&root).map(|parent| {
+                    match sweeps.iter().position(|s| s.root == parent) {
+                        Some(i) => i,
+                        None => {
+                            sweeps.push(SweepDir {
+                                root: parent.to_path_buf(),
+                                name: parent.display().to_string(),
+                                keys: Groups::read(parent).map(|g| g.keys).unwrap_or_default(),
+                            });
+                            sweeps.len() - 1
+                        }
+                    }
+                });
+                Run {
+                    name: root.display().to_string(),
+                    root,
+                    sweep,
+                }
+            })
+            .collect();
+    Ok(Listing {
+        runs,
+        sweeps,
+        figures: Mutex::default(),
+    })
 }
 
 /// A snapshot lattice of a run: `snapshots/lattice_<mcs>.npy`.
@@ -131,98 +275,36 @@ pub fn snapshot_named(run: &Run, name: &str) -> Option<Snapshot> {
     snapshots(run).into_iter().find(|s| s.name == name)
 }
 
-/// The value of `[section] key` in a TOML table.
-fn toml_at<'a>(t: &'a toml::Table, section: &str, key: &str) -> Option<&'a toml::Value> {
-    t.get(section)?.as_table()?.get(key)
-}
-
-fn toml_json(v: Option<&toml::Value>) -> Value {
-    match v {
-        Some(toml::Value::Integer(i)) => json!(i),
-        Some(toml::Value::Float(f)) => json!(f),
-        Some(toml::Value::String(s)) => json!(s),
-        Some(toml::Value::Boolean(b)) => json!(b),
-        Some(other) => json!(other.to_string()),
-        None => Value::Null,
-    }
-}
-
-/// The fields of the last whole row of a CSV file that may still be growing, by header name:
-/// read from its first line and its last 64 KiB, however long it is.
-fn last_row(path: &Path) -> Option<serde_json::Map<String, Value>> {
-    let mut file = std::fs::File::open(path).ok()?;
-    let mut head = vec![0u8; 4096];
-    let n = file.read(&mut head).ok()?;
-    head.truncate(n);
-    let header = std::str::from_utf8(&head[..head.iter().position(|&b| b == b'\n')?]).ok()?;
-    let len = file.metadata().ok()?.len();
-    file.seek(SeekFrom::Start(len.saturating_sub(65536))).ok()?;
-    let mut tail = Vec::new();
-    file.read_to_end(&mut tail).ok()?;
-    let tail = std::str::from_utf8(&tail).ok()?;
-    // Only whole lines: the last may still be being written.
-    let whole = &tail[..tail.rfind('\n')?];
-    let line = whole.rsplit('\n').next()?;
-    if line == header {
-        return None;
-    }
-    let fields: Vec<&str> = line.split(',').collect();
-    let names: Vec<&str> = header.split(',').collect();
-    if fields.len() != names.len() {
-        return None;
-    }
-    Some(
-        names
-            .into_iter()
-            .zip(fields)
-            .map(|(k, v)| {
-                let value = v.parse::<f64>().ok().map_or(json!(v), |x| json!(x));
-                (k.to_string(), value)
-            })
-            .collect(),
-    )
-}
-
-/// The run's line in the list: key parameters from `config.toml`, results from
-/// `summary.json` (a finished run) or the last row of `timeseries.csv` (one still going).
-pub fn info(index: usize, run: &Run) -> Value {
-    let text = std::fs::read_to_string(run.root.join("config.toml")).unwrap_or_default();
-    let (seed, rest) = crate::config::split_seed(&text);
-    let config: toml::Table = rest.parse().unwrap_or_default();
-    let c = |section: &str, key: &str| toml_json(toml_at(&config, section, key));
-    let summary: Value = std::fs::read(run.root.join("summary.json"))
-        .ok()
-        .and_then(|b| serde_json::from_slice(&b).ok())
-        .unwrap_or(Value::Null);
-    let last = last_row(&run.root.join(TIMESERIES)).unwrap_or_default();
-    let from_last = |k: &str| last.get(k).cloned().unwrap_or(Value::Null);
-    let complete = is_complete(&run.root);
+/// The run's line in the list: its kind and the catalogue's columns for it (a sweep's grid
+/// keys first), its seed, how far it got and its snapshots.
+pub fn info(index: usize, run: &Run, listing: &Listing) -> Value {
+    let brief = Brief::read(&run.root);
+    let keys = run
+        .sweep
+        .map_or(&[][..], |i| listing.sweeps[i].keys.as_slice());
+    let kind = brief.config.as_ref().map(RunKind::of);
+    let complete = brief.complete;
     let snapshots = snapshots(run);
+    let last_mcs = brief
+        .rows
+        .as_ref()
+        .and_then(|(_, last)| last.get("mcs").copied().flatten());
+    let c = brief.config.as_ref();
     json!({
         "index": index,
         "name": run.name,
         "complete": complete,
-        "seed": seed,
-        "protocol": c("protocol", "kind"),
-        "temperature": c("protocol", "temperature"),
-        "max_angle_deg": c("protocol", "max_angle_deg"),
-        "cycles": c("protocol", "cycles"),
-        "hot_mcs": c("protocol", "hot_mcs"),
-        "cold_mcs": c("protocol", "cold_mcs"),
-        "bubbles_x": c("foam", "bubbles_x"),
-        "bubbles_y": c("foam", "bubbles_y"),
-        "bubble_area": c("foam", "bubble_area"),
-        "targets": c("foam", "targets"),
-        "area_ratio": c("cavity", "area_ratio"),
-        "lambda_bubble": c("model", "lambda_bubble"),
-        "boundary_y": c("model", "boundary_y"),
-        "mcs": if complete { summary["mcs"].clone() } else { from_last("mcs") },
-        "tau_mcs": summary["tau_mcs"],
-        "tau_cycles": summary["tau_cycles"],
-        "r2": summary["r2"],
-        "eccentricity_initial": summary["eccentricity_initial"],
-        "eccentricity_final": if complete { summary["eccentricity_final"].clone() } else { from_last("eccentricity") },
+        "kind": kind.map(RunKind::key),
+        "kind_label": kind.map_or("not readable by this froth", RunKind::label),
+        "group": run.sweep.map(|i| listing.sweeps[i].name.clone()),
+        "seed": brief.seed,
+        "protocol": c.map(|c| crate::io::names::variant_name(&c.protocol.kind)),
+        "mcs": if complete { brief.summary.as_ref().map(|s| s.mcs) } else { last_mcs.map(|m| m as u64) },
         "snapshots": snapshots.len(),
         "last_snapshot_mcs": snapshots.last().map(|s| s.mcs),
+        "boundary_y": c.map(|c| crate::io::names::variant_name(&c.model.boundary_y)),
+        "targets": c.map(|c| crate::io::names::variant_name(&c.foam.targets)),
+        "bubble_area": c.map(|c| c.foam.bubble_area),
+        "columns": kind.map_or_else(Vec::new, |k| columns(k, &brief, keys).iter().map(|c| c.to_json()).collect()),
     })
 }

@@ -1,4 +1,4 @@
-//! `froth plot`'s mechanics and diffusion figures of one run:
+//! The mechanics and diffusion figures of one run:
 //!
 //! - `rheology` (a run that was sheared): the shear stress along the strain σ = −σxy against
 //!   the strain, with the summary's elastic line and plateau; the T1 events beside it; the
