@@ -226,6 +226,38 @@ fn a_stage_protocol_stopped_after_every_mcs_ends_identical() {
     assert_eq!(snaps, "0 11 22 32 ", "start, two snapshot steps, end");
 }
 
+/// A stage's `snapshot_every` keeps a snapshot at every n-th of its own rows, stopped and
+/// resumed after every MCS alike, and leaves the trajectory as it was.
+#[test]
+fn a_stage_snapshots_every_nth_of_its_rows() {
+    let stages = |extra: &str| {
+        format!(
+            r#"[ {{ do = "hold", mcs = 60, measure_every = 10{extra} }},
+                 {{ do = "shear", rate = 0.01, mcs = 20, measure_every = 5{extra} }} ]"#
+        )
+    };
+    let plain = stages_config(&stages(""), "[output]\ncheckpoint_every = 0\n");
+    let every = stages_config(
+        &stages(", snapshot_every = 3"),
+        "[output]\ncheckpoint_every = 0\n",
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let (sessions, _) = common::run_whole_and_stopped_after_every_mcs(&every, tmp.path());
+    assert!(sessions > 20, "{sessions}");
+    assert_same_run(&tmp.path().join("whole"), &tmp.path().join("split"));
+    // Rows at 10, 20, …, 60 and 65, 70, 75, 80: every third of each stage's own.
+    assert_eq!(snapshot_times(&tmp.path().join("whole")), "0 30 60 75 80 ");
+    let bare = tmp.path().join("plain");
+    common::run_quietly(&plain, &bare, &froth::Stop::new());
+    assert_eq!(snapshot_times(&bare), "0 80 ");
+    assert_eq!(
+        std::fs::read(bare.join("timeseries.csv")).unwrap(),
+        std::fs::read(tmp.path().join("whole/timeseries.csv")).unwrap(),
+        "snapshots change no row"
+    );
+    assert_eq!(last_lattice(&bare), last_lattice(&tmp.path().join("whole")));
+}
+
 /// Bad stages exit with code 2 and one line naming the stage and key.
 #[test]
 fn bad_stages_are_refused_by_name() {
@@ -240,6 +272,10 @@ fn bad_stages_are_refused_by_name() {
             "protocol.stages[1].stages[1].step",
         ),
         (r#"stages = [{ do = "wiggle" }]"#, "protocol.stages[1].do"),
+        (
+            r#"stages = [{ do = "hold", mcs = 10, snapshot_every = 2 }]"#,
+            "protocol.stages[1].snapshot_every",
+        ),
         ("cycles = 3", "protocol.cycles"),
         ("", "protocol.stages"),
     ];

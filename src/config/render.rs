@@ -287,7 +287,8 @@ stop_bubbles = {stop}
 #   measure    a timeseries row (and bubble tracks) now
 #   snapshot   the lattice, cells and picture now (output.snapshot_every is not used)
 #   repeat     times, stages = [ ... ]: those stages over and over
-# measure_every = k: a row every k MCS of the stage, its last MCS included (0 = none).
+# measure_every = k: a row every k MCS of the stage, its last MCS included (0 = none);
+# snapshot_every = n: a snapshot at every n-th of those rows (slide, hold, shear, oscillate).
 # The strain γ = tan θ: the bottom row is displaced by height·γ, the top row stays.
 {stages}"#,
             temp = float(p.temperature),

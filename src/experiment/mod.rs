@@ -72,6 +72,9 @@ pub struct Experiment {
     pub recorder: Recorder,
     pub rows: Vec<Row>,
     substeps_done: u64,
+    /// The row just measured is one a stage's `snapshot_every` keeps a snapshot of (set by
+    /// the measurement, read before the next advance: never stored in a checkpoint).
+    snapshot_now: bool,
     position: StagePosition,
     program: Program,
     /// A measurement found at most `protocol.stop_bubbles` bubbles.
@@ -102,6 +105,7 @@ impl Experiment {
             recorder,
             rows: vec![row],
             substeps_done: 0,
+            snapshot_now: false,
             position: StagePosition::default(),
             program: crate::protocol::program(&config.protocol),
             stopped: false,
@@ -131,6 +135,7 @@ impl Experiment {
             recorder,
             rows,
             substeps_done,
+            snapshot_now: false,
             position,
             program: crate::protocol::program(&config.protocol),
             stopped: false,
@@ -203,6 +208,8 @@ impl Experiment {
                 ProtocolKind::Coarsening => done.is_multiple_of(every),
                 ProtocolKind::Stages => false,
             }
+            // A stage's `snapshot_every` counts its own rows, whatever `snapshot_every` says.
+            || self.snapshot_now
     }
 
     /// Slides the rows to strain `gamma`. A slide step always brings the energy and the
@@ -266,6 +273,7 @@ impl Experiment {
         observer: &mut dyn FnMut(&Simulation, f64),
         pause: &dyn Fn() -> bool,
     ) -> Advance {
+        self.snapshot_now = false;
         loop {
             if self.finished() {
                 return Advance::Finished;
@@ -306,6 +314,7 @@ impl Experiment {
                     mcs,
                     temperature,
                     measure_every,
+                    snapshot_every,
                     label,
                 } => {
                     let from = *self.position.from_strain.get_or_insert(self.shear.gamma());
@@ -333,6 +342,7 @@ impl Experiment {
                             temperature,
                             label,
                             measure_every,
+                            snapshot_every,
                             total,
                             driven: false,
                         };
@@ -346,6 +356,7 @@ impl Experiment {
                     temperature,
                     drive,
                     measure_every,
+                    snapshot_every,
                     label,
                 } => {
                     let from = *self.position.from_strain.get_or_insert(self.shear.gamma());
@@ -360,6 +371,7 @@ impl Experiment {
                             temperature,
                             label,
                             measure_every,
+                            snapshot_every,
                             total: mcs,
                             driven: drive != crate::protocol::Drive::Still,
                         };
@@ -398,6 +410,8 @@ impl Experiment {
         if tick.measure_every > 0 && t.is_multiple_of(tick.measure_every) {
             self.substeps_done += 1;
             self.measure(tick.label, true);
+            self.snapshot_now = tick.snapshot_every > 0
+                && (t / tick.measure_every).is_multiple_of(tick.snapshot_every);
             if end {
                 self.next_step();
             }
@@ -474,6 +488,7 @@ struct Tick {
     temperature: f64,
     label: Label,
     measure_every: u64,
+    snapshot_every: u64,
     /// MCS of the whole step.
     total: u64,
     /// The strain moves before every MCS.

@@ -34,6 +34,7 @@ pub fn cycles(p: &ProtocolConfig) -> Program {
                 mcs: 0,
                 temperature: p.temperature,
                 measure_every: 0,
+                snapshot_every: 0,
                 label: label(Phase::Hot),
             }));
             for (mcs, temperature, phase) in [
@@ -66,6 +67,7 @@ fn hold(mcs: u64, temperature: f64, label: Label) -> Node {
         temperature,
         drive: Drive::Still,
         measure_every: 0,
+        snapshot_every: 0,
         label,
     })
 }
@@ -123,11 +125,13 @@ pub fn example_stages() -> Vec<Stage> {
             mcs: 10,
             temperature: None,
             measure_every: 0,
+            snapshot_every: 0,
         },
         Stage::Hold {
             mcs: 400,
             temperature: None,
             measure_every: 50,
+            snapshot_every: 0,
         },
         Stage::Snapshot,
         Stage::Repeat {
@@ -139,6 +143,7 @@ pub fn example_stages() -> Vec<Stage> {
                     mcs: 200,
                     temperature: None,
                     measure_every: 25,
+                    snapshot_every: 0,
                 },
                 Stage::Snapshot,
             ],
@@ -149,6 +154,7 @@ pub fn example_stages() -> Vec<Stage> {
             mcs: 0,
             temperature: None,
             measure_every: 0,
+            snapshot_every: 0,
         },
         Stage::Measure,
     ]
@@ -169,6 +175,7 @@ fn nodes(stages: &[Stage], temperature: f64) -> Vec<Node> {
                 mcs,
                 temperature: t,
                 measure_every,
+                snapshot_every,
             } => {
                 let t = t.unwrap_or(temperature);
                 Node::Step(Step::Slide {
@@ -177,6 +184,7 @@ fn nodes(stages: &[Stage], temperature: f64) -> Vec<Node> {
                     mcs: *mcs,
                     temperature: t,
                     measure_every: *measure_every,
+                    snapshot_every: *snapshot_every,
                     label: label(Phase::Slide, t),
                 })
             }
@@ -184,11 +192,12 @@ fn nodes(stages: &[Stage], temperature: f64) -> Vec<Node> {
                 mcs,
                 temperature: t,
                 measure_every,
+                snapshot_every,
             } => run(
                 *mcs,
                 t.unwrap_or(temperature),
                 Drive::Still,
-                *measure_every,
+                (*measure_every, *snapshot_every),
                 Phase::Hold,
             ),
             Stage::Shear {
@@ -196,11 +205,12 @@ fn nodes(stages: &[Stage], temperature: f64) -> Vec<Node> {
                 mcs,
                 temperature: t,
                 measure_every,
+                snapshot_every,
             } => run(
                 *mcs,
                 t.unwrap_or(temperature),
                 Drive::Rate(*rate),
-                *measure_every,
+                (*measure_every, *snapshot_every),
                 Phase::Shear,
             ),
             Stage::Oscillate {
@@ -209,6 +219,7 @@ fn nodes(stages: &[Stage], temperature: f64) -> Vec<Node> {
                 mcs,
                 temperature: t,
                 measure_every,
+                snapshot_every,
             } => run(
                 *mcs,
                 t.unwrap_or(temperature),
@@ -216,7 +227,7 @@ fn nodes(stages: &[Stage], temperature: f64) -> Vec<Node> {
                     amplitude: *amplitude,
                     period: *period_mcs,
                 },
-                *measure_every,
+                (*measure_every, *snapshot_every),
                 Phase::Oscillate,
             ),
             Stage::Measure => Node::Step(Step::Measure { label: None }),
@@ -229,12 +240,19 @@ fn nodes(stages: &[Stage], temperature: f64) -> Vec<Node> {
         .collect()
 }
 
-fn run(mcs: u64, temperature: f64, drive: Drive, measure_every: u64, phase: Phase) -> Node {
+fn run(
+    mcs: u64,
+    temperature: f64,
+    drive: Drive,
+    (measure_every, snapshot_every): (u64, u64),
+    phase: Phase,
+) -> Node {
     Node::Step(Step::Run {
         mcs,
         temperature,
         drive,
         measure_every,
+        snapshot_every,
         label: Label { phase, temperature },
     })
 }

@@ -68,6 +68,8 @@ pub enum Step {
         mcs: u64,
         temperature: f64,
         measure_every: u64,
+        /// A snapshot at every this many of the step's `measure_every` rows (0: none).
+        snapshot_every: u64,
         label: Label,
     },
     /// `mcs` MCS at `temperature`, the strain driven by `drive`.
@@ -76,6 +78,8 @@ pub enum Step {
         temperature: f64,
         drive: Drive,
         measure_every: u64,
+        /// A snapshot at every this many of the step's `measure_every` rows (0: none).
+        snapshot_every: u64,
         label: Label,
     },
     /// A row now, labelled `label` (or as the last step that ran MCS).
@@ -291,6 +295,7 @@ mod tests {
             temperature: 0.0,
             drive: Drive::Still,
             measure_every: 0,
+            snapshot_every: 0,
             label: Label {
                 phase: Phase::Hold,
                 temperature: mcs as f64,

@@ -60,12 +60,16 @@ pub enum Stage {
         mcs: u64,
         temperature: Option<f64>,
         measure_every: u64,
+        /// A snapshot at every this many of the stage's own rows (0: none).
+        snapshot_every: u64,
     },
     /// `mcs` MCS at `temperature`, no shear.
     Hold {
         mcs: u64,
         temperature: Option<f64>,
         measure_every: u64,
+        /// A snapshot at every this many of the stage's own rows (0: none).
+        snapshot_every: u64,
     },
     /// Steady shear: before each of `mcs` MCS the strain grows by `rate`.
     Shear {
@@ -73,6 +77,8 @@ pub enum Stage {
         mcs: u64,
         temperature: Option<f64>,
         measure_every: u64,
+        /// A snapshot at every this many of the stage's own rows (0: none).
+        snapshot_every: u64,
     },
     /// Oscillatory shear: before MCS t (from 1) the strain is γ₀ + amplitude·sin(2π t / period),
     /// γ₀ the strain the stage starts at.
@@ -82,6 +88,8 @@ pub enum Stage {
         mcs: u64,
         temperature: Option<f64>,
         measure_every: u64,
+        /// A snapshot at every this many of the stage's own rows (0: none).
+        snapshot_every: u64,
     },
     /// A timeseries row (and a bubble-track record) now.
     Measure,
@@ -180,6 +188,18 @@ impl Fields<'_> {
         self.int("measure_every", 0, mcs, Some(0))
     }
 
+    /// `snapshot_every`: counts the rows `measure_every` makes, so it needs them.
+    fn snapshot_every(&self, measure_every: u64) -> Result<u64> {
+        let every = self.int("snapshot_every", 0, MOST_MCS, Some(0))?;
+        if every > 0 && measure_every == 0 {
+            return Err(self.error(
+                "snapshot_every",
+                "counts the stage's rows: give measure_every too (a row every that many MCS)",
+            ));
+        }
+        Ok(every)
+    }
+
     fn check_keys(&self) -> Result<()> {
         for key in self.table.keys() {
             if key != "do" && !self.allowed.contains(&key.as_str()) {
@@ -233,9 +253,16 @@ fn parse_stage(value: &toml::Value, path: &str, file: &str, depth: usize) -> Res
             "mcs",
             "temperature",
             "measure_every",
+            "snapshot_every",
         ],
-        "hold" => &["mcs", "temperature", "measure_every"],
-        "shear" => &["rate", "mcs", "temperature", "measure_every"],
+        "hold" => &["mcs", "temperature", "measure_every", "snapshot_every"],
+        "shear" => &[
+            "rate",
+            "mcs",
+            "temperature",
+            "measure_every",
+            "snapshot_every",
+        ],
         "oscillate" => &[
             "amplitude",
             "period_mcs",
@@ -243,6 +270,7 @@ fn parse_stage(value: &toml::Value, path: &str, file: &str, depth: usize) -> Res
             "periods",
             "temperature",
             "measure_every",
+            "snapshot_every",
         ],
         "measure" | "snapshot" => &[],
         "repeat" => &["times", "stages"],
@@ -266,10 +294,12 @@ fn parse_stage(value: &toml::Value, path: &str, file: &str, depth: usize) -> Res
         "slide" => parse_slide(&f)?,
         "hold" => {
             let mcs = f.int("mcs", 1, MOST_MCS, None)?;
+            let measure_every = f.measure_every(mcs)?;
             Stage::Hold {
                 mcs,
                 temperature: f.temperature()?,
-                measure_every: f.measure_every(mcs)?,
+                measure_every,
+                snapshot_every: f.snapshot_every(measure_every)?,
             }
         }
         "shear" => {
@@ -283,11 +313,13 @@ fn parse_stage(value: &toml::Value, path: &str, file: &str, depth: usize) -> Res
                     format!("must be a strain per MCS with 0 < |rate| ≤ 1, got {rate}"),
                 ));
             }
+            let measure_every = f.measure_every(mcs)?;
             Stage::Shear {
                 rate,
                 mcs,
                 temperature: f.temperature()?,
-                measure_every: f.measure_every(mcs)?,
+                measure_every,
+                snapshot_every: f.snapshot_every(measure_every)?,
             }
         }
         "oscillate" => parse_oscillate(&f)?,
@@ -348,12 +380,14 @@ fn parse_slide(f: &Fields) -> Result<Stage> {
     };
     let mcs = f.int("mcs", 0, MOST_MCS, Some(0))?;
     let steps = f.int("steps", 1, 1_000_000, Some(1))?;
+    let measure_every = f.measure_every(mcs.saturating_mul(steps))?;
     Ok(Stage::Slide {
         target,
         steps,
         mcs,
         temperature: f.temperature()?,
-        measure_every: f.measure_every(mcs.saturating_mul(steps))?,
+        measure_every,
+        snapshot_every: f.snapshot_every(measure_every)?,
     })
 }
 
@@ -380,12 +414,14 @@ fn parse_oscillate(f: &Fields) -> Result<Stage> {
             ))
         }
     };
+    let measure_every = f.measure_every(mcs)?;
     Ok(Stage::Oscillate {
         amplitude,
         period_mcs,
         mcs,
         temperature: f.temperature()?,
-        measure_every: f.measure_every(mcs)?,
+        measure_every,
+        snapshot_every: f.snapshot_every(measure_every)?,
     })
 }
 
@@ -403,13 +439,19 @@ fn render_list(s: &mut String, stages: &[Stage], indent: usize) {
         let pad = "  ".repeat(indent);
         let _ = write!(s, "{pad}{{ do = ");
         let mut keys: Vec<(&str, String)> = Vec::new();
-        let run = |mcs: u64, t: Option<f64>, every: u64, keys: &mut Vec<(&str, String)>| {
+        let run = |mcs: u64,
+                   t: Option<f64>,
+                   (every, snapshots): (u64, u64),
+                   keys: &mut Vec<(&str, String)>| {
             keys.push(("mcs", mcs.to_string()));
             if let Some(t) = t {
                 keys.push(("temperature", float(t)));
             }
             if every > 0 {
                 keys.push(("measure_every", every.to_string()));
+            }
+            if snapshots > 0 {
+                keys.push(("snapshot_every", snapshots.to_string()));
             }
         };
         let name = match stage {
@@ -419,19 +461,31 @@ fn render_list(s: &mut String, stages: &[Stage], indent: usize) {
                 mcs,
                 temperature,
                 measure_every,
+                snapshot_every,
             } => {
                 let (k, v) = target.key_value();
                 keys.push((k, float(v)));
                 keys.push(("steps", steps.to_string()));
-                run(*mcs, *temperature, *measure_every, &mut keys);
+                run(
+                    *mcs,
+                    *temperature,
+                    (*measure_every, *snapshot_every),
+                    &mut keys,
+                );
                 "slide"
             }
             Stage::Hold {
                 mcs,
                 temperature,
                 measure_every,
+                snapshot_every,
             } => {
-                run(*mcs, *temperature, *measure_every, &mut keys);
+                run(
+                    *mcs,
+                    *temperature,
+                    (*measure_every, *snapshot_every),
+                    &mut keys,
+                );
                 "hold"
             }
             Stage::Shear {
@@ -439,9 +493,15 @@ fn render_list(s: &mut String, stages: &[Stage], indent: usize) {
                 mcs,
                 temperature,
                 measure_every,
+                snapshot_every,
             } => {
                 keys.push(("rate", float(*rate)));
-                run(*mcs, *temperature, *measure_every, &mut keys);
+                run(
+                    *mcs,
+                    *temperature,
+                    (*measure_every, *snapshot_every),
+                    &mut keys,
+                );
                 "shear"
             }
             Stage::Oscillate {
@@ -450,10 +510,16 @@ fn render_list(s: &mut String, stages: &[Stage], indent: usize) {
                 mcs,
                 temperature,
                 measure_every,
+                snapshot_every,
             } => {
                 keys.push(("amplitude", float(*amplitude)));
                 keys.push(("period_mcs", period_mcs.to_string()));
-                run(*mcs, *temperature, *measure_every, &mut keys);
+                run(
+                    *mcs,
+                    *temperature,
+                    (*measure_every, *snapshot_every),
+                    &mut keys,
+                );
                 "oscillate"
             }
             Stage::Measure => "measure",
