@@ -150,8 +150,9 @@ def promised_files(cmd):
             files.append(("run", out))
         elif sub == "plot":
             target = [a for a in args if not a.startswith("-")][0]
-            files.append(("file", os.path.join(out or os.path.join(target, "plots"),
-                                               "timeseries.png")))
+            # A sweep's directory (froth sweep writes under sweeps/) gets its groups figure.
+            figure = "groups.png" if target.startswith("sweeps/") else "timeseries.png"
+            files.append(("file", os.path.join(out or os.path.join(target, "plots"), figure)))
         elif sub == "paper" and out:
             files.append(("file", os.path.join(out, "reproduction.md")))
         elif sub == "calibrate" and out:
