@@ -157,7 +157,9 @@ pub fn diffusion_figure(msd: &[MsdPoint], summary: Option<&Summary>) -> Figure {
         msd.first().map_or(0, |p| p.bubbles)
     );
     let mut c = chart(&title, "MCS since the first measurement", "sites²", s);
-    (c.log_x, c.log_y) = (true, true);
+    // An MSD is read by its slope on log–log axes (ballistic 2, diffusive 1), however the
+    // measurements are spaced.
+    (c.log_x, c.log_y, c.pinned_axes) = (true, true, true);
     Figure {
         panels: vec![c],
         columns: 1,
