@@ -1,16 +1,18 @@
-// froth view's page: a list of runs, a foam player over their snapshots, their timeseries
-// as plots with a cursor tied to the player, the config and summary — or, live, the
-// simulation's latest frame, its controls and its timeseries as it grows.
+// froth view's page: the runs, grouped by kind and sweep, in sortable tables; a foam player over
+// a run's snapshots; the figures the library's catalogue lists for the run (the ones `froth plot`
+// draws), with a cursor tied to the player; sweeps at a glance; the config and summary — or, live,
+// the simulation's latest frame, its controls and its timeseries figure as it grows.
 
 import { parseNpy } from "./npy.js";
 import { drawFoam, foamStats, legend } from "./foam.js";
-import { linePlot, OKABE_ITO as C } from "./plot.js";
+import { linePlot, TOL_MUTED } from "./plot.js";
 
 const $ = (id) => document.getElementById(id);
 
 /** Everything the page knows; tests read it as window.frothView. */
 const view = {
-  mode: null, runs: [], run: null, snapshots: [], index: 0, rows: [], summary: null,
+  mode: null, runs: [], run: null, snapshots: [], index: 0, rows: [], summary: null, summaryText: null,
+  catalogue: null, sweeps: [], sweep: null,
   frame: null, stats: null, scale: null, playing: false, colour: "bubble", walls: true,
 };
 window.frothView = view;
@@ -27,7 +29,59 @@ async function fetchOk(url, options) {
   }
   return r;
 }
-const getJson = async (url) => (await fetchOk(url)).json();
+// ---------------------------------------------------------------- JSON, numbers as written
+
+const INTEGER = /^-?\d+$/;
+
+/** Whether this browser's JSON.parse hands revivers the literal's source text (ES2025). */
+const JSON_SOURCE = (() => {
+  try {
+    let seen = null;
+    JSON.parse("[12345678901234567890]", (k, v, context) => { if (k === "0") seen = context && context.source; return v; });
+    return seen === "12345678901234567890";
+  } catch { return false; }
+})();
+
+/**
+ * `text` with every integer literal outside a string that is not a safe integer put in quotes.
+ * String literals are skipped whole, escapes included, so digits inside them are never touched;
+ * numbers with a fraction or an exponent stay numbers.
+ */
+function quoteBigIntegers(text) {
+  let out = "", last = 0, i = 0;
+  const n = text.length;
+  while (i < n) {
+    const c = text.charCodeAt(i);
+    if (c === 34) { // a string: to its closing quote; a backslash takes the next character with it
+      i++;
+      while (i < n) {
+        const d = text.charCodeAt(i);
+        if (d === 92) i += 2; else { i++; if (d === 34) break; }
+      }
+    } else if (c === 45 || (c >= 48 && c <= 57)) { // a number literal
+      let j = i + 1;
+      for (; j < n; j++) {
+        const d = text.charCodeAt(j);
+        if (!((d >= 48 && d <= 57) || d === 46 || d === 101 || d === 69 || d === 43 || d === 45)) break;
+      }
+      const literal = text.slice(i, j);
+      if (INTEGER.test(literal) && !Number.isSafeInteger(Number(literal))) { out += `${text.slice(last, i)}"${literal}"`; last = j; }
+      i = j;
+    } else {
+      i++;
+    }
+  }
+  return out + text.slice(last);
+}
+
+/** JSON.parse, except that integers beyond 2^53 (u64 seeds, attempt counts) come back as their exact digits. */
+function parseJson(text, scanner = !JSON_SOURCE) {
+  if (scanner) return JSON.parse(quoteBigIntegers(text));
+  return JSON.parse(text, (k, v, context) => (typeof v === "number" && !Number.isSafeInteger(v) && context && INTEGER.test(context.source) ? context.source : v));
+}
+window.frothJson = { parseJson, quoteBigIntegers, usesSource: JSON_SOURCE };
+
+const getJson = async (url) => parseJson(await (await fetchOk(url)).text());
 const getText = async (url) => (await fetchOk(url)).text();
 
 /** Rows of a CSV that may still be growing: only whole lines; numbers where they parse. */
@@ -47,8 +101,8 @@ function parseCsv(text) {
   });
 }
 
-const fmt = (v, digits = 4) => (v == null || !Number.isFinite(v) ? "–" : Number(v).toPrecision(digits));
-const col = (rows, key) => rows.map((r) => (typeof r[key] === "number" ? r[key] : NaN));
+/** A number to `digits` significant digits; a string (an exact big integer, a word) as it is. */
+const fmt = (v, digits = 4) => (typeof v === "string" ? v : v == null || !Number.isFinite(v) ? "–" : Number(v).toPrecision(digits));
 
 // ---------------------------------------------------------------- the foam canvas
 
@@ -147,44 +201,122 @@ async function tick() {
   timer = setTimeout(tick, Math.max(0, wait));
 }
 
-// ---------------------------------------------------------------- plots
+// ---------------------------------------------------------------- figures: the catalogue's panels
 
-/** The default relaxation fit of the summary (the one its top-level τ repeats). */
-function defaultFit(summary) {
-  if (!summary) return null;
-  const fits = [summary.relaxation_half_cycle, summary.relaxation_integer_cycle].filter(Boolean);
-  return fits.find((f) => f.tau_mcs != null && f.tau_mcs === summary.tau_mcs) || fits.find((f) => f.rate_per_mcs != null) || null;
+/** What each figure box (run, sweep) has drawn: its catalogue's shape and a canvas per chart panel. */
+const boxes = new Map();
+
+/** The shape of a catalogue: a box is rebuilt only when this changes, else its panels are redrawn. */
+function shapeOf(cat) {
+  return JSON.stringify([(cat.figures || []).map((f) => [f.name, f.kind, f.title, f.colouring, (f.panels || []).map((p) => p.title)]), cat.notes || []]);
 }
 
-const plotClicks = new Map();
-function plot(id, spec) {
-  const canvas = $(id);
-  if (canvas.hidden) return;
-  plotClicks.set(id, linePlot(canvas, spec));
+function setColour(key) {
+  if (![...$("colour").options].some((o) => o.value === key)) return;
+  $("colour").value = key;
+  view.colour = key;
+  if (view.frame) setFrame(view.frame);
 }
 
-function drawPlots() {
-  const rows = view.rows;
-  const x = col(rows, "mcs");
-  const cursor = view.mode === "live" ? null : (view.snapshots[view.index] || {}).mcs;
-  const lne = col(rows, "eccentricity").map((e) => (e > 0 ? Math.log(e) : NaN));
-  const series = [{ x, y: lne, colour: C.blue, label: "ln e" }];
-  let title = "ln e — cavity eccentricity";
-  let band = null;
-  const fit = view.mode === "live" ? null : defaultFit(view.summary);
-  if (fit && fit.e0 > 0 && fit.rate_per_mcs != null && fit.window_start_mcs != null) {
-    const [a, b] = [fit.window_start_mcs, fit.window_end_mcs];
-    series.push({ x: [a, b], y: [a, b].map((t) => Math.log(fit.e0) - fit.rate_per_mcs * t), colour: C.vermillion, dash: [6, 4], width: 2, label: `fit (${fit.points.replace("_", " ")})` });
-    band = [a, b];
-    const s = view.summary;
-    title += s.tau_cycles != null ? `   τ = ${fmt(s.tau_cycles, 3)} cycles, R² = ${fmt(s.r2, 3)}` : "   (no decay over the fit window)";
+/**
+ * Draws catalogue `cat` into `box`: its notes once, then each figure under its title — a chart's
+ * panels on canvases, a pictures figure as a note whose button colours the player as it does.
+ * opts: {cursor: the MCS the player shows (panels with x_is_mcs), seek: clicks seek the player,
+ * noData: the sentence for a panel with no point yet}.
+ */
+function renderFigures(box, cat, opts) {
+  if (!cat) { box.replaceChildren(); boxes.delete(box.id); return; }
+  const shape = shapeOf(cat);
+  let drawn = boxes.get(box.id);
+  if (!drawn || drawn.shape !== shape) {
+    drawn = { shape, items: [] };
+    const nodes = [];
+    if ((cat.notes || []).length) {
+      const ul = document.createElement("ul");
+      ul.className = "notes";
+      for (const n of cat.notes) { const li = document.createElement("li"); li.textContent = n; ul.append(li); }
+      nodes.push(ul);
+    }
+    for (const f of cat.figures || []) {
+      const div = document.createElement("div");
+      div.className = `figure figure-${f.kind}`;
+      div.dataset.figure = f.name;
+      const h = document.createElement("h3");
+      h.textContent = f.title;
+      div.append(h);
+      if (f.kind === "pictures") {
+        const p = document.createElement("p");
+        p.className = "pictures";
+        const offered = (cat.colourings || []).find((c) => c.key === f.colouring);
+        p.append(`froth plot draws these as pictures of the snapshots (${f.name}.png). `);
+        if (offered && box.id === "figures") {
+          const b = document.createElement("button");
+          b.type = "button";
+          b.className = "colouring";
+          b.dataset.colouring = f.colouring;
+          b.textContent = `show the foam ${offered.label}`;
+          b.onclick = () => setColour(f.colouring);
+          p.append(b);
+        }
+        div.append(p);
+      } else {
+        for (const panel of f.panels || []) {
+          const canvas = document.createElement("canvas");
+          canvas.className = "plot panel";
+          canvas.dataset.figure = f.name;
+          canvas.dataset.panel = panel.title;
+          const item = { canvas, panel, toX: () => null };
+          canvas.addEventListener("click", (ev) => {
+            if (!drawn.opts.seek || !item.panel.x_is_mcs || !view.snapshots.length) return;
+            const mcs = item.toX(ev.offsetX);
+            if (mcs != null) { setPlaying(false); show(nearestSnapshot(mcs)); }
+          });
+          drawn.items.push(item);
+          div.append(canvas);
+        }
+      }
+      nodes.push(div);
+    }
+    if (!(cat.figures || []).length) {
+      const p = document.createElement("p");
+      p.className = "hint";
+      p.textContent = "froth plot draws no figure for this.";
+      nodes.push(p);
+    }
+    box.replaceChildren(...nodes);
+    boxes.set(box.id, drawn);
+  } else {
+    const panels = (cat.figures || []).flatMap((f) => (f.kind === "pictures" ? [] : f.panels || []));
+    panels.forEach((p, i) => { drawn.items[i].panel = p; });
   }
-  plot("plot-lne", { title, series, cursor, band, xLabel: "MCS", yLabel: "ln e" });
-  plot("plot-area", { title: "cavity area", series: [{ x, y: col(rows, "cavity_area"), colour: C.green }], cursor, xLabel: "MCS", yLabel: "sites" });
-  plot("plot-energy", { title: "energy H", series: [{ x, y: col(rows, "energy"), colour: C.purple }], cursor, xLabel: "MCS", yLabel: "H" });
-  plot("plot-t1", { title: "T1 per row — bubble pairs that lost or gained a wall", series: [{ x, y: col(rows, "t1"), colour: C.orange }], cursor, xLabel: "MCS", yLabel: "pairs" });
-  plot("plot-angle", { title: "shear angle", series: [{ x, y: col(rows, "shear_angle_deg"), colour: C.sky }], cursor, xLabel: "MCS", yLabel: "degrees" });
-  plot("plot-temp", { title: "temperature of the rows (protocol: its hot phase's)", series: [{ x, y: col(rows, "temperature"), colour: C.vermillion, step: true }], cursor, xLabel: "MCS", yLabel: "T" });
+  drawn.opts = opts;
+  drawItems(drawn);
+}
+
+function drawItems(drawn) {
+  const { cursor, seek, noData } = drawn.opts;
+  for (const item of drawn.items) {
+    const p = item.panel;
+    const { toX, message } = linePlot(item.canvas, {
+      title: p.title, xLabel: p.x_label, yLabel: p.y_label, logX: !!p.log_x, logY: !!p.log_y,
+      series: p.series || [], empty: p.empty, noData, cursor: p.x_is_mcs ? cursor : null,
+    });
+    item.toX = toX;
+    item.canvas.classList.toggle("seek", !!(seek && p.x_is_mcs && !message));
+    item.canvas.dataset.message = message || "";
+    item.canvas.setAttribute("aria-label", message ? `${p.title}: ${message}` : p.title);
+  }
+}
+
+/** The run's (or the live simulation's) figures, the cursor at the snapshot shown. */
+function drawPlots() {
+  const live = view.mode === "live";
+  const going = live || (view.run && !view.run.complete);
+  renderFigures($("figures"), view.catalogue, {
+    cursor: live ? null : (view.snapshots[view.index] || {}).mcs,
+    seek: !live,
+    noData: going ? "waiting for the first measurement" : "no points to draw",
+  });
 }
 
 function nearestSnapshot(mcs) {
@@ -193,92 +325,195 @@ function nearestSnapshot(mcs) {
   return best;
 }
 
-// ---------------------------------------------------------------- run mode: list, details, polling
-
-function runCells(r) {
-  const name = r.name.split("/").filter(Boolean).slice(-1)[0] || r.name;
-  const state = r.complete ? "complete" : "running";
-  return [[name, r.name], [fmt(r.temperature, 3)], [fmt(r.max_angle_deg, 3)], [fmt(r.tau_cycles, 3)], [fmt(r.r2, 3)], [fmt(r.eccentricity_final, 4)], [r.complete ? "✓" : "…", r.complete ? "complete (meta.json written)" : "incomplete: still running, or stopped", `state-${state}`]];
+/** The colour <select>: the colourings the catalogue offers (the three foam.js draws when it names none). */
+function fillColourings(cat) {
+  const offered = cat && cat.colourings && cat.colourings.length ? cat.colourings
+    : [{ key: "bubble", label: "by bubble" }, { key: "sides", label: "by number of sides" }, { key: "area", label: "by area / target" }];
+  const select = $("colour");
+  const now = [...select.options].map((o) => `${o.value}=${o.textContent}`).join("|");
+  if (now !== offered.map((c) => `${c.key}=${c.label}`).join("|")) {
+    select.replaceChildren(...offered.map((c) => { const o = document.createElement("option"); o.value = c.key; o.textContent = c.label; return o; }));
+  }
+  const key = offered.some((c) => c.key === view.colour) ? view.colour : offered[0].key;
+  select.value = key;
+  if (key !== view.colour) { view.colour = key; if (view.frame) setFrame(view.frame); }
 }
+
+// ---------------------------------------------------------------- run mode: the list of runs
+
+/** Per table (group and kind): the column sorted by and its direction (1 or -1). */
+const sortBy = new Map();
+
+/** Sort order of column values: numbers numerically, then strings lexically; null always last. */
+function compareValues(a, b, dir) {
+  const none = (v) => v == null || (typeof v === "number" && !Number.isFinite(v));
+  if (none(a) || none(b)) return none(a) - none(b);
+  const rank = (v) => (typeof v === "number" ? 0 : 1);
+  if (rank(a) !== rank(b)) return (rank(a) - rank(b)) * dir;
+  if (typeof a === "number") return (a - b) * dir;
+  const [sa, sb] = [String(a), String(b)];
+  return (sa < sb ? -1 : sa > sb ? 1 : 0) * dir;
+}
+
+function runGroups(runs) {
+  const groups = new Map();
+  for (const r of runs) {
+    const key = `${r.group ?? ""}|${r.kind ?? ""}`;
+    if (!groups.has(key)) groups.set(key, { key, group: r.group ?? null, label: r.kind_label || r.kind || "runs", runs: [] });
+    groups.get(key).runs.push(r);
+  }
+  return [...groups.values()];
+}
+
+/** The run's directory name (its path is the cell's tooltip, the group's the heading's). */
+const runName = (r) => r.name.split("/").filter(Boolean).slice(-1)[0] || r.name;
 
 function renderRuns() {
-  const body = $("runs").tBodies[0];
-  body.replaceChildren(...view.runs.map((r) => {
-    const tr = document.createElement("tr");
-    tr.dataset.index = r.index;
-    if (view.run && view.run.index === r.index) tr.className = "selected";
-    for (const [text, title, cls] of runCells(r)) {
-      const td = document.createElement("td");
-      td.textContent = text;
-      if (title) td.title = title;
-      if (cls) td.className = cls;
-      tr.append(td);
+  const tables = runGroups(view.runs).map((g) => {
+    const section = document.createElement("section");
+    section.className = "run-group";
+    section.dataset.group = g.key;
+    const h = document.createElement("h3");
+    h.textContent = `${g.group ? `${g.group} — ` : ""}${g.label}, ${g.runs.length} run${g.runs.length === 1 ? "" : "s"}`;
+    const columns = [
+      { key: "", label: "run", title: "run directory", value: (r) => r.name },
+      ...(g.runs[0].columns || []).map((c) => ({ key: c.key, label: c.label, title: c.title, value: (r) => ((r.columns || []).find((x) => x.key === c.key) || {}).value ?? null, text: (r) => ((r.columns || []).find((x) => x.key === c.key) || {}).text ?? "–" })),
+      { key: "done", label: "done", title: "✓ complete; … incomplete (running, or stopped)", value: (r) => (r.complete ? 1 : 0) },
+    ];
+    const order = sortBy.get(g.key);
+    let runs = g.runs;
+    if (order) {
+      const c = columns.find((x) => x.key === order.key);
+      if (c) runs = [...runs].sort((a, b) => compareValues(c.value(a), c.value(b), order.dir) || a.index - b.index);
     }
-    tr.addEventListener("click", () => selectRun(r.index));
-    return tr;
-  }));
+    const table = document.createElement("table");
+    table.className = "runs-table";
+    const head = table.createTHead().insertRow();
+    for (const c of columns) {
+      const th = document.createElement("th");
+      th.textContent = c.label + (order && order.key === c.key ? (order.dir > 0 ? " ▲" : " ▼") : "");
+      th.title = `${c.title} (click to sort)`;
+      th.dataset.key = c.key;
+      th.onclick = () => {
+        const now = sortBy.get(g.key);
+        sortBy.set(g.key, { key: c.key, dir: now && now.key === c.key ? -now.dir : 1 });
+        renderRuns();
+      };
+      head.append(th);
+    }
+    const body = table.createTBody();
+    for (const r of runs) {
+      const tr = body.insertRow();
+      tr.dataset.index = r.index;
+      if (view.run && view.run.index === r.index) tr.className = "selected";
+      const name = tr.insertCell();
+      name.textContent = runName(r);
+      name.title = r.name;
+      for (const c of columns.slice(1, -1)) tr.insertCell().textContent = c.text(r);
+      const done = tr.insertCell();
+      done.textContent = r.complete ? "✓" : "…";
+      done.title = r.complete ? "complete (meta.json written)" : "incomplete: still running, or stopped";
+      done.className = r.complete ? "state-complete" : "state-running";
+      tr.addEventListener("click", () => selectRun(r.index));
+    }
+    const wrap = document.createElement("div");
+    wrap.className = "table-wrap";
+    wrap.append(table);
+    section.append(h, wrap);
+    return section;
+  });
+  $("runs").replaceChildren(...tables);
 }
 
-function renderSummary(summary) {
+// ---------------------------------------------------------------- run mode: details, polling
+
+function renderSummary(summary, text) {
   const box = $("summary");
   if (!summary) { box.textContent = "No summary.json yet (the run has not finished)."; return; }
-  const f = (v, d = 5) => (v == null ? "–" : typeof v === "number" ? fmt(v, d) : String(v));
+  const f = (v, d = 5) => (v == null ? "–" : fmt(v, d));
   const pm = (v, e, d) => (v == null ? "–" : `${fmt(v, d)}${e != null ? ` ± ${fmt(e, 2)}` : ""}`);
-  const entries = [
-    ["protocol", summary.protocol], ["seed", summary.seed], ["cycles", summary.cycles], ["MCS", summary.mcs],
-    ["e initial → final", `${f(summary.eccentricity_initial)} → ${f(summary.eccentricity_final)}`],
-    ["τ (MCS)", pm(summary.tau_mcs, summary.tau_stderr_mcs, 5)], ["τ (cycles)", f(summary.tau_cycles)], ["R²", f(summary.r2, 4)],
-    ["ln e drop", f(summary.log_e_drop)], ["cavity area initial → final", `${summary.cavity_area_initial} → ${summary.cavity_area_final}`],
-    ["bubbles alive (fragmented)", `${summary.bubbles_alive_final} (${summary.bubbles_fragmented_final})`],
-    ["T1 total (per sub-step)", `${summary.t1_total} (${f(summary.t1_per_substep, 3)})`], ["energy final", f(summary.energy_final, 7)],
-    ["strain final", f(summary.strain_final)],
-  ];
+  const s = summary, foam = s.foam || null, rh = s.rheology || null, d = s.bubble_diffusion || null;
+  const kind = view.run && view.run.kind;
+  const cavity = kind === "study" || kind == null || (s.cavity_area_initial ?? 0) > 0;
+  const entries = [["protocol", s.protocol], ["seed", s.seed], ["cycles", s.cycles || null], ["MCS", s.mcs]];
+  if (cavity) {
+    entries.push(
+      ["e initial → final", `${f(s.eccentricity_initial)} → ${f(s.eccentricity_final)}`],
+      ["τ (MCS)", pm(s.tau_mcs, s.tau_stderr_mcs, 5)], ["τ (cycles)", f(s.tau_cycles)], ["R²", f(s.r2, 4)],
+      ["ln e drop", f(s.log_e_drop)], ["cavity area initial → final", `${s.cavity_area_initial} → ${s.cavity_area_final}`]);
+  }
+  if (foam && kind === "coarsening") {
+    const g = foam.growth_mean_area;
+    entries.push(["bubbles first → last", `${foam.bubbles_initial} → ${foam.bubbles_final}`],
+      ["Ā exponent α", g ? pm(g.alpha, g.alpha_stderr, 4) : "–"], ["μ₂ final", f(foam.mu2_final, 4)],
+      ["von Neumann k", pm(foam.von_neumann_k, foam.von_neumann_k_stderr, 4)]);
+  }
+  if (rh) {
+    entries.push(["strain reached γ", f(rh.strain_sheared, 4)], ["modulus G", pm(rh.modulus, rh.modulus_stderr, 4)],
+      ["yield strain", pm(rh.yield_strain, rh.yield_strain_stderr, 4)], ["plateau stress", pm(rh.plateau_stress, rh.plateau_stress_stderr, 4)]);
+  }
+  if (d) entries.push(["bubble diffusion D", pm(d.diffusion, d.diffusion_stderr, 4)], ["MSD exponent", f(d.exponent, 3)]);
+  entries.push(
+    ["bubbles alive (fragmented)", `${s.bubbles_alive_final} (${s.bubbles_fragmented_final})`],
+    ["T1 total (per sub-step)", `${s.t1_total} (${f(s.t1_per_substep, 3)})`], ["energy final", f(s.energy_final, 7)]);
+  if (!rh) entries.push(["strain final", f(s.strain_final)]);
   const table = document.createElement("table");
   for (const [k, v] of entries) {
+    if (v === undefined || v === null) continue;
     const tr = table.insertRow();
     tr.insertCell().textContent = k;
-    tr.insertCell().textContent = v == null ? "–" : String(v);
+    const td = tr.insertCell();
+    td.textContent = String(v);
+    if (k === "seed") td.id = "summary-seed";
   }
   const raw = document.createElement("details");
   raw.innerHTML = "<summary>summary.json</summary>";
   const pre = document.createElement("pre");
-  pre.textContent = JSON.stringify(summary, null, 2);
+  pre.id = "summary-raw";
+  pre.textContent = text; // as fetched: every digit as the file has it
   raw.append(pre);
   box.replaceChildren(table, raw);
+}
+
+async function loadSummary(base) {
+  const text = await getText(`${base}/summary`).catch(() => null);
+  view.summaryText = text;
+  try { view.summary = text == null ? null : parseJson(text); } catch { view.summary = null; }
+  renderSummary(view.summary, text);
 }
 
 async function loadRunData(first) {
   const run = view.run;
   const base = `/api/run/${run.index}`;
-  const [snaps, ts] = await Promise.all([getJson(`${base}/snapshots`), getText(`${base}/timeseries`).catch(() => "")]);
+  const [snaps, ts, cat] = await Promise.all([
+    getJson(`${base}/snapshots`), getText(`${base}/timeseries`).catch(() => ""), getJson(`${base}/figures`)]);
   if (view.run !== run) return;
   const atEnd = view.index >= view.snapshots.length - 1;
   const grew = snaps.length !== view.snapshots.length;
   view.snapshots = snaps;
   view.rows = parseCsv(ts);
-  // Runs whose files were pruned (only tables kept) say so instead of showing empty panels.
+  view.catalogue = cat;
+  fillColourings(cat);
+  // Runs whose files were pruned (only tables kept) say so instead of showing an empty player.
   $("no-snapshots").hidden = view.mode === "live" || snaps.length > 0;
-  $("no-rows").hidden = view.mode === "live" || view.rows.length > 0;
   $("scrub").max = Math.max(0, snaps.length - 1);
   if (first) {
-    const [summary, config] = await Promise.all([getJson(`${base}/summary`).catch(() => null), getText(`${base}/config`).catch(() => "")]);
-    view.summary = summary;
-    renderSummary(summary);
+    const [, config] = await Promise.all([loadSummary(base), getText(`${base}/config`).catch(() => "")]);
     $("config").textContent = config;
-    await show(0);
+    if (snaps.length) await show(0); else drawPlots();
   } else if (grew && atEnd && !view.playing) {
     await show(snaps.length - 1); // following a run as it goes
   } else {
     drawPlots();
   }
   if (!first && !run.complete) {
-    // It may have finished since: its list entry and summary say so.
+    // It may have finished since: its list entry, summary and figures say so.
     view.runs = await getJson("/api/runs");
     const now = view.runs[run.index];
     if (now && now.complete) {
       view.run = now;
-      view.summary = await getJson(`${base}/summary`).catch(() => null);
-      renderSummary(view.summary);
+      view.catalogue = await getJson(`${base}/figures`).catch(() => view.catalogue);
+      await loadSummary(base);
       drawPlots();
     }
     renderRuns();
@@ -288,11 +523,82 @@ async function loadRunData(first) {
 async function selectRun(index) {
   setPlaying(false);
   view.run = view.runs[index];
-  view.snapshots = []; view.rows = []; view.index = 0; view.summary = null;
+  view.snapshots = []; view.rows = []; view.index = 0; view.summary = null; view.summaryText = null; view.catalogue = null;
   $("run-title").textContent = view.run.name;
   history.replaceState(null, "", `#run=${index}`);
   renderRuns();
   try { await loadRunData(true); showError(""); } catch (e) { showError(`cannot load ${view.run.name}: ${e.message}`); }
+}
+
+// ---------------------------------------------------------------- run mode: sweeps at a glance
+
+const shortKey = (key, keys) => {
+  const last = key.split(".").slice(-1)[0];
+  return keys.filter((k) => k.split(".").slice(-1)[0] === last).length > 1 ? key : last;
+};
+
+function fillSelect(select, values, labels = values) {
+  const keep = select.value;
+  select.replaceChildren(...values.map((v, i) => { const o = document.createElement("option"); o.value = v; o.textContent = labels[i]; return o; }));
+  if (values.includes(keep)) select.value = keep;
+}
+
+function selectSweep(i) {
+  const sw = view.sweeps[i];
+  view.sweep = sw;
+  fillSelect($("sweep-x"), sw.keys);
+  const q = sw.quantities;
+  fillSelect($("sweep-q"), q);
+  if (!q.includes($("sweep-q").dataset.chosen)) {
+    const preferred = ["tau_cycles", "tau_mcs", "bubble_d", "yield_strain", "r2"].find((k) => q.includes(k));
+    if (preferred) $("sweep-q").value = preferred;
+  }
+  $("sweep-runs").textContent = `${sw.rows.length} grid point${sw.rows.length === 1 ? "" : "s"}, ${sw.runs.length} run${sw.runs.length === 1 ? "" : "s"}`;
+  drawSweep();
+}
+
+/** `<q>_mean` ± `<q>_se` against the chosen grid key, a series per combination of the other keys. */
+function drawSweep() {
+  const sw = view.sweep;
+  if (!sw) return;
+  const key = $("sweep-x").value, q = $("sweep-q").value;
+  const others = sw.keys.filter((k) => k !== key);
+  const xsAll = [...new Set(sw.rows.map((r) => r[key]).filter((v) => v != null))];
+  const numeric = xsAll.every((v) => typeof v === "number");
+  const categories = numeric ? null : xsAll.map(String);
+  const xOf = (v) => (v == null ? NaN : numeric ? v : categories.indexOf(String(v)));
+  const combos = new Map();
+  for (const r of sw.rows) {
+    const label = others.map((k) => `${shortKey(k, sw.keys)} = ${r[k] ?? "–"}`).join(", ");
+    if (!combos.has(label)) combos.set(label, []);
+    combos.get(label).push(r);
+  }
+  const series = [...combos].map(([label, rows], i) => {
+    const sorted = [...rows].sort((a, b) => xOf(a[key]) - xOf(b[key]));
+    return {
+      label, colour: TOL_MUTED[i % TOL_MUTED.length], style: "line_markers", filled: i < TOL_MUTED.length,
+      x: sorted.map((r) => xOf(r[key])), y: sorted.map((r) => r[`${q}_mean`]), err: sorted.map((r) => r[`${q}_se`]),
+    };
+  });
+  const { message } = linePlot($("sweep-plot"), {
+    title: `${q} (mean ± se over replicates)`, xLabel: key, yLabel: q, series,
+    xTicks: categories ? categories.map((label, at) => ({ at, label })) : null,
+    noData: `no grid point has a value of ${q}_mean yet`,
+  });
+  $("sweep-plot").dataset.message = message || "";
+  $("sweep-plot").dataset.series = String(series.length);
+  renderFigures($("sweep-figures"), sw.figures, { cursor: null, seek: false, noData: "no points to draw" });
+}
+
+async function loadSweeps() {
+  view.sweeps = await getJson("/api/sweeps").catch(() => []);
+  if (!Array.isArray(view.sweeps) || !view.sweeps.length) { view.sweeps = []; return; }
+  $("sweeps-panel").hidden = false;
+  fillSelect($("sweep-pick"), view.sweeps.map((s) => String(s.index)), view.sweeps.map((s) => s.name));
+  $("sweep-pick").onchange = () => selectSweep(view.sweeps.findIndex((s) => String(s.index) === $("sweep-pick").value));
+  $("sweep-x").onchange = drawSweep;
+  $("sweep-q").onchange = () => { $("sweep-q").dataset.chosen = $("sweep-q").value; drawSweep(); };
+  selectSweep(0);
 }
 
 async function startRuns() {
@@ -300,10 +606,11 @@ async function startRuns() {
   $("mode-badge").textContent = "runs";
   view.runs = await getJson("/api/runs");
   renderRuns();
+  await loadSweeps();
   const m = /run=(\d+)/.exec(location.hash);
   const first = m && Number(m[1]) < view.runs.length ? Number(m[1]) : 0;
   if (view.runs.length) await selectRun(first);
-  // A run still going gains rows and snapshots: look again every 2 s.
+  // A run still going gains rows, snapshots and figures: look again every 2 s.
   setInterval(async () => {
     if (!view.run || view.run.complete) return;
     try { await loadRunData(false); showError(""); } catch (e) { showError(e.message); }
@@ -404,8 +711,15 @@ async function pollRows() {
       const last = live.rows[live.rows.length - 1];
       $("ecc").textContent = Number.isFinite(last.eccentricity) ? last.eccentricity.toFixed(6) : "no cavity";
       $("snap-pos").textContent = `last row at MCS ${last.mcs}`;
-      drawPlots();
     }
+  } catch (e) { showError(`live: ${e.message}`); }
+}
+
+/** The live timeseries figure, from the rows so far (the server builds it as `froth plot` would). */
+async function pollFigures() {
+  try {
+    view.catalogue = await getJson("/api/live/figures");
+    drawPlots();
   } catch (e) { showError(`live: ${e.message}`); }
 }
 
@@ -413,7 +727,6 @@ async function startLive() {
   view.mode = "live";
   document.body.classList.add("live");
   $("live-panel").hidden = false;
-  $("plot-temp").hidden = false;
   $("mode-badge").textContent = "live";
   for (const id of ["first", "prev", "play", "next", "last", "scrub", "speed"]) { const el = $(id); (el.closest("label") || el).hidden = true; }
   $("summary").textContent = "A live simulation: Save writes it as a run directory (config, timeseries, snapshots, summary).";
@@ -428,6 +741,8 @@ async function startLive() {
   setInterval(pollState, 500);
   setInterval(pollRows, 1000);
   pollRows();
+  setInterval(pollFigures, 1500);
+  pollFigures();
   frameLoop();
   drawLoop();
 }
@@ -450,15 +765,7 @@ function wireControls() {
   $("zoom-in").onclick = () => zoom(1);
   $("zoom-out").onclick = () => zoom(-1);
   $("zoom-fit").onclick = () => { view.scale = null; redrawFoam(); };
-  window.addEventListener("resize", () => { redrawFoam(); drawPlots(); });
-  for (const c of document.querySelectorAll("canvas.plot")) {
-    c.addEventListener("click", (ev) => {
-      const toX = plotClicks.get(c.id);
-      if (!toX || view.mode === "live" || !view.snapshots.length) return;
-      const mcs = toX(ev.offsetX);
-      if (mcs != null) { setPlaying(false); show(nearestSnapshot(mcs)); }
-    });
-  }
+  window.addEventListener("resize", () => { redrawFoam(); drawPlots(); drawSweep(); });
   document.addEventListener("keydown", (ev) => {
     if (view.mode === "live" || ev.target.tagName === "INPUT" || ev.target.tagName === "SELECT") return;
     const keys = { ArrowLeft: () => show(view.index - 1), ArrowRight: () => show(view.index + 1), Home: () => show(0), End: () => show(view.snapshots.length - 1), " ": () => $("play").click() };
