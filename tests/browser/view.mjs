@@ -1,14 +1,15 @@
-// The browser test of `froth view` (issue 14): Debian's chromium, headless, driven by
+// The browser test of `froth view` (issues 14 and 26): Debian's chromium, headless, driven by
 // playwright-core. Usage: node view.mjs FROTH_BIN — see run.sh. Screenshots go to
 // $FROTH_SCREENSHOTS (default target/browser-screenshots/). Exits non-zero on any failure.
 
 import { spawn, execFileSync } from "node:child_process";
-import { mkdtempSync, mkdirSync, readFileSync, rmSync } from "node:fs";
+import { mkdtempSync, mkdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join, resolve } from "node:path";
 import { chromium } from "playwright-core";
 
 const froth = resolve(process.argv[2] || "target/release/froth");
+const examples = resolve(new URL("../../examples", import.meta.url).pathname);
 const shots = resolve(process.env.FROTH_SCREENSHOTS || "target/browser-screenshots");
 mkdirSync(shots, { recursive: true });
 const tmp = mkdtempSync(join(tmpdir(), "froth-browser-"));
@@ -108,6 +109,181 @@ async function finishedRun(browser) {
   stop(child);
 }
 
+// ---------------------------------------------------------------- the catalogue (issue 26)
+
+const BIG_SEED = "442511062514212596"; // beyond 2^53: a double would turn it into 442511062514212608
+
+/** A study run, a coarsening run (seed BIG_SEED), a steady-shear run and a small sweep, all short. */
+function catalogueRuns() {
+  const dirs = { study: join(tmp, "study"), coarsening: join(tmp, "coarsening"), shear: join(tmp, "steady_shear"), sweep: join(tmp, "sweep") };
+  step("making a study, a coarsening, a steady-shear run and a sweep of 8 runs");
+  const quiet = { stdio: ["ignore", "ignore", "pipe"] };
+  execFileSync(froth, ["run", "--seed", "5", "--out", dirs.study, "--set", "foam.bubbles_x=10", "--set", "foam.bubbles_y=10",
+    "--set", "cavity.area_ratio=6", "--set", "protocol.cycles=6", "--set", "protocol.hot_mcs=25", "--set", "protocol.cold_mcs=25"], quiet);
+  execFileSync(froth, ["run", join(examples, "coarsening.toml"), "--seed", BIG_SEED, "--out", dirs.coarsening,
+    "--set", "foam.width=96", "--set", "foam.height=96", "--set", "foam.bubbles=144", "--set", "protocol.mcs=400",
+    "--set", "protocol.stop_bubbles=20", "--set", "protocol.measurements=12"], quiet);
+  execFileSync(froth, ["run", join(examples, "steady_shear.toml"), "--out", dirs.shear, "--set", "foam.bubbles_x=8", "--set", "foam.bubbles_y=8",
+    "--set", 'protocol.stages=[{ do = "hold", mcs = 60, measure_every = 20 }, { do = "snapshot" }, { do = "shear", rate = 0.002, mcs = 300, measure_every = 20 }]'], quiet);
+  // examples/angle_sweep.toml, reduced: 2 angles × 2 cavity shapes (a string key) × 2 replicates.
+  const file = join(tmp, "sweep.toml");
+  writeFileSync(file, readFileSync(join(examples, "angle_sweep.toml"), "utf8")
+    .replace(/^replicates = \d+/m, "replicates = 2")
+    .replace(/^"protocol.cycles" = \d+/m, '"protocol.cycles" = 3\n"protocol.hot_mcs" = 20\n"protocol.cold_mcs" = 20\n"foam.bubbles_x" = 8\n"foam.bubbles_y" = 8\n"cavity.area_ratio" = 6')
+    .replace(/^"protocol.max_angle_deg" = .*$/m, '"protocol.max_angle_deg" = [9.0, 27.0]'));
+  execFileSync(froth, ["sweep", file, "--out", dirs.sweep, "--jobs", "2"], quiet);
+  return dirs;
+}
+
+const chartPanels = (cat) => cat.figures.filter((f) => f.kind === "chart").reduce((n, f) => n + f.panels.length, 0);
+
+async function getJson(url) {
+  const r = await fetch(url);
+  if (!r.ok) fail(`GET ${url}: ${r.status}`);
+  return { text: await r.clone().text(), json: await r.json() };
+}
+
+/** Opens run `entry` and checks its panels are the catalogue's, none saying "no data". */
+async function checkRun(page, url, entry, shot) {
+  const { json: cat } = await getJson(`${url}/api/run/${entry.index}/figures`);
+  const want = chartPanels(cat);
+  await page.click(`#runs tr[data-index="${entry.index}"]`);
+  await page.waitForFunction((i) => window.frothView.run && window.frothView.run.index === i && window.frothView.catalogue, entry.index, { timeout: 15000 });
+  await page.waitForFunction((n) => document.querySelectorAll("#figures canvas.panel").length === n, want, { timeout: 10000 })
+    .catch(async () => fail(`${entry.name} (${entry.kind}): ${await page.evaluate(() => document.querySelectorAll("#figures canvas.panel").length)} panels drawn, the API lists ${want}`));
+  if (want === 0) fail(`${entry.name} (${entry.kind}): the catalogue lists no chart panel`);
+  const got = await page.evaluate(() => ({
+    messages: [...document.querySelectorAll("#figures canvas.panel")].map((c) => [c.dataset.panel, c.dataset.message]),
+    titles: [...document.querySelectorAll("#figures .figure h3")].map((h) => h.textContent),
+    notes: [...document.querySelectorAll("#figures ul.notes li")].map((li) => li.textContent),
+    colours: [...document.getElementById("colour").options].map((o) => o.value),
+    text: document.body.innerText,
+  }));
+  const titles = cat.figures.map((f) => f.title);
+  if (JSON.stringify(got.titles) !== JSON.stringify(titles)) fail(`${entry.name}: figure titles ${JSON.stringify(got.titles)}, the API's ${JSON.stringify(titles)}`);
+  if (JSON.stringify(got.notes) !== JSON.stringify(cat.notes)) fail(`${entry.name}: notes ${JSON.stringify(got.notes)}, the API's ${JSON.stringify(cat.notes)}`);
+  const colourings = cat.colourings.map((c) => c.key);
+  if (JSON.stringify(got.colours) !== JSON.stringify(colourings)) fail(`${entry.name}: colour options ${got.colours}, the API's ${colourings}`);
+  const empties = cat.figures.flatMap((f) => (f.panels || []).filter((p) => p.empty).map((p) => [p.title, p.empty]));
+  for (const [panel, message] of got.messages) {
+    if (/no data|waiting for/i.test(message)) fail(`${entry.name} is complete, yet its panel "${panel}" says "${message}"`);
+    if (message && !empties.some(([t, e]) => t === panel && e === message) && !/no points|log axis/.test(message)) fail(`${entry.name}: panel "${panel}" says "${message}"`);
+  }
+  if (/no data/i.test(got.text)) fail(`${entry.name}: the page says "no data"`);
+  step(`${entry.name} (${entry.kind}): ${want} panels in ${titles.length} figures (${titles.join(", ")}), ${empties.length} empty by the catalogue, notes ${JSON.stringify(cat.notes)}`);
+  // A pictures figure switches the player's colouring.
+  const pictures = cat.figures.find((f) => f.kind === "pictures" && colourings.includes(f.colouring));
+  if (pictures) {
+    await page.click(`#figures button.colouring[data-colouring="${pictures.colouring}"]`);
+    const now = await page.evaluate(() => [document.getElementById("colour").value, window.frothView.colour]);
+    if (now[0] !== pictures.colouring || now[1] !== pictures.colouring) fail(`the ${pictures.title} figure's button left the colouring at ${now}`);
+  }
+  await page.screenshot({ path: join(shots, shot), fullPage: true });
+  return cat;
+}
+
+async function catalogueView(browser) {
+  const dirs = catalogueRuns();
+  const { url, child } = await serve([dirs.study, dirs.coarsening, dirs.shear, dirs.sweep]);
+  step(`froth view (4 kinds) serves ${url}`);
+  const { json: runs } = await getJson(`${url}/api/runs`);
+  const byDir = (d) => runs.find((r) => resolve(r.name) === resolve(d) || r.name.endsWith(d.split("/").pop())) || fail(`no run ${d} in /api/runs`);
+  const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+  page.on("pageerror", (e) => fail(`the page threw: ${e.message}`));
+
+  // Numbers as written: the parser keeps integers beyond 2^53 exact, on both of its paths.
+  const parsed = await (async () => {
+    await page.goto(url);
+    await page.waitForFunction(() => window.frothJson && window.frothView.runs.length, null, { timeout: 15000 });
+    return page.evaluate(() => {
+      const text = '{"s":"a\\"b 12345678901234567890\\\\","seed":442511062514212596,"n":-9007199254740993,"ok":9007199254740991,"f":1.5e300,"g":-0.25,"l":[18446744073709551615]}';
+      return [true, false].map((scanner) => window.frothJson.parseJson(text, scanner));
+    });
+  })();
+  for (const p of parsed) {
+    const want = { s: 'a"b 12345678901234567890\\', seed: BIG_SEED, n: "-9007199254740993", ok: 9007199254740991, f: 1.5e300, g: -0.25, l: ["18446744073709551615"] };
+    if (JSON.stringify(p) !== JSON.stringify(want)) fail(`parseJson gave ${JSON.stringify(p)}, want ${JSON.stringify(want)}`);
+  }
+
+  // The run list: a table per (sweep, kind), the entries' columns as headers.
+  const groups = [...new Set(runs.map((r) => `${r.group ?? ""}|${r.kind}`))];
+  const tables = await page.evaluate(() => [...document.querySelectorAll("#runs .run-group")].map((g) => ({
+    key: g.dataset.group, heading: g.querySelector("h3").textContent, headers: [...g.querySelectorAll("th")].map((th) => th.textContent), rows: g.querySelectorAll("tbody tr").length })));
+  if (JSON.stringify(tables.map((t) => t.key)) !== JSON.stringify(groups)) fail(`run tables ${JSON.stringify(tables.map((t) => t.key))}, the runs' (group, kind)s ${JSON.stringify(groups)}`);
+  for (const t of tables) {
+    const members = runs.filter((r) => `${r.group ?? ""}|${r.kind}` === t.key);
+    const want = ["run", ...members[0].columns.map((c) => c.label), "done"];
+    if (JSON.stringify(t.headers) !== JSON.stringify(want) || t.rows !== members.length) fail(`table ${t.heading}: headers ${JSON.stringify(t.headers)} × ${t.rows} rows, want ${JSON.stringify(want)} × ${members.length}`);
+  }
+  step(`run list: ${tables.map((t) => t.heading).join("; ")}`);
+  const kinds = new Set([dirs.study, dirs.coarsening, dirs.shear].map((d) => byDir(d).kind));
+  if (kinds.size !== 3) fail(`the study, coarsening and steady-shear runs have kinds ${[...kinds]}`);
+
+  // Sorting the sweep's table by a column: by value, then reversed; the selected run stays marked.
+  const sweepTable = tables.findIndex((t) => !t.key.startsWith("|"));
+  if (sweepTable < 0) fail("no table for the sweep's runs");
+  const members = runs.filter((r) => `${r.group ?? ""}|${r.kind}` === tables[sweepTable].key);
+  const column = members[0].columns.findIndex((_, c) => new Set(members.map((r) => JSON.stringify(r.columns[c].value))).size > 1);
+  if (column < 0) fail("no column of the sweep's runs has values that differ");
+  const order = async () => page.evaluate((i) => [...document.querySelectorAll("#runs .run-group")[i].querySelectorAll("tbody tr")].map((tr) => Number(tr.dataset.index)), sweepTable);
+  // Numbers numerically, then strings lexically, null last whichever the direction.
+  const rank = (v) => (v == null ? 2 : typeof v === "number" ? 0 : 1);
+  const inOrder = (a, b, dir) => (rank(a) !== rank(b) ? (rank(a) === 2 ? false : rank(b) === 2 ? true : (rank(a) - rank(b)) * dir < 0)
+    : rank(a) === 2 || (rank(a) === 0 ? (b - a) * dir >= 0 : a === b || (a < b) === dir > 0));
+  for (const dir of [1, -1]) {
+    await page.locator("#runs .run-group").nth(sweepTable).locator("th").nth(column + 1).click();
+    const vs = (await order()).map((i) => runs[i].columns[column].value);
+    if (!vs.every((v, i) => i === 0 || inOrder(vs[i - 1], v, dir))) fail(`sorted by ${members[0].columns[column].label} (${dir > 0 ? "up" : "down"}), the sweep's table reads ${JSON.stringify(vs)}`);
+  }
+  const selected = await page.evaluate(() => [...document.querySelectorAll("#runs tr.selected")].map((tr) => Number(tr.dataset.index)));
+  const current = await page.evaluate(() => window.frothView.run.index);
+  if (JSON.stringify(selected) !== JSON.stringify([current])) fail(`after sorting, rows ${selected} are marked selected; the run shown is ${current}`);
+  step(`sweep table sorted by ${members[0].columns[column].label} both ways`);
+
+  // Every kind's panels are the catalogue's; the big seed shows as written.
+  await checkRun(page, url, byDir(dirs.study), "study.png");
+  const coarse = byDir(dirs.coarsening);
+  await checkRun(page, url, coarse, "coarsening.png");
+  const fileText = readFileSync(join(dirs.coarsening, "summary.json"), "utf8");
+  const digits = /"seed":\s*(\d+)/.exec(fileText)[1];
+  if (digits !== BIG_SEED) fail(`summary.json's seed is ${digits}, the run was given ${BIG_SEED}`);
+  await page.waitForFunction(() => document.getElementById("summary-seed"), null, { timeout: 10000 });
+  const shown = await page.evaluate(() => ({ seed: document.getElementById("summary-seed").textContent, raw: document.getElementById("summary-raw").textContent, entry: String(window.frothView.run.seed) }));
+  if (shown.seed !== digits) fail(`the summary shows seed ${shown.seed}; summary.json has ${digits}`);
+  if (shown.raw !== fileText) fail("the raw summary.json view is not the file's text");
+  if (!shown.raw.includes(`"seed": ${BIG_SEED}`)) fail(`the raw summary.json view lacks "seed": ${BIG_SEED}`);
+  if (shown.entry !== BIG_SEED) fail(`the run's /api/runs entry has seed ${shown.entry} on the page`);
+  step(`seed ${BIG_SEED}: summary panel, raw summary.json and the run entry show it exactly`);
+  await checkRun(page, url, byDir(dirs.shear), "steady_shear.png");
+
+  // The sweep view: its plot of <q>_mean ± se against the grid key, and the sweep's own figures.
+  const { json: sweeps } = await getJson(`${url}/api/sweeps`);
+  if (sweeps.length !== 1) fail(`/api/sweeps lists ${sweeps.length} sweeps, want 1`);
+  const sw = sweeps[0];
+  await checkRun(page, url, runs[sw.runs[0]], "sweep.png");
+  const sweepView = await page.evaluate(() => ({
+    hidden: document.getElementById("sweeps-panel").hidden,
+    keys: [...document.getElementById("sweep-x").options].map((o) => o.value),
+    quantities: [...document.getElementById("sweep-q").options].map((o) => o.value),
+    series: Number(document.getElementById("sweep-plot").dataset.series), message: document.getElementById("sweep-plot").dataset.message,
+    panels: document.querySelectorAll("#sweep-figures canvas.panel").length,
+  }));
+  if (sweepView.hidden) fail("the sweep view is hidden though /api/sweeps lists a sweep");
+  if (JSON.stringify(sweepView.keys) !== JSON.stringify(sw.keys) || JSON.stringify(sweepView.quantities) !== JSON.stringify(sw.quantities)) fail(`sweep selects ${JSON.stringify(sweepView)}; the API's keys ${sw.keys}, quantities ${sw.quantities}`);
+  const combos = new Set(sw.rows.map((r) => sw.keys.slice(1).map((k) => r[k]).join("|"))).size;
+  if (sweepView.series !== combos || sweepView.message) fail(`the sweep plot has ${sweepView.series} series (want ${combos}), message "${sweepView.message}"`);
+  if (sweepView.panels !== chartPanels(sw.figures)) fail(`the sweep's figures: ${sweepView.panels} panels drawn, the API lists ${chartPanels(sw.figures)}`);
+  // The other key on x: a series per value of the first.
+  await page.selectOption("#sweep-x", sw.keys[sw.keys.length - 1]);
+  const series2 = await page.evaluate(() => Number(document.getElementById("sweep-plot").dataset.series));
+  const combos2 = new Set(sw.rows.map((r) => sw.keys.slice(0, -1).map((k) => r[k]).join("|"))).size;
+  if (series2 !== combos2) fail(`with ${sw.keys[sw.keys.length - 1]} on x the sweep plot has ${series2} series, want ${combos2}`);
+  step(`sweep ${sw.name}: keys ${sw.keys}, ${sw.quantities.length} quantities, ${sweepView.series} series, ${sweepView.panels} figure panels`);
+  await page.screenshot({ path: join(shots, "sweep.png"), fullPage: true });
+  await page.close();
+  stop(child);
+}
+
 async function liveRun(browser) {
   // With FROTH_BROWSER_RUN (screenshots for the docs), the built-in config; else a small foam.
   const small = ["--set", "foam.bubbles_x=12", "--set", "foam.bubbles_y=12", "--set", "cavity.area_ratio=6",
@@ -143,6 +319,13 @@ async function liveRun(browser) {
   if (!(mcs2 > mcs1)) fail(`MCS shown did not advance after the temperature change (${mcs1} → ${mcs2})`);
   const stats = await page.evaluate(() => ({ fps: window.frothLive.fps, rate: window.frothLive.state.mcs_per_second, rows: window.frothLive.rows.length, dropped: window.frothLive.dropped }));
   step(`live: MCS ${mcs1} → ${mcs2} in 1 s; ${stats.rate.toFixed(0)} MCS/s, ${stats.fps.toFixed(1)} frames/s drawn, ${stats.dropped} dropped, ${stats.rows} rows`);
+  // Its plots are the live catalogue's.
+  const { json: cat } = await getJson(`${url}/api/live/figures`);
+  const want = chartPanels(cat);
+  if (want === 0) fail("/api/live/figures lists no chart panel after rows were measured");
+  await page.waitForFunction((n) => document.querySelectorAll("#figures canvas.panel").length === n && [...document.querySelectorAll("#figures canvas.panel")].some((c) => !c.dataset.message), want, { timeout: 10000 })
+    .catch(async () => fail(`live: ${await page.evaluate(() => document.querySelectorAll("#figures canvas.panel").length)} panels drawn, /api/live/figures lists ${want}`));
+  step(`live: ${want} panels from /api/live/figures`);
   await page.screenshot({ path: join(shots, "view-live.png") });
   await page.close();
   stop(child);
@@ -157,6 +340,7 @@ try {
     args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
   });
   await finishedRun(browser);
+  await catalogueView(browser);
   await liveRun(browser);
   step(`passed; screenshots in ${shots}`);
 } catch (e) {
