@@ -295,16 +295,24 @@ function renderFigures(box, cat, opts) {
 
 function drawItems(drawn) {
   const { cursor, seek, noData } = drawn.opts;
-  for (const item of drawn.items) {
+  const draw = (item, minLeft) => {
     const p = item.panel;
-    const { toX, message } = linePlot(item.canvas, {
+    const { toX, message, left } = linePlot(item.canvas, {
       title: p.title, xLabel: p.x_label, yLabel: p.y_label, logX: !!p.log_x, logY: !!p.log_y,
-      series: p.series || [], empty: p.empty, noData, cursor: p.x_is_mcs ? cursor : null,
+      series: p.series || [], empty: p.empty, noData, cursor: p.x_is_mcs ? cursor : null, minLeft,
     });
     item.toX = toX;
+    item.left = left;
     item.canvas.classList.toggle("seek", !!(seek && p.x_is_mcs && !message));
     item.canvas.dataset.message = message || "";
     item.canvas.setAttribute("aria-label", message ? `${p.title}: ${message}` : p.title);
+  };
+  drawn.items.forEach((item) => draw(item, drawn.left));
+  // The panels' plot areas line up: all take the widest left margin any of them needs.
+  const widest = Math.max(0, ...drawn.items.map((item) => item.left));
+  if (widest !== (drawn.left || 0)) {
+    drawn.left = widest;
+    drawn.items.forEach((item) => { if (item.left && item.left !== widest) draw(item, widest); });
   }
 }
 

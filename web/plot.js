@@ -96,11 +96,12 @@ function fit(ctx, text, width) {
 /**
  * Draws a plot. spec: {title, xLabel, yLabel, logX, logY, series, cursor: x value or null,
  * band: [x0, x1] shaded, xMin, xMax, xTicks: [{at, label}] (a category axis), empty: a sentence
- * shown instead of the plot, noData: the sentence when no point can be drawn}.
+ * shown instead of the plot, noData: the sentence when no point can be drawn, minLeft: the least
+ * left margin, to line up the plot areas of stacked panels}.
  * A series: {x, y, err (± per point, null entries none), colour, label ("" or none: no legend entry),
  * style: "line" | "line_markers" | "markers", filled (markers; default true), dash, width, step}.
  * On a log axis values ≤ 0 are skipped. Returns {toX: pixel → x (null outside), message: the
- * sentence drawn instead of a plot, or null}.
+ * sentence drawn instead of a plot, or null, left: the left margin used}.
  */
 export function linePlot(canvas, spec) {
   const dpr = window.devicePixelRatio || 1;
@@ -149,25 +150,58 @@ export function linePlot(canvas, spec) {
       if (line && ctx.measureText(`${line} ${w}`).width > cssW - 32) { ctx.fillText(line, 16, y); line = w; y += 16; } else line = line ? `${line} ${w}` : w;
     }
     ctx.fillText(line, 16, y);
-    return { toX: () => null, message };
+    return { toX: () => null, message, left: 0 };
   }
   let x0 = spec.xMin != null ? tx(spec.xMin) : Math.min(...xs), x1 = spec.xMax != null ? tx(spec.xMax) : Math.max(...xs);
   let y0 = Math.min(...ys), y1 = Math.max(...ys);
   if (x1 === x0) { const d = spec.logX ? 0.5 : Math.abs(x0) * 0.05 || 1; x0 -= d; x1 += d; }
   if (y1 === y0) { const d = spec.logY ? 0.5 : Math.abs(y0) * 0.05 || 1; y0 -= d; y1 += d; }
   const pad = (y1 - y0) * 0.06; y0 -= pad; y1 += pad;
-  if (markers || spec.xTicks) { const px = (x1 - x0) * 0.04; x0 -= px; x1 += px; }
+  if (spec.xTicks) { x0 -= 0.5; x1 += 0.5; } else if (markers) { const px = (x1 - x0) * 0.04; x0 -= px; x1 += px; }
   const xt = spec.xTicks ? { major: spec.xTicks.filter((t) => t.at >= x0 && t.at <= x1), minor: [] }
     : spec.logX ? logTicks(x0, x1) : { major: null, minor: [] };
-  const yt = spec.logY ? logTicks(y0, y1) : { major: null, minor: [] };
+  let yt = spec.logY ? logTicks(y0, y1) : { major: null, minor: [] };
   // The left margin fits the widest y tick label (found before the scale, with a guessed height).
   const guessH = cssH - 22 - 32;
-  const yMajor = yt.major || ticks(y0, y1, Math.max(3, Math.floor(guessH / 24))).map((v) => ({ at: v, label: fmt(v) }));
+  let yMajor = yt.major || ticks(y0, y1, Math.max(3, Math.floor(guessH / 24))).map((v) => ({ at: v, label: fmt(v) }));
   const labelW = Math.max(0, ...yMajor.map((t) => ctx.measureText(t.label).width));
-  const m = { left: Math.max(44, Math.ceil(labelW) + 28), right: 12, top: 22, bottom: 32 };
+  const m = { left: Math.max(44, spec.minLeft || 0, Math.ceil(labelW) + 28), right: 12, top: 22, bottom: 32 };
   const W = cssW - m.left - m.right, H = cssH - m.top - m.bottom;
   const X = (x) => m.left + ((x - x0) / (x1 - x0)) * W;
   const Y = (y) => m.top + (1 - (y - y0) / (y1 - y0)) * H;
+  // The legend (more than one labelled series): the corner with the fewest points; where every
+  // corner has some, the y range grows at the top until the legend's band is free of data.
+  let legend = null;
+  const named = series.filter((s) => s.label);
+  if (named.length > 1) {
+    ctx.font = FONT;
+    const rowH = 15;
+    const perCol = Math.max(1, Math.floor((H - 8) / rowH));
+    const cols = Math.ceil(named.length / perCol);
+    const rows = Math.ceil(named.length / cols);
+    const maxLabel = Math.min(W / cols - 34, Math.max(...named.map((s) => ctx.measureText(s.label).width)));
+    const colW = maxLabel + 32;
+    const bw = cols * colW + 6, bh = rows * rowH + 6;
+    const place = () => {
+      const corners = [[m.left + W - bw - 4, m.top + 4], [m.left + 4, m.top + 4], [m.left + W - bw - 4, m.top + H - bh - 4], [m.left + 4, m.top + H - bh - 4]];
+      const pts = footprint(series, X, Y, tx, ty);
+      let best = corners[0], fewest = Infinity;
+      for (const [cx, cy] of corners) {
+        let n = 0;
+        for (const [px, py] of pts) if (px >= cx - 3 && px <= cx + bw + 3 && py >= cy - 3 && py <= cy + bh + 3) n++;
+        if (n < fewest) { fewest = n; best = [cx, cy]; }
+      }
+      return { best, fewest };
+    };
+    let { best, fewest } = place();
+    if (fewest > 0 && bh + 10 < H * 0.5) {
+      y1 += ((y1 - y0) * (bh + 10)) / (H - bh - 10);
+      ({ best } = place());
+      yMajor = spec.logY ? logTicks(y0, y1).major : ticks(y0, y1, Math.max(3, Math.floor(H / 24))).map((v) => ({ at: v, label: fmt(v) }));
+      if (spec.logY) yt = logTicks(y0, y1);
+    }
+    legend = { bx: best[0], by: best[1], bw, bh, rows, rowH, colW, maxLabel, named };
+  }
   const xMajor = xt.major || ticks(x0, x1, Math.max(2, Math.floor(W / 80))).map((v) => ({ at: v, label: fmt(v) }));
   // Grid and ticks.
   ctx.lineWidth = 1;
@@ -187,7 +221,8 @@ export function linePlot(canvas, spec) {
     const px = Math.round(X(t.at)) + 0.5;
     ctx.beginPath(); ctx.moveTo(px, m.top); ctx.lineTo(px, m.top + H); ctx.stroke();
     const w = ctx.measureText(t.label).width;
-    if (px - w / 2 > lastRight + 4) { ctx.fillText(t.label, px, m.top + H + 4); lastRight = px + w / 2; } // labels never overlap
+    const cx = Math.min(cssW - 2 - w / 2, Math.max(w / 2 + 2, px)); // inside the canvas
+    if (cx - w / 2 > lastRight + 4) { ctx.fillText(t.label, cx, m.top + H + 4); lastRight = cx + w / 2; } // labels never overlap
   }
   ctx.strokeStyle = "#999";
   ctx.strokeRect(m.left + 0.5, m.top + 0.5, W, H);
@@ -260,25 +295,9 @@ export function linePlot(canvas, spec) {
   }
   ctx.restore();
   // Legend, for plots with more than one labelled series, in the corner with the fewest points.
-  const named = series.filter((s) => s.label);
-  if (named.length > 1) {
+  if (legend) {
+    const { bx, by, bw, bh, rows, rowH, colW, maxLabel, named } = legend;
     ctx.font = FONT; ctx.textAlign = "left"; ctx.textBaseline = "middle";
-    const rowH = 15;
-    const perCol = Math.max(1, Math.floor((H - 8) / rowH));
-    const cols = Math.ceil(named.length / perCol);
-    const rows = Math.ceil(named.length / cols);
-    const maxLabel = Math.min(W / cols - 34, Math.max(...named.map((s) => ctx.measureText(s.label).width)));
-    const colW = maxLabel + 32;
-    const bw = cols * colW + 6, bh = rows * rowH + 6;
-    const corners = [[m.left + W - bw - 4, m.top + 4], [m.left + 4, m.top + 4], [m.left + W - bw - 4, m.top + H - bh - 4], [m.left + 4, m.top + H - bh - 4]];
-    const pts = footprint(series, X, Y, tx, ty);
-    let best = corners[0], fewest = Infinity;
-    for (const [cx, cy] of corners) {
-      let n = 0;
-      for (const [px, py] of pts) if (px >= cx - 3 && px <= cx + bw + 3 && py >= cy - 3 && py <= cy + bh + 3) n++;
-      if (n < fewest) { fewest = n; best = [cx, cy]; }
-    }
-    const [bx, by] = best;
     ctx.fillStyle = "rgba(255,255,255,0.9)"; ctx.strokeStyle = "#ddd"; ctx.lineWidth = 1;
     ctx.fillRect(bx, by, bw, bh); ctx.strokeRect(bx + 0.5, by + 0.5, bw - 1, bh - 1);
     named.forEach((s, i) => {
@@ -295,5 +314,5 @@ export function linePlot(canvas, spec) {
     const v = x0 + ((px - m.left) / W) * (x1 - x0);
     return spec.logX ? 10 ** v : v;
   };
-  return { toX, message: null };
+  return { toX, message: null, left: m.left };
 }
