@@ -180,7 +180,7 @@ async function show(i) {
   const e = row ? row.eccentricity : NaN;
   $("ecc").textContent = Number.isFinite(e) ? e.toFixed(6) : (row ? "no cavity" : "–");
   $("ecc").dataset.value = Number.isFinite(e) ? String(e) : "";
-  drawPlots();
+  drawPlots(true);
   // Fetch the next one ahead, so that playing does not stutter.
   if (i + 1 < view.snapshots.length) loadSnapshot(i + 1).catch(() => {});
 }
@@ -224,7 +224,7 @@ function setColour(key) {
  * opts: {cursor: the MCS the player shows (panels with x_is_mcs), seek: clicks seek the player,
  * noData: the sentence for a panel with no point yet}.
  */
-function renderFigures(box, cat, opts) {
+function renderFigures(box, cat, opts, cursorOnly = false) {
   if (!cat) { box.replaceChildren(); boxes.delete(box.id); return; }
   const shape = shapeOf(cat);
   let drawn = boxes.get(box.id);
@@ -290,13 +290,14 @@ function renderFigures(box, cat, opts) {
     panels.forEach((p, i) => { drawn.items[i].panel = p; });
   }
   drawn.opts = opts;
-  drawItems(drawn);
+  drawItems(drawn, cursorOnly && drawn.left != null);
 }
 
-function drawItems(drawn) {
+function drawItems(drawn, cursorOnly = false) {
   const { cursor, seek, noData } = drawn.opts;
   const draw = (item, minLeft) => {
     const p = item.panel;
+    item.canvas.classList.toggle("empty", !!p.empty); // a sentence only: a short canvas
     const { toX, message, left } = linePlot(item.canvas, {
       title: p.title, xLabel: p.x_label, yLabel: p.y_label, logX: !!p.log_x, logY: !!p.log_y,
       series: p.series || [], empty: p.empty, noData, cursor: p.x_is_mcs ? cursor : null, minLeft,
@@ -307,6 +308,7 @@ function drawItems(drawn) {
     item.canvas.dataset.message = message || "";
     item.canvas.setAttribute("aria-label", message ? `${p.title}: ${message}` : p.title);
   };
+  if (cursorOnly) { drawn.items.forEach((item) => { if (item.panel.x_is_mcs) draw(item, drawn.left); }); return; }
   drawn.items.forEach((item) => draw(item, drawn.left));
   // The panels' plot areas line up: all take the widest left margin any of them needs.
   const widest = Math.max(0, ...drawn.items.map((item) => item.left));
@@ -316,15 +318,15 @@ function drawItems(drawn) {
   }
 }
 
-/** The run's (or the live simulation's) figures, the cursor at the snapshot shown. */
-function drawPlots() {
+/** The run's (or the live simulation's) figures, the cursor at the snapshot shown (cursorOnly: only the panels against MCS). */
+function drawPlots(cursorOnly = false) {
   const live = view.mode === "live";
   const going = live || (view.run && !view.run.complete);
   renderFigures($("figures"), view.catalogue, {
     cursor: live ? null : (view.snapshots[view.index] || {}).mcs,
     seek: !live,
     noData: going ? "waiting for the first measurement" : "no points to draw",
-  });
+  }, cursorOnly);
 }
 
 function nearestSnapshot(mcs) {
@@ -490,11 +492,15 @@ async function loadSummary(base) {
   renderSummary(view.summary, text);
 }
 
+/** The run's catalogue; a server that cannot give it says why in the notes, and the rest still loads. */
+const getFigures = (base) => getJson(`${base}/figures`)
+  .catch((e) => ({ figures: [], colourings: [], notes: [`cannot read the run's figures: ${e.message}`] }));
+
 async function loadRunData(first) {
   const run = view.run;
   const base = `/api/run/${run.index}`;
   const [snaps, ts, cat] = await Promise.all([
-    getJson(`${base}/snapshots`), getText(`${base}/timeseries`).catch(() => ""), getJson(`${base}/figures`)]);
+    getJson(`${base}/snapshots`), getText(`${base}/timeseries`).catch(() => ""), getFigures(base)]);
   if (view.run !== run) return;
   const atEnd = view.index >= view.snapshots.length - 1;
   const grew = snaps.length !== view.snapshots.length;
@@ -511,6 +517,7 @@ async function loadRunData(first) {
     if (snaps.length) await show(0); else drawPlots();
   } else if (grew && atEnd && !view.playing) {
     await show(snaps.length - 1); // following a run as it goes
+    drawPlots(); // show() redraws only the cursor: the new rows go on every panel
   } else {
     drawPlots();
   }
@@ -520,7 +527,7 @@ async function loadRunData(first) {
     const now = view.runs[run.index];
     if (now && now.complete) {
       view.run = now;
-      view.catalogue = await getJson(`${base}/figures`).catch(() => view.catalogue);
+      view.catalogue = await getFigures(base);
       await loadSummary(base);
       drawPlots();
     }

@@ -157,7 +157,7 @@ export function linePlot(canvas, spec) {
   if (x1 === x0) { const d = spec.logX ? 0.5 : Math.abs(x0) * 0.05 || 1; x0 -= d; x1 += d; }
   if (y1 === y0) { const d = spec.logY ? 0.5 : Math.abs(y0) * 0.05 || 1; y0 -= d; y1 += d; }
   const pad = (y1 - y0) * 0.06; y0 -= pad; y1 += pad;
-  if (spec.xTicks) { x0 -= 0.5; x1 += 0.5; } else if (markers) { const px = (x1 - x0) * 0.04; x0 -= px; x1 += px; }
+  if (spec.xTicks) { x0 -= 0.5; x1 += 0.5; } // a category axis: half a category either side
   const xt = spec.xTicks ? { major: spec.xTicks.filter((t) => t.at >= x0 && t.at <= x1), minor: [] }
     : spec.logX ? logTicks(x0, x1) : { major: null, minor: [] };
   let yt = spec.logY ? logTicks(y0, y1) : { major: null, minor: [] };
@@ -244,7 +244,9 @@ export function linePlot(canvas, spec) {
     ctx.fillRect(a, m.top, b - a, H);
   }
   ctx.save();
-  ctx.beginPath(); ctx.rect(m.left, m.top, W, H); ctx.clip();
+  // Markers on the frame (the x range is the data's) are drawn whole: the clip leaves them room.
+  const room = markers ? 4 : 0;
+  ctx.beginPath(); ctx.rect(m.left - room, m.top - room, W + 2 * room, H + 2 * room); ctx.clip();
   const pixel = (s, i) => [X(tx(s.x[i])), Y(ty(s.y[i]))];
   for (const s of series) {
     ctx.strokeStyle = s.colour; ctx.fillStyle = s.colour;
@@ -256,7 +258,7 @@ export function linePlot(canvas, spec) {
         const e = s.err[i], [px, py] = pixel(s, i);
         if (!Number.isFinite(e) || !(e > 0) || !Number.isFinite(px) || !Number.isFinite(py)) continue;
         const hiV = ty(s.y[i] + e), loV = ty(s.y[i] - e);
-        const hi = Number.isFinite(hiV) ? Y(hiV) : m.top, lo = Number.isFinite(loV) ? Y(loV) : m.top + H + 2;
+        const hi = Number.isFinite(hiV) ? Y(hiV) : m.top, lo = Number.isFinite(loV) ? Y(loV) : m.top + H;
         ctx.beginPath(); ctx.moveTo(px, lo); ctx.lineTo(px, hi);
         ctx.moveTo(px - 3, hi); ctx.lineTo(px + 3, hi);
         if (Number.isFinite(loV)) { ctx.moveTo(px - 3, lo); ctx.lineTo(px + 3, lo); }
