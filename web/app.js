@@ -734,6 +734,7 @@ async function pollRows() {
 async function pollFigures() {
   try {
     view.catalogue = await getJson("/api/live/figures");
+    fillColourings(view.catalogue);
     drawPlots();
   } catch (e) { showError(`live: ${e.message}`); }
 }
