@@ -612,6 +612,7 @@ async function loadSweeps() {
   fillSelect($("sweep-pick"), view.sweeps.map((s) => String(s.index)), view.sweeps.map((s) => s.name));
   $("sweep-pick").onchange = () => selectSweep(view.sweeps.findIndex((s) => String(s.index) === $("sweep-pick").value));
   $("sweep-x").onchange = drawSweep;
+  $("sweep-figures-box").ontoggle = drawSweep; // canvases drawn while closed had no size
   $("sweep-q").onchange = () => { $("sweep-q").dataset.chosen = $("sweep-q").value; drawSweep(); };
   selectSweep(0);
 }

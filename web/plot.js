@@ -38,7 +38,7 @@ function logTicks(lo, hi) {
   }
   if (some.length >= 2) return { major: some, minor: minorLogTicks(lo, hi) };
   // Under a factor of 2 or so: round values, placed on the log scale.
-  return { major: ticks(10 ** lo, 10 ** hi, 3).filter((v) => v > 0).map((v) => ({ at: Math.log10(v), label: fmt(v) })), minor: [] };
+  return { major: labelled(ticks(10 ** lo, 10 ** hi, 3).filter((v) => v > 0)).map((t) => ({ at: Math.log10(t.at), label: t.label })), minor: [] };
 }
 
 function minorLogTicks(lo, hi) {
@@ -48,6 +48,24 @@ function minorLogTicks(lo, hi) {
     for (let m = 2; m <= 9; m++) { const at = k + Math.log10(m); if (at > lo && at < hi) out.push(at); }
   }
   return out;
+}
+
+/** Tick values with labels just precise enough to tell them apart (0.995, 0.9975, 1, 1.0025 — never 1, 1). */
+function labelled(values) {
+  const step = values.length > 1 ? Math.abs(values[1] - values[0]) : Math.abs(values[0]) || 1;
+  const big = Math.max(0, ...values.map(Math.abs));
+  const close = (label, v) => Math.abs(Number(label) - v) <= step * 1e-6;
+  if (big >= 1e5 || step < 1e-3) {
+    for (let p = 0; p <= 8; p++) {
+      const labels = values.map((v) => (v === 0 ? "0" : v.toExponential(p)));
+      if (labels.every((l, i) => close(l, values[i]))) return values.map((at, i) => ({ at, label: labels[i] }));
+    }
+  }
+  for (let d = 0; d <= 12; d++) {
+    const labels = values.map((v) => String(+v.toFixed(d)));
+    if (labels.every((l, i) => close(l, values[i]))) return values.map((at, i) => ({ at, label: labels[i] }));
+  }
+  return values.map((at) => ({ at, label: fmt(at) }));
 }
 
 function fmt(v) {
@@ -69,6 +87,13 @@ function footprint(series, X, Y, tx, ty) {
       const px = X(tx(s.x[i])), py = Y(ty(s.y[i]));
       if (!Number.isFinite(px) || !Number.isFinite(py)) { prev = null; continue; }
       pts.push([px, py]);
+      const e = s.err ? s.err[i] : NaN;
+      if (Number.isFinite(e) && e > 0) { // an error bar: its ends and every 6 px between
+        const hi = Y(ty(s.y[i] + e)), lo = Y(ty(s.y[i] - e));
+        const a = Number.isFinite(hi) ? hi : py, b = Number.isFinite(lo) ? lo : py;
+        for (let q = Math.min(a, b); q <= Math.max(a, b); q += 6) pts.push([px, q]);
+        pts.push([px, a], [px, b]);
+      }
       if (prev && s.style !== "markers" && !s.points) {
         const steps = Math.min(200, Math.ceil(Math.hypot(px - prev[0], py - prev[1]) / 6));
         for (let k = 1; k < steps; k++) pts.push([prev[0] + ((px - prev[0]) * k) / steps, prev[1] + ((py - prev[1]) * k) / steps]);
@@ -163,7 +188,7 @@ export function linePlot(canvas, spec) {
   let yt = spec.logY ? logTicks(y0, y1) : { major: null, minor: [] };
   // The left margin fits the widest y tick label (found before the scale, with a guessed height).
   const guessH = cssH - 22 - 32;
-  let yMajor = yt.major || ticks(y0, y1, Math.max(3, Math.floor(guessH / 24))).map((v) => ({ at: v, label: fmt(v) }));
+  let yMajor = yt.major || labelled(ticks(y0, y1, Math.max(3, Math.floor(guessH / 24))));
   const labelW = Math.max(0, ...yMajor.map((t) => ctx.measureText(t.label).width));
   const m = { left: Math.max(44, spec.minLeft || 0, Math.ceil(labelW) + 28), right: 12, top: 22, bottom: 32 };
   const W = cssW - m.left - m.right, H = cssH - m.top - m.bottom;
@@ -193,16 +218,22 @@ export function linePlot(canvas, spec) {
       }
       return { best, fewest };
     };
+    // A legend that needs more than the plot's height over two makes the canvas taller, once.
+    const need = 2 * (bh + 10) + 2;
+    if (H < need && !spec.grown && canvas.style) {
+      canvas.style.height = `${Math.min(cssH + (need - H), 520)}px`;
+      return linePlot(canvas, { ...spec, grown: true });
+    }
     let { best, fewest } = place();
     if (fewest > 0 && bh + 10 < H * 0.5) {
       y1 += ((y1 - y0) * (bh + 10)) / (H - bh - 10);
       ({ best } = place());
-      yMajor = spec.logY ? logTicks(y0, y1).major : ticks(y0, y1, Math.max(3, Math.floor(H / 24))).map((v) => ({ at: v, label: fmt(v) }));
+      yMajor = spec.logY ? logTicks(y0, y1).major : labelled(ticks(y0, y1, Math.max(3, Math.floor(H / 24))));
       if (spec.logY) yt = logTicks(y0, y1);
     }
     legend = { bx: best[0], by: best[1], bw, bh, rows, rowH, colW, maxLabel, named };
   }
-  const xMajor = xt.major || ticks(x0, x1, Math.max(2, Math.floor(W / 80))).map((v) => ({ at: v, label: fmt(v) }));
+  const xMajor = xt.major || labelled(ticks(x0, x1, Math.max(2, Math.floor(W / 80))));
   // Grid and ticks.
   ctx.lineWidth = 1;
   ctx.strokeStyle = "#f1f1f1";

@@ -184,7 +184,8 @@ async function checkRun(page, url, entry, shot) {
 
 async function catalogueView(browser) {
   const dirs = catalogueRuns();
-  const { url, child } = await serve([dirs.study, dirs.coarsening, dirs.shear, dirs.sweep]);
+  const served = await serve([dirs.study, dirs.coarsening, dirs.shear, dirs.sweep]);
+  const url = served.url.replace(/\/$/, ""), child = served.child;
   step(`froth view (4 kinds) serves ${url}`);
   const { json: runs } = await getJson(`${url}/api/runs`);
   const byDir = (d) => runs.find((r) => resolve(r.name) === resolve(d) || r.name.endsWith(d.split("/").pop())) || fail(`no run ${d} in /api/runs`);
@@ -320,7 +321,7 @@ async function liveRun(browser) {
   const stats = await page.evaluate(() => ({ fps: window.frothLive.fps, rate: window.frothLive.state.mcs_per_second, rows: window.frothLive.rows.length, dropped: window.frothLive.dropped }));
   step(`live: MCS ${mcs1} → ${mcs2} in 1 s; ${stats.rate.toFixed(0)} MCS/s, ${stats.fps.toFixed(1)} frames/s drawn, ${stats.dropped} dropped, ${stats.rows} rows`);
   // Its plots are the live catalogue's.
-  const { json: cat } = await getJson(`${url}/api/live/figures`);
+  const { json: cat } = await getJson(`${url.replace(/\/$/, "")}/api/live/figures`);
   const want = chartPanels(cat);
   if (want === 0) fail("/api/live/figures lists no chart panel after rows were measured");
   await page.waitForFunction((n) => document.querySelectorAll("#figures canvas.panel").length === n && [...document.querySelectorAll("#figures canvas.panel")].some((c) => !c.dataset.message), want, { timeout: 10000 })
