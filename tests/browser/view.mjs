@@ -178,6 +178,7 @@ async function checkRun(page, url, entry, shot) {
     const now = await page.evaluate(() => [document.getElementById("colour").value, window.frothView.colour]);
     if (now[0] !== pictures.colouring || now[1] !== pictures.colouring) fail(`the ${pictures.title} figure's button left the colouring at ${now}`);
   }
+  await page.evaluate(() => window.scrollTo(0, 0)); // the click scrolled; the player is sticky
   await page.screenshot({ path: join(shots, shot), fullPage: true });
   return cat;
 }
@@ -280,6 +281,7 @@ async function catalogueView(browser) {
   const combos2 = new Set(sw.rows.map((r) => sw.keys.slice(0, -1).map((k) => r[k]).join("|"))).size;
   if (series2 !== combos2) fail(`with ${sw.keys[sw.keys.length - 1]} on x the sweep plot has ${series2} series, want ${combos2}`);
   step(`sweep ${sw.name}: keys ${sw.keys}, ${sw.quantities.length} quantities, ${sweepView.series} series, ${sweepView.panels} figure panels`);
+  await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: join(shots, "sweep.png"), fullPage: true });
   await page.close();
   stop(child);
