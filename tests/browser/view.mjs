@@ -171,6 +171,24 @@ async function checkRun(page, url, entry, shot) {
   }
   if (/no data/i.test(got.text)) fail(`${entry.name}: the page says "no data"`);
   step(`${entry.name} (${entry.kind}): ${want} panels in ${titles.length} figures (${titles.join(", ")}), ${empties.length} empty by the catalogue, notes ${JSON.stringify(cat.notes)}`);
+  // Clicking a panel against MCS seeks the player (near its right end: a late snapshot); a panel
+  // against anything else leaves it where it is.
+  const seekable = cat.figures.flatMap((f) => f.panels || []).filter((p) => p.x_is_mcs && !p.empty && !p.log_x);
+  const other = cat.figures.flatMap((f) => f.panels || []).find((p) => !p.x_is_mcs && !p.empty);
+  if (seekable.length && (await page.evaluate(() => window.frothView.snapshots.length)) > 2) {
+    const box = await page.locator(`#figures canvas.panel[data-panel="${seekable[0].title}"]`).first().boundingBox();
+    await page.mouse.click(box.x + box.width - 16, box.y + box.height / 2);
+    await page.waitForFunction(() => window.frothView.index >= window.frothView.snapshots.length - 2, null, { timeout: 5000 })
+      .catch(() => fail(`${entry.name}: a click near the right end of "${seekable[0].title}" did not seek to a late snapshot`));
+    if (other) {
+      const before = await page.evaluate(() => window.frothView.index);
+      const b2 = await page.locator(`#figures canvas.panel[data-panel="${other.title}"]`).first().boundingBox();
+      await page.mouse.click(b2.x + 70, b2.y + b2.height / 2);
+      await page.waitForTimeout(200);
+      if ((await page.evaluate(() => window.frothView.index)) !== before) fail(`${entry.name}: a click on "${other.title}" (not against MCS) moved the player`);
+    }
+    await page.locator("#first").click();
+  }
   // A pictures figure switches the player's colouring.
   const pictures = cat.figures.find((f) => f.kind === "pictures" && colourings.includes(f.colouring));
   if (pictures) {
