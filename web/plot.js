@@ -55,7 +55,7 @@ function labelled(values) {
   const step = values.length > 1 ? Math.abs(values[1] - values[0]) : Math.abs(values[0]) || 1;
   const big = Math.max(0, ...values.map(Math.abs));
   const close = (label, v) => Math.abs(Number(label) - v) <= step * 1e-6;
-  if (big >= 1e5 || step < 1e-3) {
+  if (big >= 1e5 || (big > 0 && big < 1e-3)) {
     for (let p = 0; p <= 8; p++) {
       const labels = values.map((v) => (v === 0 ? "0" : v.toExponential(p)));
       if (labels.every((l, i) => close(l, values[i]))) return values.map((at, i) => ({ at, label: labels[i] }));
