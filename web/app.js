@@ -11,7 +11,7 @@ const $ = (id) => document.getElementById(id);
 
 /** Everything the page knows; tests read it as window.frothView. */
 const view = {
-  mode: null, runs: [], run: null, snapshots: [], index: 0, rows: [], summary: null, summaryText: null,
+  mode: null, runs: [], run: null, loading: false, snapshots: [], index: 0, rows: [], summary: null, summaryText: null,
   catalogue: null, sweeps: [], sweep: null,
   frame: null, stats: null, scale: null, playing: false, colour: "bubble", walls: true,
 };
@@ -542,7 +542,10 @@ async function selectRun(index) {
   $("run-title").textContent = view.run.name;
   history.replaceState(null, "", `#run=${index}`);
   renderRuns();
+  const run = view.run;
+  view.loading = true; // tests wait for it to clear: the run's first snapshot, figures and summary are shown
   try { await loadRunData(true); showError(""); } catch (e) { showError(`cannot load ${view.run.name}: ${e.message}`); }
+  if (view.run === run) view.loading = false;
 }
 
 // ---------------------------------------------------------------- run mode: sweeps at a glance

@@ -148,7 +148,7 @@ async function checkRun(page, url, entry, shot) {
   const { json: cat } = await getJson(`${url}/api/run/${entry.index}/figures`);
   const want = chartPanels(cat);
   await page.click(`#runs tr[data-index="${entry.index}"]`);
-  await page.waitForFunction((i) => window.frothView.run && window.frothView.run.index === i && window.frothView.catalogue, entry.index, { timeout: 15000 });
+  await page.waitForFunction((i) => window.frothView.run && window.frothView.run.index === i && window.frothView.catalogue && !window.frothView.loading, entry.index, { timeout: 15000 });
   await page.waitForFunction((n) => document.querySelectorAll("#figures canvas.panel").length === n, want, { timeout: 10000 })
     .catch(async () => fail(`${entry.name} (${entry.kind}): ${await page.evaluate(() => document.querySelectorAll("#figures canvas.panel").length)} panels drawn, the API lists ${want}`));
   if (want === 0) fail(`${entry.name} (${entry.kind}): the catalogue lists no chart panel`);
