@@ -115,6 +115,13 @@ const BIG_SEED = "442511062514212596"; // beyond 2^53: a double would turn it in
 
 /** A study run, a coarsening run (seed BIG_SEED), a steady-shear run and a small sweep, all short. */
 function catalogueRuns() {
+  // FROTH_BROWSER_KINDS=DIR (screenshots for the docs): DIR/study, DIR/coarsening (made with
+  // the seed BIG_SEED), DIR/steady_shear and DIR/sweep, made beforehand from the examples.
+  const given = process.env.FROTH_BROWSER_KINDS;
+  if (given) {
+    step(`the runs of ${given}`);
+    return { study: join(given, "study"), coarsening: join(given, "coarsening"), shear: join(given, "steady_shear"), sweep: join(given, "sweep") };
+  }
   const dirs = { study: join(tmp, "study"), coarsening: join(tmp, "coarsening"), shear: join(tmp, "steady_shear"), sweep: join(tmp, "sweep") };
   step("making a study, a coarsening, a steady-shear run and a sweep of 8 runs");
   const quiet = { stdio: ["ignore", "ignore", "pipe"] };
@@ -281,6 +288,10 @@ async function catalogueView(browser) {
   if (sweeps.length !== 1) fail(`/api/sweeps lists ${sweeps.length} sweeps, want 1`);
   const sw = sweeps[0];
   await checkRun(page, url, runs[sw.runs[0]], "sweep.png");
+  // The sweep's own figures are folded away until asked for.
+  await page.click("#sweep-figures-box > summary");
+  await page.waitForFunction((n) => document.querySelectorAll("#sweep-figures canvas.panel").length === n, chartPanels(sw.figures), { timeout: 10000 })
+    .catch(() => {});
   const sweepView = await page.evaluate(() => ({
     hidden: document.getElementById("sweeps-panel").hidden,
     keys: [...document.getElementById("sweep-x").options].map((o) => o.value),
