@@ -131,6 +131,19 @@ class Run:
         """The path of the foam picture of the snapshot at ``mcs`` (default: the last)."""
         return self.path / "snapshots" / f"foam_{self._at(mcs)}.png"
 
+    @property
+    def figures(self) -> Dict[str, Any]:
+        """The figures ``froth plot`` draws for this run and ``froth view`` shows, with their
+        data: ``{"figures": [{"name", "title", "kind", "panels": [{"title", "x_label",
+        "y_label", "log_x", "log_y", "series": [{"label", "colour", "x", "y", "err"}]}]}],
+        "colourings", "notes"}`` (docs/view.md, "The catalogue"); NaN is None."""
+        return json.loads(_froth.catalogue_json(str(self.path)))
+
+    def plot(self, out: Optional[PathLike] = None) -> List[Path]:
+        """Draws the run's figures as ``froth plot`` does, into ``out`` (default
+        ``<run>/plots``); returns the files written."""
+        return [Path(p) for p in _froth.plot_dir(str(self.path), None if out is None else str(out))]
+
     def resume(self, progress: bool = False) -> "Run":
         """Continues the run from its checkpoint (see :func:`resume`)."""
         return resume(self.path, progress=progress)
@@ -166,6 +179,17 @@ class Sweep:
     def groups(self):
         """``groups.csv``: one row per grid point, means and standard errors over seeds."""
         return _pandas().read_csv(self.path / "groups.csv")
+
+    @property
+    def figures(self) -> Dict[str, Any]:
+        """The sweep's figures (``groups``: each quantity of ``groups.csv`` against the first
+        numeric grid key), as :attr:`Run.figures` has them."""
+        return json.loads(_froth.catalogue_json(str(self.path)))
+
+    def plot(self, out: Optional[PathLike] = None) -> List[Path]:
+        """Draws the sweep's figures as ``froth plot SWEEP_DIR`` does, into ``out`` (default
+        ``<sweep>/plots``); returns the files written."""
+        return [Path(p) for p in _froth.plot_dir(str(self.path), None if out is None else str(out))]
 
 
 def open_run(path: PathLike) -> Run:

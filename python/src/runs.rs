@@ -221,3 +221,21 @@ pub fn sweep_to_dir(
         Ok(dir)
     })
 }
+
+/// The catalogue of the run or sweep directory `dir` (`froth::catalogue`), as the JSON text
+/// `froth view` sends: its figures with their data, colourings and notes.
+#[pyfunction]
+pub fn catalogue_json(dir: PathBuf) -> PyResult<String> {
+    let catalogue = froth::catalogue::of_dir(&dir).map_err(py_err)?;
+    Ok(catalogue.to_json().to_string())
+}
+
+/// Draws the figures of the run or sweep directory `dir` into `out` (default `dir/plots`), as
+/// `froth plot` does; returns the files written.
+#[pyfunction]
+#[pyo3(signature = (dir, out = None))]
+pub fn plot_dir(py: Python<'_>, dir: PathBuf, out: Option<PathBuf>) -> PyResult<Vec<PathBuf>> {
+    let out = out.unwrap_or_else(|| dir.join("plots"));
+    py.detach(|| froth::plot::run::plot_run(&dir, &out))
+        .map_err(py_err)
+}

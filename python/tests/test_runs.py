@@ -41,3 +41,27 @@ def test_sweep_matches_the_cli(froth_bin, tmp_path):
         froth.sweep(spec, out=tmp_path / "x", jobs=-2)
     with pytest.raises(ValueError, match="key `protocol.max_angle_deg`"):
         froth.sweep(spec, out=tmp_path / "y", set={"protocol.max_angle_deg": 3.0})
+
+
+def test_figures_are_the_catalogue_froth_plot_draws(froth_bin, tmp_path):
+    r = froth.run(small_config(), out=tmp_path / "r", seed=3)
+    cat = r.figures
+    names = [f["name"] for f in cat["figures"]]
+    assert names[0] == "timeseries" and "sides" in names
+    first = cat["figures"][0]["panels"][0]
+    assert first["title"] == "Cavity eccentricity" and first["x_is_mcs"] is True
+    assert len(first["series"][0]["x"]) == len(r.timeseries)
+    written = {p.stem for p in r.plot(tmp_path / "plots") if p.suffix == ".png"}
+    assert written == set(names)
+    cli(froth_bin, "plot", r.path, "--out", tmp_path / "cli")
+    assert sorted(p.name for p in (tmp_path / "cli").iterdir()) == sorted(
+        p.name for p in (tmp_path / "plots").iterdir()
+    )
+    with pytest.raises(ValueError, match="not a froth run directory"):
+        froth._froth.catalogue_json(str(tmp_path))
+
+
+def small_config():
+    c = froth.Config()
+    c.update(SMALL)
+    return c
