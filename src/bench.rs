@@ -199,7 +199,7 @@ pub fn coarsening_workload_config(engine: &EngineConfig) -> Config {
 
 /// ⟨A⟩ over the live bubbles.
 fn mean_bubble_area(sim: &crate::Simulation) -> f64 {
-    let ids = sim.cells.ids_of_kind(crate::cells::kind::BUBBLE);
+    let ids = sim.cells.cell_ids();
     let (n, total) = ids
         .map(|id| sim.cells.area(id))
         .filter(|&a| a > 0)

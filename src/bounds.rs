@@ -245,6 +245,28 @@ pub const COUPLING: Real = Real::at_least(0.0);
 /// Area stiffness λ: `model.lambda_bubble`, `model.lambda_cavity`.
 pub const STIFFNESS: Real = Real::at_least(0.0);
 
+/// A contact energy J between two cell types (or a type and the medium), per neighbour
+/// pair: each entry of `types.contact` (any finite number: a negative J is an adhesion
+/// that favours contact).
+pub const CONTACT: Real = Real::finite("a finite number");
+
+/// A cell type's wall energy per site–wall pair: `types.cells[i].j_wall`, `types.medium.j_wall`.
+pub const WALL_ENERGY: Real = Real::finite("a finite number");
+
+/// A cell type's target area, sites: `types.cells[i].target_area`.
+pub const TARGET_AREA: Real = Real::finite("a number of sites")
+    .lo(End::Open(0.0))
+    .hi(End::Closed(1e9));
+
+/// A cell type's target perimeter, in neighbour pairs: `types.cells[i].target_perimeter`.
+pub const TARGET_PERIMETER: Real = Real::finite("a number of neighbour pairs")
+    .lo(End::Closed(0.0))
+    .hi(End::Closed(1e9));
+
+/// A component of a cell type's external force, energy per site of displacement:
+/// `types.cells[i].force`.
+pub const FORCE: Real = Real::finite("a finite number");
+
 /// Cavity area over bubble area: `cavity.area_ratio` (at most half the foam besides, checked
 /// with the foam).
 pub const AREA_RATIO: Real = Real::at_least(0.0);

@@ -3,19 +3,35 @@
 //! Ids `0..n` are the cells of the lattice (id 0 the cavity or medium, 1.. the bubbles); the
 //! id `n` is the wall, a pseudo-cell of its own type so energy lookups never branch on it.
 
-/// Cell types, used as indices into the energy tables.
+/// Cell types, used as indices into the energy tables: 0 the cavity or medium, 1.. the cell
+/// types (1 the bubbles of the study's preset, the first type a config declares), and
+/// [`WALL`](kind::WALL), the last index, the wall's.
 pub mod kind {
     pub const CAVITY: u8 = 0;
+    /// The medium is the cavity's type: one cell, the space around the others.
+    pub const MEDIUM: u8 = CAVITY;
     pub const BUBBLE: u8 = 1;
-    pub const WALL: u8 = 2;
-    pub const COUNT: usize = 3;
+    /// The wall's type, the last index of every table.
+    pub const WALL: u8 = (COUNT - 1) as u8;
+    /// Entries of every per-type table: the medium, up to [`MAX_CELL_TYPES`] cell types and
+    /// the wall.
+    pub const COUNT: usize = 16;
+    /// Cell types a config may declare besides the medium.
+    pub const MAX_CELL_TYPES: usize = COUNT - 2;
 
     pub fn name(k: u8) -> &'static str {
         match k {
             CAVITY => "cavity",
             BUBBLE => "bubble",
-            _ => "wall",
+            WALL => "wall",
+            _ => "cell",
         }
+    }
+
+    /// Whether type `k` is a cell type (neither the medium nor the wall).
+    #[inline(always)]
+    pub fn is_cell(k: u8) -> bool {
+        k != CAVITY && k != WALL
     }
 }
 
@@ -25,6 +41,8 @@ pub trait CellRead {
     fn kind(&self, id: u32) -> u8;
     fn area(&self, id: u32) -> i64;
     fn target(&self, id: u32) -> f64;
+    /// The cell's perimeter on the energy's stencil (0 unless a perimeter term keeps it).
+    fn perimeter(&self, id: u32) -> i64;
 }
 
 /// The table's columns, borrowed apart (see [`Cells::parts_mut`]).
@@ -33,6 +51,7 @@ pub struct CellView<'a> {
     pub kinds: &'a [u8],
     pub areas: &'a [i64],
     pub targets: &'a [f64],
+    pub perimeters: &'a [i64],
 }
 
 impl CellRead for CellView<'_> {
@@ -47,6 +66,10 @@ impl CellRead for CellView<'_> {
     #[inline(always)]
     fn target(&self, id: u32) -> f64 {
         self.targets[id as usize]
+    }
+    #[inline(always)]
+    fn perimeter(&self, id: u32) -> i64 {
+        self.perimeters[id as usize]
     }
 }
 
@@ -63,6 +86,10 @@ impl CellRead for Cells {
     fn target(&self, id: u32) -> f64 {
         Cells::target(self, id)
     }
+    #[inline(always)]
+    fn perimeter(&self, id: u32) -> i64 {
+        self.perimeters[id as usize]
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -70,6 +97,9 @@ pub struct Cells {
     kinds: Vec<u8>,
     areas: Vec<i64>,
     targets: Vec<f64>,
+    /// Perimeters on the energy's stencil, kept by the dynamics only while the Hamiltonian
+    /// has a perimeter term (all 0 otherwise).
+    perimeters: Vec<i64>,
 }
 
 impl Cells {
@@ -79,10 +109,12 @@ impl Cells {
         kinds.push(kind::WALL);
         targets.push(0.0);
         let areas = vec![0; kinds.len()];
+        let perimeters = vec![0; kinds.len()];
         Self {
             kinds,
             areas,
             targets,
+            perimeters,
         }
     }
 
@@ -115,6 +147,12 @@ impl Cells {
         self.targets[id as usize]
     }
 
+    /// The cell's perimeter on the energy's stencil (kept only with a perimeter term).
+    #[inline(always)]
+    pub fn perimeter(&self, id: u32) -> i64 {
+        self.perimeters[id as usize]
+    }
+
     pub fn set_target(&mut self, id: u32, target: f64) {
         self.targets[id as usize] = target;
     }
@@ -138,10 +176,24 @@ impl Cells {
         }
     }
 
-    /// Types and targets to read and every area counter (the wall's included) to update, borrowed
-    /// apart for the samplers' inner loops.
-    pub fn parts_mut(&mut self) -> (&[u8], &mut [i64], &[f64]) {
-        (&self.kinds, &mut self.areas, &self.targets)
+    /// Types and targets to read and every area and perimeter counter (the wall's included)
+    /// to update, borrowed apart for the samplers' inner loops.
+    pub fn parts_mut(&mut self) -> (&[u8], &mut [i64], &[f64], &mut [i64]) {
+        (
+            &self.kinds,
+            &mut self.areas,
+            &self.targets,
+            &mut self.perimeters,
+        )
+    }
+
+    /// Every perimeter counter, the wall's included (see [`CellRead::perimeter`]).
+    pub fn perimeters_mut(&mut self) -> &mut [i64] {
+        &mut self.perimeters
+    }
+
+    pub fn perimeters(&self) -> &[i64] {
+        &self.perimeters[..self.len()]
     }
 
     /// Every area counter, the wall's included, for the parallel sampler.
@@ -159,6 +211,12 @@ impl Cells {
 
     pub fn targets(&self) -> &[f64] {
         &self.targets[..self.len()]
+    }
+
+    /// Ids of the cells proper: every cell of a cell type (the bubbles), neither the cavity
+    /// or medium nor the wall.
+    pub fn cell_ids(&self) -> impl Iterator<Item = u32> + '_ {
+        (0..self.len() as u32).filter(move |&id| kind::is_cell(self.kind(id)))
     }
 
     /// Ids of cells of the given type.

@@ -93,7 +93,7 @@ proptest! {
         jm[cv][bb] = j[1]; jm[bb][cv] = j[1];
         jm[cv][wl] = j[2]; jm[wl][cv] = j[2];
         jm[bb][wl] = j[3]; jm[wl][bb] = j[3];
-        let ham = hamiltonian(order, jm, [lambda[0], lambda[1], 0.0], &grid);
+        let ham = hamiltonian(order, jm, lambdas(lambda[0], lambda[1]), &grid);
         for m in moves {
             let (x, y, idx, old, new) = decode_move(&grid, n, m);
             let before = ham.total(&grid, &c);
@@ -123,7 +123,7 @@ proptest! {
         let (order, n) = (case.order, case.size.2);
         let (mut grid, mut c) = random_lattice(&case, target as f64);
         let mut jm = [[j as f64; kind::COUNT]; kind::COUNT];
-        let mut lam = [lambda[0] as f64, lambda[1] as f64, 0.0];
+        let mut lam = lambdas(lambda[0] as f64, lambda[1] as f64);
         match fractional {
             1 => jm = [[j as f64 + 0.5; kind::COUNT]; kind::COUNT],
             2 => lam[1] += 0.25,
@@ -161,7 +161,7 @@ proptest! {
     ) {
         let (order, by, (w, h, _)) = (case.order, case.by, case.size);
         let (grid, c) = random_lattice(&case, 10.0);
-        let ham = hamiltonian(order, [[j; kind::COUNT]; kind::COUNT], [0.0; 3], &grid);
+        let ham = hamiltonian(order, [[j; kind::COUNT]; kind::COUNT], [0.0; kind::COUNT], &grid);
         prop_assert!(ham.adhesion.uniform_j().is_some());
         let stencil = froth::lattice::Neighborhood::new(order).unwrap();
         let (mut seen, mut walls) = (0u64, 0u64);
@@ -196,7 +196,7 @@ fn straight_interface_energy_is_counted_exactly() {
     let grid = grid_from(&labels, w, h, 2, BoundaryY::Periodic, c.wall_id());
     let mut jm = [[0.0; kind::COUNT]; kind::COUNT];
     jm[1][1] = 1.0;
-    let ham = hamiltonian(5, jm, [0.0; 3], &grid);
+    let ham = hamiltonian(5, jm, [0.0; kind::COUNT], &grid);
     assert_eq!(ham.adhesion.total(&grid, &c), 2.0 * 10.0 * 15.0);
 }
 
@@ -208,8 +208,17 @@ fn wall_pairs_cost_j_wall_on_both_edges() {
     let c = cells(1, 81.0);
     let grid = grid_from(&vec![0; w * h], w, h, 2, BoundaryY::Walls, c.wall_id());
     let mut jm = [[0.0; kind::COUNT]; kind::COUNT];
-    jm[0][2] = 2.5;
-    jm[2][0] = 2.5;
-    let ham = hamiltonian(5, jm, [0.0; 3], &grid);
+    let wall = kind::WALL as usize;
+    jm[0][wall] = 2.5;
+    jm[wall][0] = 2.5;
+    let ham = hamiltonian(5, jm, [0.0; kind::COUNT], &grid);
     assert_eq!(ham.adhesion.total(&grid, &c), 2.5 * 2.0 * 9.0 * 15.0);
+}
+
+/// λ by type: the cavity's and the bubbles', 0 for every other type.
+fn lambdas(cavity: f64, bubble: f64) -> [f64; kind::COUNT] {
+    let mut l = [0.0; kind::COUNT];
+    l[kind::CAVITY as usize] = cavity;
+    l[kind::BUBBLE as usize] = bubble;
+    l
 }

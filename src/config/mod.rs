@@ -3,6 +3,7 @@
 
 mod render;
 pub mod suggest;
+mod types;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -16,6 +17,7 @@ pub use crate::lattice::BoundaryY;
 pub use crate::protocol::{ProtocolConfig, ProtocolKind, Spacing};
 
 pub use render::render_toml;
+pub use types::{CellType, CellTypes, MediumType, TypesConfig};
 
 /// The study's default: 20×20 bubbles of 63 sites (a Voronoi foam), a 35-bubble elliptical
 /// cavity, 9° shear, T = 0.5 and λ = 1 as the regime map's criterion chose them.
@@ -31,6 +33,8 @@ pub struct Config {
     pub output: OutputConfig,
     pub engine: EngineConfig,
     pub analysis: AnalysisConfig,
+    /// Named cell types and their contact matrix; empty: the study's bubbles and cavity.
+    pub types: TypesConfig,
 }
 
 /// How the dynamics is computed, never what it is: every sampler has the same equilibrium.
@@ -270,6 +274,7 @@ impl Default for Config {
             output: OutputConfig::default(),
             engine: EngineConfig::default(),
             analysis: AnalysisConfig::default(),
+            types: TypesConfig::default(),
         }
     }
 }
@@ -536,7 +541,8 @@ impl Config {
 
     /// Checks every value against its allowed range.
     pub fn validate(&self, file: &str) -> Result<()> {
-        validate::validate(self, file)
+        validate::validate(self, file)?;
+        types::validate(self, file)
     }
 
     /// MCS in one shear cycle.

@@ -208,6 +208,85 @@ msd_exclude_boundary = {mx}
         mf = a.msd_from_mcs,
         mx = a.msd_exclude_boundary,
     );
+    if !c.types.cells.is_empty() {
+        s.push_str(&types_section(&c.types));
+    }
+    s
+}
+
+/// The `[types]` table, written only when cell types are declared (the study's preset is
+/// `[model]`'s keys, and its config.toml stays as it was).
+fn types_section(t: &super::TypesConfig) -> String {
+    let pair = |v: [f64; 2]| format!("[{}, {}]", float(v[0]), float(v[1]));
+    let mut s = String::from(
+        r#"
+[types]
+# Cell types (docs/cell_types.md). contact: the symmetric J per unlike neighbour pair over
+# [medium, the types in order]; start: the type the start's cells get.
+"#,
+    );
+    let rows: Vec<String> = t
+        .contact
+        .iter()
+        .map(|row| {
+            let v: Vec<String> = row.iter().map(|&x| float(x)).collect();
+            format!("[{}]", v.join(", "))
+        })
+        .collect();
+    let _ = writeln!(s, "contact = [{}]", rows.join(", "));
+    let _ = writeln!(s, "start = {}", string(&t.start));
+    let m = &t.medium;
+    let _ = write!(
+        s,
+        "
+[types.medium]
+# One cell, the space around the others: no area or perimeter constraint.
+name = {}
+j_wall = {}
+frozen = {}
+force = {}
+",
+        string(&m.name),
+        float(m.j_wall),
+        m.frozen,
+        pair(m.force)
+    );
+    for cell in &t.cells {
+        let _ = write!(
+            s,
+            "
+[[types.cells]]
+name = {}
+# λ·(A − target_area)²; without target_area, foam.bubble_area (or foam.targets' per-cell rule).
+lambda_area = {}
+",
+            string(&cell.name),
+            float(cell.lambda_area)
+        );
+        if let Some(a) = cell.target_area {
+            let _ = writeln!(s, "target_area = {}", float(a));
+        }
+        let _ = write!(
+            s,
+            "# λ_P·(P − target_perimeter)², P the unlike pairs of the cell's sites on the energy's stencil.
+lambda_perimeter = {}
+target_perimeter = {}
+# Kept in one piece; frozen: never changes, never copies (an obstacle).
+connected = {}
+frozen = {}
+# (Fx, Fy): a copy that extends the cell along F lowers H (CompuCell3D's pixel-based external potential, F = −λ).
+force = {}
+# J of each site–wall pair.
+j_wall = {}
+",
+            float(cell.lambda_perimeter),
+            float(cell.target_perimeter),
+            cell.connected,
+            cell.frozen,
+            pair(cell.force),
+            float(cell.j_wall)
+        );
+    }
     s
 }
 

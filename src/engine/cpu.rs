@@ -80,7 +80,7 @@ macro_rules! by_cpu_level {
             let form = $crate::engine::dynamics::form::of(
                 &integer,
                 &self.hamiltonian,
-                self.freeze_cavity,
+                self.any_frozen(),
             );
             #[cfg(target_arch = "x86_64")]
             {

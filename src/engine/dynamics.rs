@@ -6,7 +6,7 @@
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::{Acceptor, MoveStats, Simulation};
-use crate::cells::{kind, CellView};
+use crate::cells::CellView;
 use crate::hamiltonian::{Hamiltonian, IntegerEnergy};
 use crate::lattice::{FastDiv, Geometry};
 
@@ -17,6 +17,8 @@ pub(super) struct Dynamics<'a> {
     kinds: &'a [u8],
     areas: &'a mut [i64],
     targets: &'a [f64],
+    /// Perimeters, kept only while the Hamiltonian has a perimeter term.
+    perimeters: &'a mut [i64],
     hamiltonian: &'a Hamiltonian,
     /// How ΔH is computed, one of [`form`]'s constants (the loops are compiled for one).
     form: u8,
@@ -29,8 +31,12 @@ pub(super) struct Dynamics<'a> {
     pub copy_vectors: &'a [(i32, i32)],
     pub copy_reach: usize,
     wall: u32,
-    freeze_cavity: bool,
+    /// Bit k: no copy may change a site of type k or copy a cell of type k (frozen types,
+    /// and the cavity while it is held, see [`Simulation::freeze_cavity`]).
+    frozen_kinds: u16,
     connectivity: bool,
+    /// Bit k: cells of type k are kept in one piece (while `connectivity` is on).
+    connected_kinds: u16,
     ring: [isize; 8],
     pub rng: Xoshiro256PlusPlus,
     pub stats: MoveStats,
@@ -51,8 +57,8 @@ pub(super) mod form {
     use crate::hamiltonian::{Hamiltonian, IntegerEnergy};
 
     /// The form of `hamiltonian`, `integer` being its integer form if it has one. While the
-    /// cavity is frozen (a few MCS as the foam is prepared) the real form runs: the others do
-    /// not test for it.
+    /// cavity or any type is frozen (the cavity: a few MCS as the foam is prepared) the real
+    /// form runs: the others do not test for it.
     pub fn of(integer: &Option<IntegerEnergy>, hamiltonian: &Hamiltonian, frozen: bool) -> u8 {
         match (integer, hamiltonian.adhesion.square()) {
             _ if frozen => REAL,
@@ -111,8 +117,9 @@ impl Simulation {
     pub(super) fn dynamics(&mut self, integer: Option<IntegerEnergy>) -> Dynamics<'_> {
         let geometry = self.grid.geometry();
         let wall = self.cells.wall_id();
-        let form = form::of(&integer, &self.hamiltonian, self.freeze_cavity);
-        let (kinds, areas, targets) = self.cells.parts_mut();
+        let form = form::of(&integer, &self.hamiltonian, self.any_frozen());
+        let frozen_kinds = self.frozen_kinds_now();
+        let (kinds, areas, targets, perimeters) = self.cells.parts_mut();
         Dynamics {
             ids: self.grid.raw_mut(),
             geometry,
@@ -120,6 +127,7 @@ impl Simulation {
             kinds,
             areas,
             targets,
+            perimeters,
             hamiltonian: &self.hamiltonian,
             form,
             integer: integer.unwrap_or_default(),
@@ -128,8 +136,9 @@ impl Simulation {
             copy_vectors: self.copy_neighborhood.offsets(),
             copy_reach: self.copy_reach,
             wall,
-            freeze_cavity: self.freeze_cavity,
+            frozen_kinds,
             connectivity: self.connectivity,
+            connected_kinds: self.connected_kinds,
             ring: self.ring,
             rng: self.rng.clone(),
             stats: self.stats,
@@ -230,8 +239,8 @@ impl Dynamics<'_> {
             old_ring |= usize::from(id == old) << k;
             new_at_edge |= k % 2 == 0 && id == new;
         }
-        (new_at_edge || self.kinds[new as usize] != kind::BUBBLE)
-            && (self.kinds[old as usize] != kind::BUBBLE || RING_KEEPS_WHOLE[old_ring])
+        let connected = |id: u32| (self.connected_kinds >> self.kinds[id as usize]) & 1 != 0;
+        (new_at_edge || !connected(new)) && (!connected(old) || RING_KEEPS_WHOLE[old_ring])
     }
 
     /// The current id of the site at storage index `idx`, if copying `new` into it is a move
@@ -246,14 +255,16 @@ impl Dynamics<'_> {
         Some(old)
     }
 
-    /// Whether a frozen cavity forbids copying `new` over `old` (only the real form runs with
-    /// a frozen cavity, see [`form::of`]).
+    /// Whether a frozen cavity or type forbids copying `new` over `old` (only the real form
+    /// runs with one, see [`form::of`]).
     #[inline(always)]
     fn frozen<const F: u8>(&self, old: u32, new: u32) -> bool {
         F == form::REAL
-            && self.freeze_cavity
-            && (self.kinds[old as usize] == kind::CAVITY
-                || self.kinds[new as usize] == kind::CAVITY)
+            && self.frozen_kinds != 0
+            && ((self.frozen_kinds >> self.kinds[old as usize])
+                | (self.frozen_kinds >> self.kinds[new as usize]))
+                & 1
+                != 0
     }
 
     /// ΔH of copying `new` into the site at `idx`, currently `old`, in form `F` (which must
@@ -269,6 +280,7 @@ impl Dynamics<'_> {
                     kinds: self.kinds,
                     areas: self.areas,
                     targets: self.targets,
+                    perimeters: self.perimeters,
                 };
                 return Delta::Real(self.hamiltonian.delta_h_in(ids, &cells, idx, old, new));
             }
@@ -296,6 +308,10 @@ impl Dynamics<'_> {
     pub fn apply<const F: u8>(&mut self, idx: usize, old: u32, new: u32, delta: Delta) -> Copied {
         if F != form::REAL {
             self.integer.transfer(old, new);
+        } else if let Some(p) = &self.hamiltonian.perimeter {
+            let (d_old, d_new) = p.changes(&*self.ids, idx, old, new);
+            self.perimeters[old as usize] += d_old;
+            self.perimeters[new as usize] += d_new;
         }
         let (x, y) = self.coordinates(idx);
         if self.geometry.has_ghost_copies(x, y) {

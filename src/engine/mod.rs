@@ -106,6 +106,12 @@ pub struct Simulation {
     /// Refuse copies that would break a bubble in two (see [`dynamics`]'s `keeps_connected`);
     /// the sequential samplers honour it.
     pub connectivity: bool,
+    /// Bit k: while `connectivity` is on, cells of type k are kept in one piece (the bubbles
+    /// by default).
+    pub connected_kinds: u16,
+    /// Bit k: sites of type k never change and cells of type k never copy (obstacles); the
+    /// sequential samplers honour it.
+    pub frozen_kinds: u16,
     /// Storage offsets of the eight sites around a site, in ring order N, NE, E, SE, S, SW,
     /// W, NW.
     ring: [isize; 8],
@@ -120,6 +126,7 @@ impl Simulation {
         seed: u64,
     ) -> Self {
         cells.recount(grid.interior_iter());
+        hamiltonian.recount(&grid, &mut cells);
         let copy_offsets = copy_neighborhood
             .offsets()
             .iter()
@@ -163,6 +170,8 @@ impl Simulation {
             threads: 1,
             pool: None,
             connectivity: false,
+            connected_kinds: 1 << crate::cells::kind::BUBBLE,
+            frozen_kinds: 0,
             ring,
         }
     }
@@ -201,6 +210,7 @@ impl Simulation {
     pub fn resync_energy(&mut self) -> f64 {
         self.skip_state = None;
         self.cells.recount(self.grid.interior_iter());
+        self.hamiltonian.recount(&self.grid, &mut self.cells);
         self.correct_energy()
     }
 
@@ -209,9 +219,21 @@ impl Simulation {
     /// keeps every area, so nothing is recounted, and no copy's ΔH depends on the total, so
     /// the energy is left to be recomputed at the next measurement; the sampler's candidate
     /// pairs moved with the rows and are dropped.
+    /// A perimeter term's perimeters do change with a slide: they are recounted.
     pub fn rows_slid(&mut self) {
         self.skip_state = None;
         self.energy_stale = true;
+        self.hamiltonian.recount(&self.grid, &mut self.cells);
+    }
+
+    /// Whether some copies are forbidden by a frozen type or the held cavity.
+    pub fn any_frozen(&self) -> bool {
+        self.freeze_cavity || self.frozen_kinds != 0
+    }
+
+    /// The frozen types, the cavity's included while it is held.
+    pub(crate) fn frozen_kinds_now(&self) -> u16 {
+        self.frozen_kinds | (u16::from(self.freeze_cavity) << crate::cells::kind::CAVITY)
     }
 
     /// [`run_mcs`](Self::run_mcs) in a strain driven every MCS: `auto` runs naive while the
@@ -320,6 +342,12 @@ impl Simulation {
         let dh = self
             .hamiltonian
             .delta_h(&self.grid, &self.cells, idx, old, new);
+        if let Some(p) = &self.hamiltonian.perimeter {
+            let (d_old, d_new) = p.changes(self.grid.raw(), idx, old, new);
+            let perimeters = self.cells.perimeters_mut();
+            perimeters[old as usize] += d_old;
+            perimeters[new as usize] += d_new;
+        }
         self.grid.set(x, y, new);
         self.cells.transfer(old, new);
         self.energy += dh;

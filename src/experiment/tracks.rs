@@ -106,7 +106,7 @@ impl Tracker {
         let nearest = |c: f64, near: f64, l: f64| c + l * ((near - c) / l).round();
         stats
             .iter()
-            .filter(|s| s.kind == kind::BUBBLE)
+            .filter(|s| kind::is_cell(s.kind))
             .map(|s| {
                 let i = s.id as usize;
                 let (x, y) = match self.position[i] {

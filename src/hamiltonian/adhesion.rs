@@ -20,8 +20,21 @@ pub struct Adhesion {
 }
 
 impl Adhesion {
+    /// The term for the study's two types, the cavity and the bubbles (and the wall).
     pub fn new(
         j: [[f64; kind::COUNT]; kind::COUNT],
+        neighborhood: Neighborhood,
+        grid: &Grid,
+    ) -> Self {
+        Self::with_types(j, &[kind::CAVITY, kind::BUBBLE], neighborhood, grid)
+    }
+
+    /// The term for a lattice whose cells are of the types `used` (the wall's is added):
+    /// the `uniform` fast path applies when J is the same for every pair of them that can
+    /// be unlike (all but medium–medium and wall–wall, each one cell).
+    pub fn with_types(
+        j: [[f64; kind::COUNT]; kind::COUNT],
+        used: &[u8],
         neighborhood: Neighborhood,
         grid: &Grid,
     ) -> Self {
@@ -36,16 +49,19 @@ impl Adhesion {
             .iter()
             .map(|&(dx, dy)| grid.offset(dx, dy))
             .collect();
-        let (c, b, w) = (
-            kind::CAVITY as usize,
-            kind::BUBBLE as usize,
-            kind::WALL as usize,
-        );
-        let jb = j[b][b];
-        let uniform = [j[c][b], j[b][c], j[b][w], j[w][b], j[c][w], j[w][c]]
+        let mut types: Vec<u8> = used.iter().copied().filter(|&k| k != kind::WALL).collect();
+        types.push(kind::WALL);
+        let mut pairs = types
             .iter()
-            .all(|&v| v == jb)
-            .then_some(jb);
+            .flat_map(|&a| types.iter().map(move |&b| (a, b)));
+        let can_be_unlike =
+            |&(a, b): &(u8, u8)| !(a == b && (a == kind::MEDIUM || a == kind::WALL));
+        let first = pairs
+            .clone()
+            .find(can_be_unlike)
+            .map(|(a, b)| j[a as usize][b as usize]);
+        let uniform = first
+            .filter(|&j0| pairs.all(|p| !can_be_unlike(&p) || j[p.0 as usize][p.1 as usize] == j0));
         let square = match (neighborhood.len(), neighborhood.reach()) {
             (8, 1) => Some(3),
             (24, 2) => Some(5),

@@ -1,5 +1,5 @@
 //! The Hamiltonian in integer arithmetic, for the common case where J is the same for every
-//! pair and every J, λ and target area is an integer: ΔH is then an exact integer, computed
+//! pair, every J, λ and target area is an integer and there is no perimeter or force term: ΔH is then an exact integer, computed
 //! from one neighbour count and one packed (λ, A − A_target) record per cell, with no type
 //! lookups and no floating point. It equals the floating-point ΔH exactly (every term is an
 //! integer far below 2⁵³), so the dynamics are the same bit for bit.
@@ -21,6 +21,9 @@ impl IntegerEnergy {
     /// The integer form of `hamiltonian` for the current `cells`, if it has one.
     pub fn new(hamiltonian: &Hamiltonian, cells: &Cells) -> Option<Self> {
         let j = as_int(hamiltonian.adhesion.uniform_j()?)?;
+        if hamiltonian.has_extra_terms() {
+            return None;
+        }
         // Built before every sampler call (once per MCS in the experiment): λ by type first,
         // then one pass over the cells.
         let lambdas: [Option<i32>; kind::COUNT] =

@@ -8,7 +8,7 @@ use crate::config::{Arrangement, Config, InitSource, TargetRule, Targets};
 use crate::engine::Simulation;
 use crate::error::{FrothError, Result};
 use crate::geometry::{rasterise, stencil_pad, CavityOutline};
-use crate::hamiltonian::{Adhesion, AreaConstraint, Hamiltonian};
+use crate::hamiltonian::{Adhesion, AreaConstraint, ExternalForce, Hamiltonian, Perimeter};
 use crate::io::npy::{read_labels, read_values, Labels};
 use crate::io::png_labels::read_png_labels;
 use crate::lattice::{BoundaryY, Grid, Neighborhood};
@@ -19,30 +19,30 @@ use crate::rng::{derive_seed, stream, stream_rng};
 /// Largest relative deviation of a bubble's area from its target accepted after relaxation.
 pub const AREA_TOLERANCE: f64 = 0.05;
 
-/// The energy model of a config, for a given grid.
+/// The energy model of a config, for a given grid: its cell types' (the study's preset:
+/// bubbles and the cavity, from `[model]`).
 pub fn hamiltonian(config: &Config, grid: &Grid) -> Hamiltonian {
-    let m = &config.model;
-    let (c, b, w) = (
-        kind::CAVITY as usize,
-        kind::BUBBLE as usize,
-        kind::WALL as usize,
+    let types = config.cell_types();
+    let neighborhood =
+        Neighborhood::new(config.model.neighbor_order).expect("validated neighbor_order");
+    let perimeter = types.has_perimeter().then(|| {
+        Perimeter::new(
+            types.lambda_perimeter,
+            types.target_perimeter,
+            neighborhood.clone(),
+            grid,
+        )
+    });
+    let force = types
+        .has_force()
+        .then(|| ExternalForce::new(types.force, grid));
+    let mut h = Hamiltonian::new(
+        Adhesion::with_types(types.j, &types.used(), neighborhood, grid),
+        AreaConstraint::new(types.lambda_area),
     );
-    let mut j = [[0.0; kind::COUNT]; kind::COUNT];
-    j[b][b] = m.j_bubble_bubble;
-    j[c][b] = m.j_bubble_cavity;
-    j[b][c] = m.j_bubble_cavity;
-    j[c][w] = m.j_wall;
-    j[w][c] = m.j_wall;
-    j[b][w] = m.j_wall;
-    j[w][b] = m.j_wall;
-    let mut lambda = [0.0; kind::COUNT];
-    lambda[c] = m.lambda_cavity;
-    lambda[b] = m.lambda_bubble;
-    let neighborhood = Neighborhood::new(m.neighbor_order).expect("validated neighbor_order");
-    Hamiltonian {
-        adhesion: Adhesion::new(j, neighborhood, grid),
-        area: AreaConstraint::new(lambda),
-    }
+    h.perimeter = perimeter;
+    h.force = force;
+    h
 }
 
 /// A simulation over `labels` (ids `0..n`; id 0 the cavity/medium, the others bubbles).
@@ -65,9 +65,11 @@ pub fn assemble(
         )));
     }
     let n = (labels.ids.iter().copied().max().unwrap_or(0) as usize + 1).max(n_cells.unwrap_or(0));
-    let mut kinds = vec![kind::BUBBLE; n];
+    let types = config.cell_types();
+    let mut kinds = vec![types.start; n];
     kinds[0] = kind::CAVITY;
-    let mut targets = vec![config.foam.bubble_area as f64; n];
+    let target = types.target_area[types.start as usize].unwrap_or(config.foam.bubble_area as f64);
+    let mut targets = vec![target; n];
     targets[0] = labels.ids.iter().filter(|&&id| id == 0).count() as f64;
     let cells = Cells::new(kinds, targets);
     let mut grid = Grid::new(
@@ -88,7 +90,9 @@ pub fn assemble(
     let mut sim = Simulation::new(grid, cells, ham, copy, seed);
     sim.sampler = config.engine.sampler;
     sim.threads = config.engine.threads;
-    sim.connectivity = config.model.connectivity;
+    sim.connectivity = types.connectivity;
+    sim.connected_kinds = types.connected;
+    sim.frozen_kinds = types.frozen;
     Ok(sim)
 }
 
@@ -222,14 +226,14 @@ fn merge_fragments(sim: &mut Simulation) -> usize {
         let mut changed = 0;
         for i in 0..w * h {
             let id = comps.component_ids[comps.labels[i] as usize];
-            if sim.cells.kind(id) != kind::BUBBLE || largest[id as usize] == Some(comps.labels[i]) {
+            if !kind::is_cell(sim.cells.kind(id)) || largest[id as usize] == Some(comps.labels[i]) {
                 continue;
             }
             let (x, y) = (i % w, i / w);
             let mut best: Option<u32> = None;
             for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
                 let nb = sim.grid.neighbor(x, y, dx, dy);
-                if nb != id && nb != sim.cells.wall_id() && sim.cells.kind(nb) == kind::BUBBLE {
+                if nb != id && nb != sim.cells.wall_id() && kind::is_cell(sim.cells.kind(nb)) {
                     best = Some(nb);
                     break;
                 }
@@ -308,7 +312,7 @@ fn settled(mut sim: Simulation) -> Simulation {
 
 /// Sets every bubble's target area by `foam.targets` (uniform ones are already set).
 fn apply_targets(sim: &mut Simulation, config: &Config) -> Result<()> {
-    let bubbles: Vec<u32> = sim.cells.ids_of_kind(kind::BUBBLE).collect();
+    let bubbles: Vec<u32> = sim.cells.cell_ids().collect();
     match &config.foam.targets {
         Targets::Rule(TargetRule::Uniform) => return Ok(()),
         Targets::Rule(TargetRule::AsSeeded) => {

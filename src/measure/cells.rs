@@ -2,7 +2,7 @@
 
 use super::connectivity::pieces;
 use super::shape::MomentAccumulator;
-use crate::cells::{kind, Cells};
+use crate::cells::Cells;
 use crate::lattice::{BoundaryY, Grid};
 
 /// One row of `cells_<mcs>.csv`.
@@ -98,7 +98,7 @@ pub fn foam_health(grid: &Grid, cells: &Cells) -> FoamHealth {
     let mut fragmented = 0;
     let mut total = 0i64;
     let mut max_dev: f64 = 0.0;
-    for id in cells.ids_of_kind(kind::BUBBLE) {
+    for id in cells.cell_ids() {
         let a = cells.area(id);
         if a == 0 {
             continue;

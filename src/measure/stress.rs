@@ -136,7 +136,7 @@ impl Corners<'_> {
         a != b
             && a != self.wall
             && b != self.wall
-            && (self.cells.kind(a) == kind::BUBBLE || self.cells.kind(b) == kind::BUBBLE)
+            && (kind::is_cell(self.cells.kind(a)) || kind::is_cell(self.cells.kind(b)))
     }
 
     /// The index of dual edge `d` of corner (cx, r), the same from both its corners.
@@ -259,7 +259,7 @@ fn chords(grid: &Grid, cells: &Cells, cavity_weight: f64) -> (Vec<(f64, f64, f64
         return (out, skipped);
     }
     let weight = |a: u32, b: u32| {
-        if cells.kind(a) == kind::BUBBLE && cells.kind(b) == kind::BUBBLE {
+        if kind::is_cell(cells.kind(a)) && kind::is_cell(cells.kind(b)) {
             1.0
         } else {
             cavity_weight

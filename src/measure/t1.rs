@@ -15,13 +15,13 @@ pub fn contact_pairs(grid: &Grid, cells: &Cells) -> Vec<(u32, u32)> {
     for y in 0..h {
         for x in 0..w {
             let a = grid.get(x, y);
-            if cells.kind(a) != kind::BUBBLE {
+            if !kind::is_cell(cells.kind(a)) {
                 continue;
             }
             // Beyond the top row the neighbour is the wall id (walls) or wraps (periodic).
             for (dx, dy) in [(1, 0), (0, 1)] {
                 let b = grid.neighbor(x, y, dx, dy);
-                if b != a && b != cells.wall_id() && cells.kind(b) == kind::BUBBLE {
+                if b != a && b != cells.wall_id() && kind::is_cell(cells.kind(b)) {
                     pairs.push((a.min(b), a.max(b)));
                 }
             }

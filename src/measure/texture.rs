@@ -123,7 +123,7 @@ pub fn texture_of(
     for (a, nbs) in t.neighbours.iter().enumerate() {
         let Some(ca) = centre[a] else { continue };
         for &b in nbs.iter().filter(|&&b| b as usize > a) {
-            if cells.kind(b) != kind::BUBBLE {
+            if !kind::is_cell(cells.kind(b)) {
                 continue;
             }
             let Some(cb) = centre[b as usize] else {

@@ -50,7 +50,7 @@ pub fn topology(grid: &Grid, cells: &Cells) -> Topology {
                 continue;
             }
             area[id as usize] += 1;
-            if cells.kind(id) != kind::BUBBLE {
+            if !kind::is_cell(cells.kind(id)) {
                 continue;
             }
             for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
@@ -58,7 +58,7 @@ pub fn topology(grid: &Grid, cells: &Cells) -> Topology {
                 if nb == id {
                     continue;
                 }
-                if nb == wall || cells.kind(nb) != kind::BUBBLE {
+                if nb == wall || !kind::is_cell(cells.kind(nb)) {
                     boundary[id as usize] = true;
                 } else {
                     neighbours[id as usize].push(nb);

@@ -95,7 +95,7 @@ pub fn sides_picture(config: &Config, labels: &Labels, scale: usize) -> Result<R
     let (grid, cells, t) = topology_of(config, labels)?;
     let bulk: std::collections::HashSet<u32> = t.bulk().into_iter().collect();
     let (width, height, pixels) = render_rgb_with(&grid, scale, &|id| {
-        if cells.kind(id) != kind::BUBBLE {
+        if !kind::is_cell(cells.kind(id)) {
             CAVITY_DARK
         } else if bulk.contains(&id) {
             side_colour(t.sides(id))

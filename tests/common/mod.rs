@@ -31,17 +31,17 @@ pub fn grid_from(labels: &[u32], w: usize, h: usize, pad: usize, by: BoundaryY, 
     g
 }
 
-/// A Hamiltonian with J and λ given per type pair (cavity 0, bubble 1, wall 2).
+/// A Hamiltonian with J and λ given per type pair (cavity 0, bubble 1, wall `kind::WALL`).
 pub fn hamiltonian(
     order: usize,
     j: [[f64; kind::COUNT]; kind::COUNT],
     lambda: [f64; kind::COUNT],
     grid: &Grid,
 ) -> Hamiltonian {
-    Hamiltonian {
-        adhesion: Adhesion::new(j, Neighborhood::new(order).unwrap(), grid),
-        area: AreaConstraint::new(lambda),
-    }
+    Hamiltonian::new(
+        Adhesion::new(j, Neighborhood::new(order).unwrap(), grid),
+        AreaConstraint::new(lambda),
+    )
 }
 
 /// Cells table for ids `0..n`: id 0 the cavity, the rest bubbles, all with the given target.
