@@ -554,3 +554,26 @@ fn a_lone_cell_drifts_along_the_force_linearly_in_f() {
         2.0 * s1
     );
 }
+
+#[test]
+fn a_types_run_stopped_after_every_mcs_and_resumed_ends_identical() {
+    // The start's type has a perimeter constraint and a force: the perimeters kept through
+    // the dynamics are recounted on every resume, and must give the same run.
+    let mut cfg = types_config();
+    cfg.types.start = "B".into();
+    cfg.types.cells[1].lambda_perimeter = 0.002;
+    cfg.types.cells[1].target_perimeter = 150.0;
+    cfg.protocol.cycles = 1;
+    cfg.protocol.hot_mcs = 6;
+    cfg.protocol.cold_mcs = 4;
+    cfg.validate("test").unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let (sessions, _) = common::run_whole_and_stopped_after_every_mcs(&cfg, tmp.path());
+    assert!(sessions > 30, "{sessions} sessions");
+    let (whole, split) = (tmp.path().join("whole"), tmp.path().join("split"));
+    for file in ["timeseries.csv", "summary.json", "snapshots/lattice_40.npy"] {
+        let a = std::fs::read(whole.join(file)).unwrap();
+        let b = std::fs::read(split.join(file)).unwrap();
+        assert!(a == b, "{file} differs");
+    }
+}
