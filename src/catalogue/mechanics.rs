@@ -3,7 +3,7 @@
 //! - `rheology` (a run that was sheared): the shear stress along the strain σ = −σxy against
 //!   the strain, with the summary's elastic line and plateau; the T1 events beside it; the
 //!   statistical elastic strain −U_xy and the normal stress difference σxx − σyy against the
-//!   strain; the strain against MCS;
+//!   strain; the strain against MCS (unless the timeseries has it: a stage protocol);
 //! - `diffusion` (a run with `msd.csv`): the bubbles' mean squared non-affine displacement
 //!   against MCS on log–log axes, with the summary's fitted line a + 4·D·t.
 
@@ -17,7 +17,8 @@ pub fn sheared(rows: &[Row]) -> bool {
     rows.iter().any(|r| r.strain != 0.0) && rows.iter().any(|r| r.stress_xy.is_finite())
 }
 
-pub fn rheology_figure(rows: &[Row], summary: Option<&Summary>) -> Figure {
+/// The rheology figure; `strain_panel`: with the strain against MCS as its last panel.
+pub fn rheology_figure(rows: &[Row], summary: Option<&Summary>, strain_panel: bool) -> Figure {
     let along = |f: &dyn Fn(&Row) -> f64| -> Vec<(f64, f64, f64)> {
         rows.iter()
             .filter(|r| r.stress_xy.is_finite())
@@ -68,7 +69,7 @@ pub fn rheology_figure(rows: &[Row], summary: Option<&Summary>) -> Figure {
             (w[1].strain, w[1].t1 as f64 / dt, f64::NAN)
         })
         .collect();
-    Figure {
+    let mut figure = Figure {
         panels: vec![
             chart(
                 "Shear stress against strain",
@@ -99,23 +100,26 @@ pub fn rheology_figure(rows: &[Row], summary: Option<&Summary>) -> Figure {
                     4,
                 )],
             ),
-            chart(
-                "Strain",
-                "MCS",
-                "γ",
-                vec![series(
-                    "",
-                    rows.iter()
-                        .map(|r| (r.mcs as f64, r.strain, f64::NAN))
-                        .collect(),
-                    Style::Line,
-                    6,
-                )],
-            ),
         ],
         columns: 3,
         panel_size: (560, 400),
+    };
+    if strain_panel {
+        figure.panels.push(chart(
+            "Strain",
+            "MCS",
+            "γ",
+            vec![series(
+                "",
+                rows.iter()
+                    .map(|r| (r.mcs as f64, r.strain, f64::NAN))
+                    .collect(),
+                Style::Line,
+                6,
+            )],
+        ));
     }
+    figure
 }
 
 pub fn diffusion_figure(msd: &[MsdPoint], summary: Option<&Summary>) -> Figure {

@@ -174,7 +174,12 @@ pub fn of_rows(config: &Config, rows: &[Row], summary: Option<&Summary>) -> Cata
         c.figures.push(charts(
             "rheology",
             "Rheology",
-            super::mechanics::rheology_figure(rows, summary),
+            super::mechanics::rheology_figure(
+                rows,
+                summary,
+                // A stage protocol's timeseries has the strain against MCS already.
+                config.protocol.kind != crate::config::ProtocolKind::Stages,
+            ),
         ));
     }
     c
