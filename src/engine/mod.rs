@@ -127,11 +127,7 @@ impl Simulation {
     ) -> Self {
         cells.recount(grid.interior_iter());
         hamiltonian.recount(&grid, &mut cells);
-        let copy_offsets = copy_neighborhood
-            .offsets()
-            .iter()
-            .map(|&(dx, dy)| grid.offset(dx, dy))
-            .collect();
+        let copy_offsets = grid.storage_offsets(&copy_neighborhood);
         let copy_reach = copy_neighborhood.reach();
         let copy_shift = copy_neighborhood.len().next_power_of_two().trailing_zeros();
         let width_div = FastDiv::new(grid.width());

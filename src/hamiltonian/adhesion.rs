@@ -44,11 +44,7 @@ impl Adhesion {
             grid.pad() >= neighborhood.reach(),
             "grid padding shallower than the stencil"
         );
-        let offsets = neighborhood
-            .offsets()
-            .iter()
-            .map(|&(dx, dy)| grid.offset(dx, dy))
-            .collect();
+        let offsets = grid.storage_offsets(&neighborhood);
         let mut types: Vec<u8> = used.iter().copied().filter(|&k| k != kind::WALL).collect();
         types.push(kind::WALL);
         let mut pairs = types

@@ -26,11 +26,7 @@ impl Perimeter {
             grid.pad() >= neighborhood.reach(),
             "grid padding shallower than the stencil"
         );
-        let offsets = neighborhood
-            .offsets()
-            .iter()
-            .map(|&(dx, dy)| grid.offset(dx, dy))
-            .collect();
+        let offsets = grid.storage_offsets(&neighborhood);
         Self {
             lambda,
             target,
@@ -93,11 +89,7 @@ impl Perimeter {
 
     /// Every cell's perimeter counted from the lattice (the wall's left 0).
     pub fn count(neighborhood: &Neighborhood, grid: &Grid, n_ids: usize) -> Vec<i64> {
-        let offsets: Vec<isize> = neighborhood
-            .offsets()
-            .iter()
-            .map(|&(dx, dy)| grid.offset(dx, dy))
-            .collect();
+        let offsets = grid.storage_offsets(neighborhood);
         let raw = grid.raw();
         let mut perimeters = vec![0i64; n_ids];
         for y in 0..grid.height() {

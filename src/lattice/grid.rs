@@ -195,6 +195,15 @@ impl Grid {
         dy as isize * self.stride as isize + dx as isize
     }
 
+    /// The storage offsets of every vector of `stencil`, in its order.
+    pub fn storage_offsets(&self, stencil: &super::Neighborhood) -> Vec<isize> {
+        stencil
+            .offsets()
+            .iter()
+            .map(|&(dx, dy)| self.offset(dx, dy))
+            .collect()
+    }
+
     #[inline(always)]
     pub fn get(&self, x: usize, y: usize) -> u32 {
         self.ids[self.index(x, y)]
