@@ -61,13 +61,11 @@ pub fn foam_figure(
     if held.is_none() {
         a_series.extend(growth(&a_points, "Ā", 1));
     }
-    let mut n_chart = chart("Bubbles N(t)", "MCS", "N", n_series);
-    let mut a_chart = chart("Mean area Ā(t)", "MCS", "sites", a_series);
-    for c in [&mut n_chart, &mut a_chart] {
-        c.log_x = true;
-        c.log_y = true;
-    }
-    let mut mu2 = chart(
+    // The axes are the data's (`Chart::with_axes_from_data`, applied to every panel of the
+    // catalogue): log–log for N(t) and Ā(t) at geometric times.
+    let n_chart = chart("Bubbles N(t)", "MCS", "N", n_series);
+    let a_chart = chart("Mean area Ā(t)", "MCS", "sites", a_series);
+    let mu2 = chart(
         "Second moment of p(n)",
         "MCS",
         "μ₂",
@@ -80,7 +78,6 @@ pub fn foam_figure(
             3,
         )],
     );
-    mu2.log_x = true;
 
     let picks = three(snapshots.len());
     let mut pn = Vec::new();

@@ -66,21 +66,21 @@ pub fn timeseries_figure(config: &Config, rows: &[Row], summary: Option<&Summary
         ));
     }
     if config.protocol.kind == ProtocolKind::Coarsening {
-        // Coarsening spans decades: log–log, MCS 0 left out, T1s as a rate since the
-        // measurements are spaced unevenly.
+        // Coarsening spans decades (the axes follow the data, `Chart::with_axes_from_data`):
+        // MCS 0 left out, T1s as a rate since the measurements are spaced unevenly.
         let later = |f: &dyn Fn(&Row, &Row) -> f64| -> Vec<(f64, f64, f64)> {
             rows.windows(2)
                 .map(|w| (t(&w[1]), f(&w[0], &w[1]), f64::NAN))
                 .filter(|p| p.1 > 0.0)
                 .collect()
         };
-        let mut energy = chart(
+        panels.push(chart(
             "Energy (recomputed)",
             "MCS",
             "H",
             vec![series("", later(&|_, r| r.energy), Style::LineMarkers, 4)],
-        );
-        let mut t1 = chart(
+        ));
+        panels.push(chart(
             "T1 rate between measurements",
             "MCS",
             "bubble pairs / MCS",
@@ -90,12 +90,7 @@ pub fn timeseries_figure(config: &Config, rows: &[Row], summary: Option<&Summary
                 Style::LineMarkers,
                 5,
             )],
-        );
-        for c in [&mut energy, &mut t1] {
-            (c.log_x, c.log_y) = (true, true);
-        }
-        panels.push(energy);
-        panels.push(t1);
+        ));
         panels.push(chart(
             "Acceptance between measurements",
             "MCS",
@@ -107,9 +102,6 @@ pub fn timeseries_figure(config: &Config, rows: &[Row], summary: Option<&Summary
                 6,
             )],
         ));
-        if let Some(c) = panels.last_mut() {
-            c.log_x = true;
-        }
     } else {
         panels.push(chart(
             "Energy (recomputed)",
