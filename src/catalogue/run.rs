@@ -11,6 +11,7 @@ use crate::experiment::diffusion::MsdPoint;
 use crate::experiment::foam::{foam_rows, snapshot_lattices};
 use crate::experiment::output::{is_complete, read_summary, read_whole_rows};
 use crate::experiment::{Row, Summary};
+use crate::io::npy::Labels;
 
 /// What a run directory holds, read once.
 #[derive(Debug, Clone)]
@@ -188,6 +189,17 @@ pub fn of_rows(config: &Config, rows: &[Row], summary: Option<&Summary>) -> Cata
 /// The catalogue of the run in `files`. The foam's statistics are measured on its snapshot
 /// lattices (read from disk here).
 pub fn of_run(files: &RunFiles) -> Result<Catalogue> {
+    let snapshots = if files.snapshot_mcs.len() >= 2 {
+        snapshot_lattices(&files.root)?
+    } else {
+        Vec::new()
+    };
+    of_run_with(files, &snapshots)
+}
+
+/// [`of_run`] with the run's snapshot lattices already read (every one of them, in order), for
+/// a caller that needs them too.
+pub fn of_run_with(files: &RunFiles, snapshots: &[(u64, Labels)]) -> Result<Catalogue> {
     let mut c = of_rows(&files.config, &files.rows, files.summary.as_ref());
     if files.msd.len() >= 2 {
         c.figures.push(charts(
@@ -204,12 +216,11 @@ pub fn of_run(files: &RunFiles) -> Result<Catalogue> {
             .notes
             .push("this run has one snapshot: the foam's statistics over time need two".into()),
         _ => {
-            let snapshots = snapshot_lattices(&files.root)?;
-            let foam = foam_rows(&files.config, &snapshots)?;
+            let foam = foam_rows(&files.config, snapshots)?;
             c.figures.push(charts(
                 "foam",
                 "Foam statistics",
-                super::foam::foam_figure(&files.config, &snapshots, &foam)?,
+                super::foam::foam_figure(&files.config, snapshots, &foam)?,
             ));
         }
     }

@@ -17,8 +17,8 @@ use super::chart::Figure;
 use super::foam::{write_gif, write_panels, Rgb};
 use super::{ensure_font, FAMILY};
 use crate::catalogue::foam::{three, topology_of};
-use crate::catalogue::sweep::is_sweep;
-use crate::catalogue::{Colouring, Content};
+use crate::catalogue::sweep::{is_sweep, of_sweep, Groups};
+use crate::catalogue::{run, Colouring, Content, RunFiles};
 use crate::cells::kind;
 use crate::config::Config;
 use crate::error::{FrothError, Result};
@@ -36,7 +36,21 @@ pub fn plot_run(root: &Path, out: &Path) -> Result<Vec<PathBuf>> {
                 .into(),
         });
     }
-    let catalogue = crate::catalogue::of_dir(root)?;
+    // A run's snapshot lattices are read once, for its foam figure and its pictures alike.
+    let (catalogue, read) = if root.join("config.toml").is_file() {
+        let files = RunFiles::read(root)?;
+        let snapshots = if files.snapshot_mcs.is_empty() {
+            Vec::new()
+        } else {
+            snapshot_lattices(root)?
+        };
+        (
+            run::of_run_with(&files, &snapshots)?,
+            Some((files, snapshots)),
+        )
+    } else {
+        (of_sweep(&Groups::read(root)?), None)
+    };
     std::fs::create_dir_all(out)
         .map_err(|e| FrothError::io(format!("cannot create {}", out.display()), e))?;
     let mut files = Vec::new();
@@ -56,12 +70,12 @@ pub fn plot_run(root: &Path, out: &Path) -> Result<Vec<PathBuf>> {
             Content::Pictures(colouring) => pictures.push((entry.name, *colouring)),
         }
     }
-    if !pictures.is_empty() {
-        let config = Config::from_file(&root.join("config.toml"))?;
-        let snapshots = snapshot_lattices(root)?;
+    if let Some((run_files, snapshots)) = &read {
         for (name, colouring) in pictures {
             match colouring {
-                Colouring::Sides => files.extend(side_pictures(&config, &snapshots, out, name)?),
+                Colouring::Sides => {
+                    files.extend(side_pictures(&run_files.config, snapshots, out, name)?);
+                }
                 // The player's other colourings have no picture file of their own.
                 Colouring::Bubble | Colouring::Area => {}
             }
