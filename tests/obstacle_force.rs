@@ -258,3 +258,38 @@ fn set_and_sweeps_address_an_obstacle_by_its_index() {
     );
     assert!(!tmp.path().join("bad").exists(), "nothing written");
 }
+
+#[test]
+fn the_foam_statistics_of_a_channel_leave_the_obstacle_out() {
+    // The obstacle is one frozen cell of 201 sites among 40-site bubbles: counted as a bubble
+    // it would add one to N, lift ⟨A⟩ and the area moment ratio, and give its neighbours a
+    // bubble neighbour with some 20 sides.
+    let config = channel(1, 0.0);
+    let exp = Experiment::new(&config).expect("the channel's foam");
+    let (w, h) = (exp.sim.grid.width(), exp.sim.grid.height());
+    let lattice = froth::io::npy::Labels {
+        width: w,
+        height: h,
+        ids: labels(w, h, |x, y| exp.sim.grid.get(x, y)),
+    };
+    let kinds = exp.sim.cells.kinds();
+    let obstacle_type = kinds.iter().copied().max().unwrap_or(0);
+    let bubbles: Vec<f64> = (1..kinds.len())
+        .filter(|&id| kinds[id] == 1 && exp.sim.cells.area(id as u32) > 0)
+        .map(|id| exp.sim.cells.area(id as u32) as f64)
+        .collect();
+    assert!(
+        kinds.iter().any(|&k| k == obstacle_type && k != 1),
+        "the start holds the obstacle"
+    );
+    let rows =
+        froth::experiment::foam::foam_rows(&config, &[(0, lattice.clone())], Some(kinds)).unwrap();
+    assert_eq!(rows[0].bubbles, bubbles.len(), "N counts the bubbles only");
+    let mean = bubbles.iter().sum::<f64>() / bubbles.len() as f64;
+    assert!((rows[0].mean_area.unwrap() - mean).abs() < 1e-9);
+    // Without the types every non-medium cell is a bubble: the obstacle comes back.
+    let untyped = froth::experiment::foam::foam_rows(&config, &[(0, lattice)], None).unwrap();
+    assert_eq!(untyped[0].bubbles, bubbles.len() + 1);
+    // The obstacle's neighbours touch a non-bubble: they leave the bulk.
+    assert!(rows[0].bulk_bubbles < untyped[0].bulk_bubbles);
+}

@@ -130,7 +130,7 @@ fn side_pictures_colour_bubbles_by_their_measured_sides() {
     let (_, labels) = snapshots.last().unwrap();
     let sim = froth::init::assemble(&cfg, labels, None, 0).unwrap();
     let t = topology(&sim.grid, &sim.cells);
-    let picture = sides_picture(&cfg, labels, 1).unwrap();
+    let picture = sides_picture(&cfg, None, labels, 1).unwrap();
     assert_eq!(
         (picture.width, picture.height),
         (labels.width, labels.height)

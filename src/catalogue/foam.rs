@@ -3,15 +3,13 @@
 //! snapshots, Lewis's and the Aboav–Weaire law at the last.
 
 use super::chart::{chart, series, Chart, Figure, Series, Style};
-use crate::cells::Cells;
 use crate::config::Config;
 use crate::error::Result;
 use crate::experiment::foam::{
-    area_of, bulk_bubbles, no_growth_law, FoamRow, VON_NEUMANN_MIN_AREA,
+    area_of, bulk_bubbles, no_growth_law, topology_of, FoamRow, VON_NEUMANN_MIN_AREA,
 };
 use crate::io::npy::Labels;
-use crate::lattice::Grid;
-use crate::measure::topology::{aboav_weaire, late_growth, lewis, topology, von_neumann, Topology};
+use crate::measure::topology::{aboav_weaire, late_growth, lewis, von_neumann};
 
 /// [`late_growth`] as a line to draw, labelled with its exponent.
 fn growth(points: &[(f64, f64)], what: &str, color: usize) -> Option<Series> {
@@ -28,16 +26,11 @@ fn growth(points: &[(f64, f64)], what: &str, color: usize) -> Option<Series> {
     ))
 }
 
-pub fn topology_of(config: &Config, labels: &Labels) -> Result<(Grid, Cells, Topology)> {
-    let sim = crate::init::assemble(config, labels, None, 0)?;
-    let t = topology(&sim.grid, &sim.cells);
-    Ok((sim.grid, sim.cells, t))
-}
-
 pub fn foam_figure(
     config: &Config,
     snapshots: &[(u64, Labels)],
     foam: &[FoamRow],
+    cell_types: Option<&[u8]>,
 ) -> Result<Figure> {
     let t = |r: &FoamRow| r.mcs as f64;
     // Held areas: no growth law is drawn, and the von Neumann panel says why.
@@ -104,8 +97,8 @@ pub fn foam_figure(
     }
 
     let last = snapshots.len() - 1;
-    let (_, _, t1) = topology_of(config, &snapshots[last].1)?;
-    let (_, _, t0) = topology_of(config, &snapshots[last - 1].1)?;
+    let (_, _, t1) = topology_of(config, &snapshots[last].1, cell_types)?;
+    let (_, _, t0) = topology_of(config, &snapshots[last - 1].1, cell_types)?;
     let dt = (snapshots[last].0 - snapshots[last - 1].0) as f64;
     let before = bulk_bubbles(&t0);
     let after = |id: u32| area_of(&t1, id);

@@ -278,11 +278,12 @@ pub fn of_run_with(files: &RunFiles, snapshots: &[(u64, Labels)]) -> Result<Cata
             .notes
             .push("this run has one snapshot: the foam's statistics over time need two".into()),
         _ => {
-            let foam = foam_rows(&files.config, snapshots)?;
+            let cell_types = files.types.as_ref().map(|t| t.cells.as_slice());
+            let foam = foam_rows(&files.config, snapshots, cell_types)?;
             c.figures.push(charts(
                 "foam",
                 "Foam statistics",
-                super::foam::foam_figure(&files.config, snapshots, &foam)?,
+                super::foam::foam_figure(&files.config, snapshots, &foam, cell_types)?,
             ));
         }
     }

@@ -7,10 +7,13 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use crate::cells::{kind, Cells};
 use crate::config::Config;
 use crate::error::{FrothError, Result};
+use crate::io::cell_types;
 use crate::io::npy::{read_labels, Labels};
 use crate::io::{csv_bytes, write_atomic};
+use crate::lattice::Grid;
 use crate::measure::topology::{
     aboav_weaire, late_growth, side_stats, topology, von_neumann_fit, von_neumann_points, Growth,
     Topology, VonNeumann,
@@ -79,14 +82,36 @@ fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
 }
 
-fn topology_of(config: &Config, labels: &Labels) -> Result<Topology> {
-    let sim = crate::init::assemble(config, labels, None, 0)?;
-    Ok(topology(&sim.grid, &sim.cells))
+/// The bubble topology of one snapshot. `cell_types` (a typed run's `cell_types.npy`, by id)
+/// tells the cells of frozen types — obstacles — from bubbles: they are no bubbles, and a
+/// bubble touching one is a boundary bubble, as one touching the medium is. Without it every
+/// cell but the medium is a bubble.
+pub fn topology_of(
+    config: &Config,
+    labels: &Labels,
+    cell_types: Option<&[u8]>,
+) -> Result<(Grid, Cells, Topology)> {
+    let mut sim = crate::init::assemble(config, labels, None, 0)?;
+    if let Some(types) = cell_types {
+        let frozen = config.cell_types().frozen;
+        for id in sim.cells.cell_ids().collect::<Vec<_>>() {
+            let t = types.get(id as usize).copied().unwrap_or(0);
+            if frozen & (1 << t) != 0 {
+                sim.cells.set_kind(id, kind::MEDIUM);
+            }
+        }
+    }
+    let t = topology(&sim.grid, &sim.cells);
+    Ok((sim.grid, sim.cells, t))
 }
 
 /// The rows for snapshots (MCS, lattice) in increasing MCS.
-pub fn foam_rows(config: &Config, snapshots: &[(u64, Labels)]) -> Result<Vec<FoamRow>> {
-    Ok(foam_analysis(config, snapshots)?.0)
+pub fn foam_rows(
+    config: &Config,
+    snapshots: &[(u64, Labels)],
+    cell_types: Option<&[u8]>,
+) -> Result<Vec<FoamRow>> {
+    Ok(foam_analysis(config, snapshots, cell_types)?.0)
 }
 
 /// The foam's statistics over a whole run, for `summary.json`: first and last counts and
@@ -148,8 +173,13 @@ impl FoamSummary {
 pub fn foam_analysis(
     config: &Config,
     snapshots: &[(u64, Labels)],
+    cell_types: Option<&[u8]>,
 ) -> Result<(Vec<FoamRow>, Option<FoamSummary>)> {
-    analyse(config, snapshots.iter().map(|(mcs, l)| Ok((*mcs, l))))
+    analyse(
+        config,
+        snapshots.iter().map(|(mcs, l)| Ok((*mcs, l))),
+        cell_types,
+    )
 }
 
 /// [`foam_analysis`] over snapshots given one at a time in increasing MCS, so that only one
@@ -157,6 +187,7 @@ pub fn foam_analysis(
 fn analyse<L: std::borrow::Borrow<Labels>>(
     config: &Config,
     snapshots: impl Iterator<Item = Result<(u64, L)>>,
+    cell_types: Option<&[u8]>,
 ) -> Result<(Vec<FoamRow>, Option<FoamSummary>)> {
     let mut rows = Vec::new();
     let mut previous: Option<(u64, Topology)> = None;
@@ -164,12 +195,13 @@ fn analyse<L: std::borrow::Borrow<Labels>>(
     let mut excluded = 0;
     for snapshot in snapshots {
         let (mcs, labels) = snapshot?;
-        let t = topology_of(config, labels.borrow())?;
-        // A snapshot's id 0 is the cavity/medium, every other id a bubble.
-        let live: Vec<f64> = t.area[1..]
+        let (_, cells, t) = topology_of(config, labels.borrow(), cell_types)?;
+        let live: Vec<f64> = t
+            .area
             .iter()
-            .filter(|&&a| a > 0)
-            .map(|&a| a as f64)
+            .enumerate()
+            .filter(|&(id, &a)| a > 0 && kind::is_cell(cells.kind(id as u32)))
+            .map(|(_, &a)| a as f64)
             .collect();
         let bulk = t.bulk();
         let sides: Vec<u32> = bulk.iter().map(|&i| t.sides(i)).collect();
@@ -275,7 +307,16 @@ pub fn write(root: &Path, config: &Config) -> Result<Option<FoamSummary>> {
     let lattices = snapshot_files(root)?
         .into_iter()
         .map(|(mcs, p)| Ok((mcs, read_labels(&p)?)));
-    let (rows, summary) = analyse(config, lattices)?;
+    let types_file = root.join(cell_types::FILE_NAME);
+    let types = if config.types.cells.is_empty() || !types_file.is_file() {
+        None
+    } else {
+        Some(cell_types::read_cell_types(
+            &types_file,
+            config.types.cells.len(),
+        )?)
+    };
+    let (rows, summary) = analyse(config, lattices, types.as_deref())?;
     write_atomic(&root.join("foam.csv"), &csv_bytes(&rows)?)?;
     Ok(summary)
 }

@@ -18,14 +18,14 @@ use plotters::prelude::*;
 use super::chart::Figure;
 use super::foam::{write_gif, write_panels, Rgb};
 use super::{ensure_font, FAMILY};
-use crate::catalogue::foam::{three, topology_of};
+use crate::catalogue::foam::three;
 use crate::catalogue::sweep::{is_sweep, of_sweep, Groups};
 use crate::catalogue::types::CellTypeKey;
 use crate::catalogue::{run, Colouring, Content, RunFiles};
 use crate::cells::kind;
 use crate::config::Config;
 use crate::error::{FrothError, Result};
-use crate::experiment::foam::snapshot_lattices;
+use crate::experiment::foam::{snapshot_lattices, topology_of};
 use crate::io::image::render_rgb_with;
 use crate::io::npy::Labels;
 use crate::io::write_atomic;
@@ -87,7 +87,8 @@ pub fn plot_run(root: &Path, out: &Path) -> Result<Vec<PathBuf>> {
             match colouring {
                 Colouring::Sides => {
                     let config = &run_files.config;
-                    let draw = |labels: &Labels, scale| sides_picture(config, labels, scale);
+                    let types = run_files.types.as_ref().map(|t| t.cells.as_slice());
+                    let draw = |labels: &Labels, scale| sides_picture(config, types, labels, scale);
                     let key = ("Sides", &side_key as &dyn Fn(usize) -> Result<Rgb>);
                     files.extend(snapshot_pictures(snapshots, out, name, &draw, key)?);
                 }
@@ -130,8 +131,13 @@ pub fn side_colour(n: u32) -> [u8; 3] {
 
 /// The foam of `labels` coloured by number of sides, `scale` pixels per site (walls between
 /// cells drawn dark when `scale` > 1).
-pub fn sides_picture(config: &Config, labels: &Labels, scale: usize) -> Result<Rgb> {
-    let (grid, cells, t) = topology_of(config, labels)?;
+pub fn sides_picture(
+    config: &Config,
+    cell_types: Option<&[u8]>,
+    labels: &Labels,
+    scale: usize,
+) -> Result<Rgb> {
+    let (grid, cells, t) = topology_of(config, labels, cell_types)?;
     let bulk: std::collections::HashSet<u32> = t.bulk().into_iter().collect();
     let (width, height, pixels) = render_rgb_with(&grid, scale, &|id| {
         if !kind::is_cell(cells.kind(id)) {
