@@ -355,7 +355,7 @@ fn an_aggregate_is_an_ellipse_of_the_requested_cells_in_the_medium() {
                 assert!(off.abs() < 2.0, "{what}: major axis at {major}°");
             }
             // Healed: every cell whole and within 5 % of its target.
-            let health = froth::measure::foam_health(&sim.grid, &sim.cells);
+            let health = froth::measure::foam_health(&sim.grid, &sim.cells, sim.frozen_kinds);
             assert_eq!(health.bubbles_fragmented, 0, "{what}");
             assert!(health.max_area_deviation <= 0.05, "{what}: {health:?}");
         }

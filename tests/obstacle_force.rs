@@ -285,6 +285,12 @@ fn the_foam_statistics_of_a_channel_leave_the_obstacle_out() {
     let rows =
         froth::experiment::foam::foam_rows(&config, &[(0, lattice.clone())], Some(kinds)).unwrap();
     assert_eq!(rows[0].bubbles, bubbles.len(), "N counts the bubbles only");
+    let health = froth::measure::foam_health(&exp.sim.grid, &exp.sim.cells, exp.sim.frozen_kinds);
+    assert_eq!(
+        health.bubbles_alive,
+        bubbles.len(),
+        "so does the timeseries"
+    );
     let mean = bubbles.iter().sum::<f64>() / bubbles.len() as f64;
     assert!((rows[0].mean_area.unwrap() - mean).abs() < 1e-9);
     // Without the types every non-medium cell is a bubble: the obstacle comes back.

@@ -74,7 +74,7 @@ fn constrained_moves_keep_areas_and_energy_exact() {
                 "{sampler:?}: tracked {} vs recomputed {full}",
                 sim.energy()
             );
-            let health = foam_health(&sim.grid, &sim.cells);
+            let health = foam_health(&sim.grid, &sim.cells, sim.frozen_kinds);
             assert_eq!(health.bubbles_fragmented, 0, "{sampler:?} at T = {t}");
         }
         assert!(sim.stats.accepted > 0);

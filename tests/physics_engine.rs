@@ -65,7 +65,7 @@ fn initial_foams_are_whole_and_near_target() {
             );
             let cfg = froth::Config::from_toml_str(&text, "test.toml", None).unwrap();
             let sim = init::prepare(&cfg).unwrap();
-            let health = foam_health(&sim.grid, &sim.cells);
+            let health = foam_health(&sim.grid, &sim.cells, sim.frozen_kinds);
             assert_eq!(health.bubbles_fragmented, 0, "{arrangement}/{boundary}");
             assert!(
                 health.max_area_deviation <= init::AREA_TOLERANCE,
@@ -92,7 +92,7 @@ fn a_foam_without_area_constraint_starts_whole() {
     let text = "[model]\nboundary_y = \"periodic\"\nlambda_bubble = 0.0\n[foam]\ninit = \"voronoi\"\nbubbles_x = 12\nbubbles_y = 12\nbubble_area = 200\nrelax_mcs = 0\n[cavity]\narea_ratio = 0.0";
     let cfg = froth::Config::from_toml_str(text, "test.toml", None).unwrap();
     let sim = init::prepare(&cfg).expect("λ = 0 starts");
-    let health = foam_health(&sim.grid, &sim.cells);
+    let health = foam_health(&sim.grid, &sim.cells, sim.frozen_kinds);
     assert_eq!(health.bubbles_fragmented, 0, "{health:?}");
     assert_eq!(health.bubbles_alive, 144, "{health:?}");
     assert!(
@@ -127,7 +127,7 @@ fn a_voronoi_start_of_n_seeds_on_any_lattice() {
     let cfg = froth::Config::from_toml_str(text, "test.toml", None).unwrap();
     let sim = init::prepare(&cfg).unwrap();
     assert_eq!((sim.grid.width(), sim.grid.height()), (96, 70));
-    let health = foam_health(&sim.grid, &sim.cells);
+    let health = foam_health(&sim.grid, &sim.cells, sim.frozen_kinds);
     assert_eq!(health.bubbles_alive, 60, "{health:?}");
     assert_eq!(health.bubbles_fragmented, 0, "{health:?}");
 }

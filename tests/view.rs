@@ -201,12 +201,27 @@ fn the_runs_and_their_files_are_served_as_they_are_on_disk() {
     let (status, page) = server.get("/");
     assert_eq!(status, 200);
     assert!(String::from_utf8_lossy(&page).contains("<title>froth view</title>"));
-    for asset in ["/app.js", "/npy.js", "/foam.js", "/plot.js", "/style.css"] {
+    for asset in [
+        "/app.js",
+        "/npy.js",
+        "/foam.js",
+        "/flow.js",
+        "/plot.js",
+        "/style.css",
+    ] {
         assert_eq!(server.get(asset).0, 200, "{asset}");
     }
     assert_eq!(server.get("/api/run/1/config").0, 404);
     assert_eq!(server.get("/api/run/0/snapshot/lattice_1.npy").0, 404);
     assert_eq!(server.get("/api/run/0/tracks").0, 404);
+    // A run without flow fields has no `flow`; one with them serves its flow.csv as it is.
+    assert_eq!(server.get("/api/run/0/flow").0, 404);
+    let fields = "i,j,x,y,vx,vx_se,vy,vy_se\n0,0,4.0,4.0,0.04,0.003,-0.001,0.002\n";
+    std::fs::write(run.join("flow.csv"), fields).unwrap();
+    assert_eq!(
+        server.get("/api/run/0/flow"),
+        (200, fields.as_bytes().to_vec())
+    );
 }
 
 #[test]

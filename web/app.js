@@ -5,6 +5,7 @@
 
 import { parseNpy } from "./npy.js";
 import { drawFoam, foamStats, legend } from "./foam.js";
+import { drawFlow } from "./flow.js";
 import { linePlot, TOL_MUTED } from "./plot.js";
 
 const $ = (id) => document.getElementById(id);
@@ -13,7 +14,7 @@ const $ = (id) => document.getElementById(id);
 const view = {
   mode: null, runs: [], run: null, loading: false, snapshots: [], index: 0, rows: [], summary: null, summaryText: null,
   catalogue: null, sweeps: [], sweep: null,
-  frame: null, stats: null, scale: null, playing: false, colour: "bubble", walls: true,
+  frame: null, stats: null, flow: [], scale: null, playing: false, colour: "bubble", walls: true,
   // Set once the colour is picked by hand: until then a typed run opens coloured by type.
   colourChosen: false,
 };
@@ -130,7 +131,10 @@ function redrawFoam() {
   const [target, text] = targetArea();
   const types = (view.catalogue && view.catalogue.types) || null;
   drawFoam($("foam"), frame, { scale, mode: view.colour, walls: view.walls, stats: view.stats, target, types });
-  $("legend").replaceChildren(...legend(view.colour, text, types).map(([colour, label]) => {
+  const flowText = view.flow.length && $("flow").checked ? drawFlow($("foam"), view.flow, frame.height, scale) : "";
+  const entries = legend(view.colour, text, types);
+  if (flowText) entries.push(["", flowText]);
+  $("legend").replaceChildren(...entries.map(([colour, label]) => {
     const s = document.createElement("span");
     if (colour) { const sw = document.createElement("span"); sw.className = "sw"; sw.style.background = colour; s.append(sw); }
     s.append(label);
@@ -504,9 +508,12 @@ const getFigures = (base) => getJson(`${base}/figures`)
 async function loadRunData(first) {
   const run = view.run;
   const base = `/api/run/${run.index}`;
-  const [snaps, ts, cat] = await Promise.all([
-    getJson(`${base}/snapshots`), getText(`${base}/timeseries`).catch(() => ""), getFigures(base)]);
+  const [snaps, ts, cat, flow] = await Promise.all([
+    getJson(`${base}/snapshots`), getText(`${base}/timeseries`).catch(() => ""), getFigures(base),
+    getText(`${base}/flow`).catch(() => "")]);
   if (view.run !== run) return;
+  view.flow = flow ? parseCsv(flow) : [];
+  $("flow-toggle").hidden = view.flow.length === 0;
   const atEnd = view.index >= view.snapshots.length - 1;
   const grew = snaps.length !== view.snapshots.length;
   view.snapshots = snaps;
@@ -543,7 +550,7 @@ async function loadRunData(first) {
 async function selectRun(index) {
   setPlaying(false);
   view.run = view.runs[index];
-  view.snapshots = []; view.rows = []; view.index = 0; view.summary = null; view.summaryText = null; view.catalogue = null;
+  view.snapshots = []; view.rows = []; view.flow = []; view.index = 0; view.summary = null; view.summaryText = null; view.catalogue = null;
   $("run-title").textContent = view.run.name;
   history.replaceState(null, "", `#run=${index}`);
   renderRuns();
@@ -786,6 +793,7 @@ function wireControls() {
   };
   $("colour").onchange = () => { view.colour = $("colour").value; view.colourChosen = true; if (view.frame) setFrame(view.frame); };
   $("walls").onchange = () => { view.walls = $("walls").checked; redrawFoam(); };
+  $("flow").onchange = () => redrawFoam();
   const zoom = (d) => { if (!view.frame) return; view.scale = Math.max(1, Math.min(16, (view.scale ?? fitScale(view.frame)) + d)); redrawFoam(); };
   $("zoom-in").onclick = () => zoom(1);
   $("zoom-out").onclick = () => zoom(-1);

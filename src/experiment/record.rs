@@ -164,7 +164,7 @@ impl Recorder {
         if let Some(s) = &shape {
             self.cavity_reference = Some((s.x, s.y));
         }
-        let health = foam_health(&sim.grid, &sim.cells);
+        let health = foam_health(&sim.grid, &sim.cells, sim.frozen_kinds);
         let contacts = contact_pairs(&sim.grid, &sim.cells);
         let (lost, gained) = if substep == 0 && phase == Phase::Start {
             (0, 0)

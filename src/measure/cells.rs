@@ -92,7 +92,9 @@ pub struct FoamHealth {
     pub max_area_deviation: f64,
 }
 
-pub fn foam_health(grid: &Grid, cells: &Cells) -> FoamHealth {
+/// The health of the bubbles: every cell but those of the types in `frozen_kinds` (bit k: type
+/// k), obstacles, which are no bubbles.
+pub fn foam_health(grid: &Grid, cells: &Cells, frozen_kinds: u16) -> FoamHealth {
     let parts = pieces(grid, cells.len());
     let mut alive = 0;
     let mut fragmented = 0;
@@ -100,7 +102,7 @@ pub fn foam_health(grid: &Grid, cells: &Cells) -> FoamHealth {
     let mut max_dev: f64 = 0.0;
     for id in cells.cell_ids() {
         let a = cells.area(id);
-        if a == 0 {
+        if a == 0 || (frozen_kinds >> cells.kind(id)) & 1 == 1 {
             continue;
         }
         alive += 1;

@@ -1,7 +1,7 @@
 //! The page, built into the binary so that `froth view` needs nothing installed.
 
 /// (name in the URL, content type, bytes)
-const ASSETS: [(&str, &str, &[u8]); 6] = [
+const ASSETS: [(&str, &str, &[u8]); 7] = [
     (
         "index.html",
         "text/html; charset=utf-8",
@@ -26,6 +26,11 @@ const ASSETS: [(&str, &str, &[u8]); 6] = [
         "foam.js",
         "text/javascript; charset=utf-8",
         include_bytes!("../../web/foam.js"),
+    ),
+    (
+        "flow.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../../web/flow.js"),
     ),
     (
         "plot.js",

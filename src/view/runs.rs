@@ -134,11 +134,13 @@ impl Listing {
 }
 
 /// The files of a run that may be served, by route name.
-pub const FILES: [(&str, &str, &str); 4] = [
+pub const FILES: [(&str, &str, &str); 5] = [
     ("config", "config.toml", "text/plain; charset=utf-8"),
     ("summary", "summary.json", "application/json"),
     ("meta", "meta.json", "application/json"),
     ("timeseries", TIMESERIES, "text/csv; charset=utf-8"),
+    // A flow run's fields on their boxes (the player draws them over the foam).
+    ("flow", "flow.csv", "text/csv; charset=utf-8"),
 ];
 
 fn is_run(dir: &Path) -> bool {

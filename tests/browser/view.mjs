@@ -176,6 +176,35 @@ async function typedRun(browser) {
   stop(child);
 }
 
+async function flowRun(browser) {
+  // A short run of examples/obstacle_flow.toml: its flow.csv fields drawn over the foam.
+  const runDir = join(tmp, "flow");
+  step("making a short flow run round an obstacle (examples/obstacle_flow.toml, 1200 MCS)");
+  execFileSync(froth, ["run", join(examples, "obstacle_flow.toml"), "--out", runDir,
+    "--set", "protocol.mcs=1200", "--set", "flow.from_mcs=400"], { stdio: ["ignore", "ignore", "inherit"] });
+  const boxes = readFileSync(join(runDir, "flow.csv"), "utf8").trim().split("\n").length - 1;
+  const { url, child } = await serve([runDir]);
+  const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+  page.on("pageerror", (e) => fail(`the page threw: ${e.message}`));
+  await page.goto(url);
+  await page.waitForFunction(() => window.frothView && window.frothView.frame && !window.frothView.loading, null, { timeout: 15000 });
+  const shown = await page.evaluate(() => [!document.getElementById("flow-toggle").hidden, window.frothView.flow.length]);
+  if (!shown[0] || shown[1] !== boxes) fail(`flow run: toggle shown ${shown[0]}, ${shown[1]} boxes loaded, flow.csv has ${boxes}`);
+  const withFields = await canvasCounts(page);
+  const said = (await legendTexts(page)).find((t) => t.startsWith("arrows: mean velocity"));
+  if (!said) fail(`flow run: the legend does not explain the arrows: ${JSON.stringify(await legendTexts(page))}`);
+  // The arrows are drawn in near-black: switching the fields off takes those pixels away.
+  const dark = (counts) => counts["#141414"] || 0;
+  await page.click("#flow");
+  const without = await canvasCounts(page);
+  if (!(dark(withFields) > 50) || dark(without) !== 0) fail(`flow run: ${dark(withFields)} arrow pixels with the fields on, ${dark(without)} with them off`);
+  step(`flow run: ${boxes} boxes; ${dark(withFields)} arrow pixels, none once off; legend "${said}"`);
+  await page.click("#flow");
+  await page.screenshot({ path: join(shots, "flow.png") });
+  await page.close();
+  stop(child);
+}
+
 // ---------------------------------------------------------------- the catalogue (issue 26)
 
 const BIG_SEED = "442511062514212596"; // beyond 2^53: a double would turn it into 442511062514212608
@@ -440,6 +469,7 @@ try {
   });
   await finishedRun(browser);
   await typedRun(browser);
+  await flowRun(browser);
   await catalogueView(browser);
   await liveRun(browser);
   step(`passed; screenshots in ${shots}`);
