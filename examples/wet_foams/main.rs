@@ -110,17 +110,8 @@ impl Table {
 /// Mean and standard error of the mean of the finite values (SE NaN for one value).
 fn mean_se(v: &[f64]) -> (f64, f64) {
     let v: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-    let n = v.len() as f64;
-    if v.is_empty() {
-        return (f64::NAN, f64::NAN);
-    }
-    let m = v.iter().sum::<f64>() / n;
-    let se = if v.len() > 1 {
-        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
-    } else {
-        f64::NAN
-    };
-    (m, se)
+    let m = froth::fit::mean_se(&v);
+    (m.mean, m.se)
 }
 
 fn pm(m: f64, se: f64, digits: usize) -> String {

@@ -14,6 +14,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::texture::{elastic_strain, Sym2};
+pub use crate::fit::{mean_se, MeanSe};
 
 /// A grid of `nx × ny` square boxes of `size` sites over a `width × height` lattice (the last
 /// column and row of boxes cut short where the lattice is not a multiple of `size`).
@@ -199,58 +200,11 @@ pub fn add_t1s(
     }
 }
 
-/// Pairs in exactly one of two sorted, unique lists.
+/// Pairs in exactly one of two sorted, unique lists, sorted.
 pub fn symmetric_difference(before: &[(u32, u32)], after: &[(u32, u32)]) -> Vec<(u32, u32)> {
-    let (mut i, mut j) = (0, 0);
     let mut out = Vec::new();
-    while i < before.len() || j < after.len() {
-        match (before.get(i), after.get(j)) {
-            (Some(a), Some(b)) if a == b => {
-                i += 1;
-                j += 1;
-            }
-            (Some(a), Some(b)) if a < b => {
-                out.push(*a);
-                i += 1;
-            }
-            (Some(a), None) => {
-                out.push(*a);
-                i += 1;
-            }
-            (_, Some(b)) => {
-                out.push(*b);
-                j += 1;
-            }
-            (None, None) => unreachable!(),
-        }
-    }
+    super::t1::each_changed_pair(before, after, |p, _| out.push(p));
     out
-}
-
-/// A mean and its standard error.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct MeanSe {
-    pub mean: f64,
-    /// SD / √n over the blocks (NaN with fewer than two).
-    pub se: f64,
-}
-
-/// The mean of `values` (NaN without any) and its SE, SD/√n.
-pub fn mean_se(values: &[f64]) -> MeanSe {
-    let n = values.len() as f64;
-    if values.is_empty() {
-        return MeanSe {
-            mean: f64::NAN,
-            se: f64::NAN,
-        };
-    }
-    let mean = values.iter().sum::<f64>() / n;
-    let se = if values.len() < 2 {
-        f64::NAN
-    } else {
-        (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
-    };
-    MeanSe { mean, se }
 }
 
 /// One box's fields, each the mean over the blocks that have a sample there, with its SE.

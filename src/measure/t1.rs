@@ -32,19 +32,22 @@ pub fn contact_pairs(grid: &Grid, cells: &Cells) -> Vec<(u32, u32)> {
     pairs
 }
 
-/// Pairs in exactly one of two sorted, unique lists: (lost, gained) going from `before` to
-/// `after`.
-pub fn changed_pairs(before: &[(u32, u32)], after: &[(u32, u32)]) -> (usize, usize) {
+/// Calls `f(pair, lost)` for each pair in exactly one of two sorted, unique lists, in sorted
+/// order: `lost` when it is in `before` only, else it was gained in `after`.
+pub fn each_changed_pair(
+    before: &[(u32, u32)],
+    after: &[(u32, u32)],
+    mut f: impl FnMut((u32, u32), bool),
+) {
     let (mut i, mut j) = (0, 0);
-    let (mut lost, mut gained) = (0, 0);
     while i < before.len() && j < after.len() {
         match before[i].cmp(&after[j]) {
             std::cmp::Ordering::Less => {
-                lost += 1;
+                f(before[i], true);
                 i += 1;
             }
             std::cmp::Ordering::Greater => {
-                gained += 1;
+                f(after[j], false);
                 j += 1;
             }
             std::cmp::Ordering::Equal => {
@@ -53,5 +56,20 @@ pub fn changed_pairs(before: &[(u32, u32)], after: &[(u32, u32)]) -> (usize, usi
             }
         }
     }
-    (lost + before.len() - i, gained + after.len() - j)
+    before[i..].iter().for_each(|&p| f(p, true));
+    after[j..].iter().for_each(|&p| f(p, false));
+}
+
+/// Pairs in exactly one of two sorted, unique lists: (lost, gained) going from `before` to
+/// `after`.
+pub fn changed_pairs(before: &[(u32, u32)], after: &[(u32, u32)]) -> (usize, usize) {
+    let (mut lost, mut gained) = (0, 0);
+    each_changed_pair(before, after, |_, was_lost| {
+        if was_lost {
+            lost += 1
+        } else {
+            gained += 1
+        }
+    });
+    (lost, gained)
 }

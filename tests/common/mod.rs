@@ -10,10 +10,8 @@ use froth::Config;
 
 /// The mean of `v` and its standard error (sample standard deviation / √n).
 pub fn mean_se(v: &[f64]) -> (f64, f64) {
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0);
-    (m, (var / n).sqrt())
+    let m = froth::fit::mean_se(v);
+    (m.mean, m.se)
 }
 
 /// A small but complete config: a 6×6 foam of 40-site bubbles with a 3-bubble cavity.
