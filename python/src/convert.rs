@@ -145,7 +145,12 @@ fn csv_cells<T: Serialize>(records: &[T]) -> PyResult<(Vec<String>, Vec<Vec<Stri
     let bytes = w
         .into_inner()
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
-    let mut r = csv::Reader::from_reader(bytes.as_slice());
+    split_csv(&bytes)
+}
+
+/// The header and the cells of CSV `bytes`.
+fn split_csv(bytes: &[u8]) -> PyResult<(Vec<String>, Vec<Vec<String>>)> {
+    let mut r = csv::Reader::from_reader(bytes);
     let header = r
         .headers()
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?
@@ -167,13 +172,31 @@ pub fn columns<'py, T: Serialize>(
     records: &[T],
     names: Option<&[&str]>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let dict = PyDict::new(py);
     let (header, rows) = if records.is_empty() {
         let names = names.unwrap_or(&[]);
         (names.iter().map(|s| s.to_string()).collect(), Vec::new())
     } else {
         csv_cells(records)?
     };
+    cells_to_columns(py, header, rows)
+}
+
+/// The columns of CSV `bytes` with a header line (as [`columns`] makes them); no bytes, no
+/// columns.
+pub fn columns_of_csv<'py>(py: Python<'py>, bytes: &[u8]) -> PyResult<Bound<'py, PyDict>> {
+    if bytes.is_empty() {
+        return Ok(PyDict::new(py));
+    }
+    let (header, rows) = split_csv(bytes)?;
+    cells_to_columns(py, header, rows)
+}
+
+fn cells_to_columns<'py>(
+    py: Python<'py>,
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
     for (j, name) in header.iter().enumerate() {
         let cells: Vec<&str> = rows.iter().map(|r| r[j].as_str()).collect();
         let ints: Option<Vec<i64>> = cells.iter().map(|c| c.parse().ok()).collect();

@@ -20,7 +20,7 @@ use froth::io::image::foam_png;
 use froth::measure::{cell_shape, cell_stats};
 
 use crate::config::{config_from, PyConfig};
-use crate::convert::{columns, record, to_python};
+use crate::convert::{columns, columns_of_csv, record, to_python};
 use crate::interrupt::{in_slices, Bar};
 use crate::{bad_argument, py_err, real, unsigned};
 
@@ -506,10 +506,14 @@ impl PySimulation {
         Ok(Some(d))
     }
 
-    /// Every row measured, as numpy columns named as in `timeseries.csv`.
+    /// Every row measured, as numpy columns named as in `timeseries.csv` (a typed run's type
+    /// columns, `boundary.A.B`, `sorting.A`, …, included).
     #[getter]
     fn rows<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        columns(py, &self.exp.rows, None)
+        let types = froth::experiment::TypeColumns::of(&self.exp.config);
+        let bytes = froth::experiment::types::timeseries_csv(&self.exp.rows, types.as_ref(), true)
+            .map_err(py_err)?;
+        columns_of_csv(py, &bytes)
     }
 
     /// `rows` as a pandas DataFrame.

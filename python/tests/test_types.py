@@ -131,3 +131,15 @@ def test_a_bad_record_raises_one_clear_line(typed, tmp_path):
     with pytest.raises(ValueError) as err:
         run.types()
     assert "has the types of cells 0..3" in one_line(err)
+
+
+def test_a_typed_simulations_rows_hold_the_type_columns_of_its_timeseries(typed, tmp_path):
+    sim = froth.Simulation(typed, seed=4)
+    sim.run()
+    rows = sim.rows
+    # The type columns follow the rows' own, named as timeseries.csv names them.
+    assert "boundary.medium.B" in rows and "sorting.B" in rows and "cells.B" in rows, sorted(rows)
+    assert rows["cells.B"][0] == (sim.cell_types() == 2).sum()
+    sim.save(tmp_path / "saved")
+    header = (tmp_path / "saved" / "timeseries.csv").read_text().splitlines()[0].split(",")
+    assert list(rows) == header
