@@ -28,11 +28,26 @@ pub struct PairSet {
     /// Bit k set when stencil offset k is in the forward half.
     forward: u64,
     /// Per stencil offset: the rank among the forward offsets of it or of its opposite.
-    slot: Vec<u32>,
+    /// These per-offset tables have a slot for each of the 64 offsets a `u64` mask can name
+    /// (unused ones 0), so that an offset taken from a mask's `trailing_zeros` indexes them
+    /// with no bounds check.
+    slot: [u32; MAX_OFFSETS],
     /// Per stencil offset k, for a site `s` whose stencil needs no wrapping: the edge's key is
     /// `(s << shift) + key_step[k]` and its other end `s + to_step[k]` (storage offsets).
-    key_step: Vec<isize>,
-    to_step: Vec<isize>,
+    key_step: [isize; MAX_OFFSETS],
+    to_step: [isize; MAX_OFFSETS],
+}
+
+/// The most copy offsets a stencil may have: offsets are bits of a `u64` mask.
+const MAX_OFFSETS: usize = 64;
+
+/// `values` in a table of `MAX_OFFSETS` slots, the rest 0.
+fn per_offset<T: Copy + Default>(values: impl Iterator<Item = T>) -> [T; MAX_OFFSETS] {
+    let mut table = [T::default(); MAX_OFFSETS];
+    for (slot, v) in table.iter_mut().zip(values) {
+        *slot = v;
+    }
+    table
 }
 
 /// Whether stencil offset (dx, dy) is in the forward half, whence edges are keyed.
@@ -67,6 +82,7 @@ impl PairSet {
     /// All unlike edges between interior sites of `grid` under the copy stencil.
     pub fn build(grid: &Grid, stencil: &Neighborhood, wall: u32) -> Self {
         let vectors = stencil.offsets();
+        assert!(vectors.len() <= MAX_OFFSETS, "copy stencils have at most 64 offsets");
         let halves: Vec<(i32, i32)> = vectors.iter().copied().filter(is_forward).collect();
         let slot: Vec<u32> = vectors
             .iter()
@@ -89,18 +105,15 @@ impl PairSet {
             "lattice too large for the skip sampler's 32-bit edge keys"
         );
         let storage = |&(dx, dy): &(i32, i32)| grid.offset(dx, dy);
-        let key_step = vectors
-            .iter()
-            .zip(&slot)
-            .map(|(v, &r)| {
-                let from = if is_forward(v) { 0 } else { storage(v) };
-                (from << shift) + r as isize
-            })
-            .collect();
-        let to_step = vectors
-            .iter()
-            .map(|v| if is_forward(v) { storage(v) } else { 0 })
-            .collect();
+        let key_step = per_offset(vectors.iter().zip(&slot).map(|(v, &r)| {
+            let from = if is_forward(v) { 0 } else { storage(v) };
+            (from << shift) + r as isize
+        }));
+        let to_step = per_offset(
+            vectors
+                .iter()
+                .map(|v| if is_forward(v) { storage(v) } else { 0 }),
+        );
         // Zeroed pages are mapped lazily: advised now, the list's pages come huge as it grows.
         let list = vec![0; grid.raw().len() << shift].into_boxed_slice();
         crate::lattice::huge::advise(list.as_ptr(), list.len());
@@ -110,7 +123,7 @@ impl PairSet {
             position: crate::lattice::huge::filled(grid.raw().len() << shift, ABSENT),
             shift,
             forward,
-            slot,
+            slot: per_offset(slot.into_iter()),
             key_step,
             to_step,
         };
