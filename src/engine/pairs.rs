@@ -153,7 +153,23 @@ impl PairSet {
     /// The edge at position `i` of the list, as the storage indices of its two sites.
     #[inline(always)]
     pub fn get(&self, i: usize) -> (usize, usize) {
-        let e = self.list[i];
+        self.sites_of(self.list[i])
+    }
+
+    /// [`PairSet::get`] with no bounds check, for the sampler's draws.
+    ///
+    /// # Safety
+    /// `i` must be below [`PairSet::len`].
+    #[inline(always)]
+    pub unsafe fn get_unchecked(&self, i: usize) -> (usize, usize) {
+        debug_assert!(i < self.len);
+        // SAFETY: i < len (the caller's promise) ≤ list.len(): see `insert_entry`.
+        self.sites_of(unsafe { *self.list.get_unchecked(i) })
+    }
+
+    /// The storage indices of the two sites of list entry `e`.
+    #[inline(always)]
+    fn sites_of(&self, e: u64) -> (usize, usize) {
         (((e >> 32) >> self.shift) as usize, e as u32 as usize)
     }
 
@@ -226,33 +242,56 @@ impl PairSet {
         Ok(())
     }
 
-    /// Adds an edge known not to be a member (after a copy, from the ids that changed).
+    /// Adds an edge known not to be a member (as the set is built).
     #[inline(always)]
     pub fn insert_absent(&mut self, site: usize, k: usize, other: usize) {
         let (key, e) = self.entry(site, k, other);
-        self.insert_entry(key, e);
+        assert!(key < self.position.len() && self.position[key] == ABSENT);
+        // SAFETY: just checked.
+        unsafe { self.insert_entry(key, e) };
     }
 
-    /// Adds the edge with key `key` and list entry `e`, known not to be a member.
+    /// Adds the edge with key `key` and list entry `e`, known not to be a member. No bounds
+    /// checks: an accepted copy makes some seven of these changes (removals included), and
+    /// their checks were a fifth of the set's upkeep.
+    ///
+    /// # Safety
+    /// `key` must be the key of an edge between interior sites ([`PairSet::entry`] or
+    /// [`PairSet::entry_inner`] of an interior site: below `position.len()`), not a member.
     #[inline(always)]
-    pub fn insert_entry(&mut self, key: usize, e: u64) {
+    pub unsafe fn insert_entry(&mut self, key: usize, e: u64) {
+        debug_assert!(key < self.position.len());
         debug_assert_eq!(self.position[key], ABSENT);
-        self.position[key] = self.len as u32;
-        self.list[self.len] = e;
+        // SAFETY: `key < position.len()` as promised; `len < list.len()`, the two lengths
+        // being equal (one slot per possible key) and `key` not among the `len` members.
+        unsafe {
+            *self.position.get_unchecked_mut(key) = self.len as u32;
+            *self.list.get_unchecked_mut(self.len) = e;
+        }
         self.len += 1;
     }
 
     /// Removes the edge with key `key`, known to be a member; the last edge of the list takes
-    /// its place. No branch: when the edge is the last one, it is first moved onto itself.
+    /// its place. No branch: when the edge is the last one, it is first moved onto itself. No
+    /// bounds checks (see `insert_entry`).
+    ///
+    /// # Safety
+    /// `key` must be the key of a member (as for `insert_entry`, below `position.len()`).
     #[inline(always)]
-    pub fn remove_key(&mut self, key: usize) {
-        let at = self.position[key];
-        debug_assert_ne!(at, ABSENT);
-        self.len -= 1;
-        let last = self.list[self.len];
-        // Harmless when `at` is the last slot: it is moved onto itself.
-        self.list[at as usize] = last;
-        self.position[(last >> 32) as usize] = at;
-        self.position[key] = ABSENT;
+    pub unsafe fn remove_key(&mut self, key: usize) {
+        debug_assert!(key < self.position.len());
+        debug_assert_ne!(self.position[key], ABSENT);
+        // SAFETY: `key < position.len()` as promised; a member's position is below `len`,
+        // and `len − 1` too, both below `list.len()`; every list entry holds the key it was
+        // inserted with, below `position.len()`.
+        unsafe {
+            let at = *self.position.get_unchecked(key);
+            self.len -= 1;
+            let last = *self.list.get_unchecked(self.len);
+            // Harmless when `at` is the last slot: it is moved onto itself.
+            *self.list.get_unchecked_mut(at as usize) = last;
+            *self.position.get_unchecked_mut((last >> 32) as usize) = at;
+            *self.position.get_unchecked_mut(key) = ABSENT;
+        }
     }
 }

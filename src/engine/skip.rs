@@ -213,7 +213,8 @@ fn skip_draws<const F: u8>(
             // An edge and a direction: together uniform over 2C directed pairs.
             let i = crate::rng::below_from(index_word, 2 * capacity, &mut d.rng);
             if i / 2 < pairs.len() as u64 {
-                let (a, b) = pairs.get((i / 2) as usize);
+                // SAFETY: just tested, i / 2 < len.
+                let (a, b) = unsafe { pairs.get_unchecked((i / 2) as usize) };
                 let (idx, from) = if i % 2 == 0 { (a, b) } else { (b, a) };
                 let new = d.ids[from];
                 if let Some(copied) = d.try_copy_unlike::<F>(idx, new, accept_word) {
@@ -314,22 +315,31 @@ fn update_pairs_after_copy(
     let Copied { old, x, y } = copied;
     let new = d.ids[idx];
     let (joins, leaves) = masks.masks(d.ids, idx, old, new);
+    // SAFETY (both calls): `idx` is interior (the sampler draws only candidates, and those
+    // join interior sites), and by the set's exactness the pairs along `joins` were like
+    // before the copy (not members) and those along `leaves` unlike (members).
     if d.geometry.is_inner(x, y, d.copy_reach) {
         // No ghost neighbour: the keys follow from `idx` and k alone.
-        change_edges(pairs, joins, leaves, |pairs, k| pairs.entry_inner(idx, k));
+        unsafe { change_edges(pairs, joins, leaves, |pairs, k| pairs.entry_inner(idx, k)) };
     } else {
         // A ghost neighbour: key the pair by the interior site it mirrors.
-        change_edges(pairs, joins, leaves, |pairs, k| {
-            let (dx, dy) = d.copy_vectors[k];
-            pairs.entry(idx, k, d.geometry.wrapped_index(x, y, dx, dy))
-        });
+        unsafe {
+            change_edges(pairs, joins, leaves, |pairs, k| {
+                let (dx, dy) = d.copy_vectors[k];
+                pairs.entry(idx, k, d.geometry.wrapped_index(x, y, dx, dy))
+            })
+        };
     }
 }
 
 /// Inserts the edges along the offsets set in `joins` and removes those set in `leaves`, in
 /// that order, `entry` giving an offset's key and list entry.
+///
+/// # Safety
+/// `entry` must give the keys of an interior site's edges, `joins` the offsets whose edges
+/// are not members and `leaves` offsets whose edges are (as after an accepted copy).
 #[inline(always)]
-fn change_edges(
+unsafe fn change_edges(
     pairs: &mut PairSet,
     mut joins: u64,
     mut leaves: u64,
@@ -339,12 +349,14 @@ fn change_edges(
         let k = joins.trailing_zeros() as usize;
         joins &= joins - 1;
         let (key, e) = entry(pairs, k);
-        pairs.insert_entry(key, e);
+        // SAFETY: `change_edges`'s contract.
+        unsafe { pairs.insert_entry(key, e) };
     }
     while leaves != 0 {
         let k = leaves.trailing_zeros() as usize;
         leaves &= leaves - 1;
-        pairs.remove_key(entry(pairs, k).0);
+        // SAFETY: as above.
+        unsafe { pairs.remove_key(entry(pairs, k).0) };
     }
 }
 
