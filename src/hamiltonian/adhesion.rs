@@ -278,7 +278,7 @@ impl Adhesion {
 }
 
 /// (#`old` − 1) − #`new` over the 5×5 square centred on storage index `site`, whose centre
-/// holds `old`: four sites of each row in one SSE2 compare, the fifth scalar.
+/// holds `old`: each row in two overlapping 4-wide SSE2 compares (columns 0–3 and 1–4).
 ///
 /// # Safety
 /// All 25 sites must lie inside the storage starting at `base`.
@@ -294,8 +294,11 @@ unsafe fn count_square5_sse2(
     use std::arch::x86_64::*;
     let vo = _mm_set1_epi32(old as i32);
     let vn = _mm_set1_epi32(new as i32);
+    // Columns 0..3 of each row in `acc`; columns 1..4 in `right`, of which only lane 3
+    // (column 4) is kept: a second vector compare per row costs fewer instructions than the
+    // scalar fifth site did, and frees the general registers the loop around it needs.
     let mut acc = _mm_setzero_si128();
-    let mut tail = 0i32;
+    let mut right = _mm_setzero_si128();
     let first = base.add(site - 2 * stride - 2);
     for r in 0..5 {
         let row = first.add(r * stride);
@@ -303,9 +306,11 @@ unsafe fn count_square5_sse2(
         // cmpeq gives −1 per match: acc gains one per `old` and loses one per `new`.
         acc = _mm_sub_epi32(acc, _mm_cmpeq_epi32(v, vo));
         acc = _mm_add_epi32(acc, _mm_cmpeq_epi32(v, vn));
-        let t = row.add(4).read();
-        tail += (t == old) as i32 - (t == new) as i32;
+        let w = _mm_loadu_si128(row.add(1) as *const __m128i);
+        right = _mm_sub_epi32(right, _mm_cmpeq_epi32(w, vo));
+        right = _mm_add_epi32(right, _mm_cmpeq_epi32(w, vn));
     }
+    let tail = _mm_cvtsi128_si32(_mm_srli_si128::<12>(right));
     horizontal_sum(acc) + tail - 1
 }
 
