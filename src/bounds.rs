@@ -354,6 +354,13 @@ pub const BUBBLE_AREA: Int = Int::new(4, 1_000_000);
 /// A side of a Voronoi start's lattice, sites: `foam.width`, `foam.height`.
 pub const LATTICE_SIDE: Int = Int::new(8, 1 << 16);
 
+/// A 3D lattice's depth, sites: `foam.depth` when not 0 (0 is a 2D run).
+pub const DEPTH: Int = Int::new(2, 1 << 16);
+
+/// The most sites a 3D lattice may have: 2^30 (its ids alone take 4 GiB; with the ghost
+/// layers, the skip sampler's tables and the outputs a run needs about three times that).
+pub const MAX_SITES_3D: u64 = 1 << 30;
+
 /// Neighbour shells: `model.neighbor_order`, `model.copy_order`.
 pub const NEIGHBOR_ORDER: Int = Int::new(1, crate::lattice::MAX_ORDER as u64);
 

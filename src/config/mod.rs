@@ -3,6 +3,7 @@
 
 mod flow;
 mod render;
+mod solid;
 mod starts;
 pub mod suggest;
 mod types;
@@ -87,6 +88,12 @@ pub struct ModelConfig {
     pub lambda_cavity: f64,
     /// Refuse copies that would break a bubble in two (off: the plain Potts model).
     pub connectivity: bool,
+    /// 3D only: what lies beyond the x faces (none: periodic, as in 2D).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub boundary_x: Option<BoundaryY>,
+    /// 3D only: what lies beyond the z faces (none: periodic).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub boundary_z: Option<BoundaryY>,
 }
 
 /// Where the initial foam comes from.
@@ -111,6 +118,10 @@ pub enum Arrangement {
     Hexagonal,
     /// Random seeds with a minimum distance: a disordered Voronoi foam.
     Voronoi,
+    /// 3D only: a body-centred cubic packing (Kelvin-like truncated octahedra).
+    Bcc,
+    /// 3D only: a simple cubic packing.
+    Cubic,
 }
 
 impl FoamConfig {
@@ -130,6 +141,9 @@ impl FoamConfig {
 
     /// Bubbles seeded before the cavity takes its place.
     pub fn seed_count(&self) -> usize {
+        if self.depth > 0 {
+            return self.cells_3d();
+        }
         if self.bubbles > 0 {
             self.bubbles
         } else {
@@ -194,6 +208,14 @@ pub struct FoamConfig {
     /// dry run's config.toml stays as it was.
     #[serde(skip_serializing_if = "is_zero")]
     pub liquid_fraction: f64,
+    /// Sites along z: 0 (the default) is a 2D run; at least 2 is a 3D run of width × height
+    /// × depth sites (docs/3d.md).
+    #[serde(skip_serializing_if = "is_zero_usize")]
+    pub depth: usize,
+}
+
+fn is_zero_usize(v: &usize) -> bool {
+    *v == 0
 }
 
 fn is_zero(v: &f64) -> bool {
@@ -329,6 +351,8 @@ impl Default for ModelConfig {
             lambda_bubble: 1.0,
             lambda_cavity: 0.0,
             connectivity: false,
+            boundary_x: None,
+            boundary_z: None,
         }
     }
 }
@@ -350,6 +374,7 @@ impl Default for FoamConfig {
             relax_temperature: 2.0,
             relax_area_tolerance: crate::bounds::DEFAULT_RELAX_AREA_TOLERANCE,
             liquid_fraction: 0.0,
+            depth: 0,
         }
     }
 }
@@ -397,7 +422,7 @@ impl<'de> Deserialize<'de> for InitSource {
                 crate::io::names::from_variant_name(s)
                     .map(InitSource::Generated)
                     .ok_or_else(|| E::custom(format!(
-                        "unknown arrangement `{s}`; allowed: \"hexagonal\", \"voronoi\" or {{ from_npy = \"labels.npy\" }}"
+                        "unknown arrangement `{s}`; allowed: \"hexagonal\", \"voronoi\", \"bcc\" or \"cubic\" (3D) or {{ from_npy = \"labels.npy\" }}"
                     )))
             }
             fn visit_map<A: serde::de::MapAccess<'de>>(
@@ -591,8 +616,14 @@ impl Config {
 
     /// Checks every value against its allowed range.
     pub fn validate(&self, file: &str) -> Result<()> {
+        if !self.is_3d() {
+            solid::refuse_3d_keys(self, file)?;
+        }
         validate::validate(self, file)?;
         types::validate(self, file)?;
+        if self.is_3d() {
+            return solid::validate(self, file);
+        }
         starts::validate(self, file)?;
         wet::validate(self, file)?;
         flow::validate(self, file)

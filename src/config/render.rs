@@ -54,7 +54,7 @@ seed = {seed}
 # Beyond the bottom and top rows: "walls" (frozen sites, never copied) or "periodic".
 # x is always periodic (rows slide under shear).
 boundary_y = {boundary}
-# Neighbour shells of the boundary energy: 1 = 4 sites, 2 = 8, 3 = 12, 4 = 20, 5 = 24 (dx²+dy² ≤ 8).
+{boundary3}# Neighbour shells of the boundary energy: 1 = 4 sites, 2 = 8, 3 = 12, 4 = 20, 5 = 24 (dx²+dy² ≤ 8).
 neighbor_order = {neighbor_order}
 # Neighbour shells a copy source is drawn from (1 = the 4 first neighbours).
 copy_order = {copy_order}
@@ -166,6 +166,7 @@ msd_exclude_boundary = {mx}
 "#,
         seed = c.seed,
         boundary = string(variant_name(&m.boundary_y)),
+        boundary3 = boundaries_3d(c),
         neighbor_order = m.neighbor_order,
         copy_order = m.copy_order,
         jbb = float(m.j_bubble_bubble),
@@ -191,7 +192,7 @@ msd_exclude_boundary = {mx}
                 "# A healed cell's area may sit this far from its target at MCS 0 (a fraction).\nrelax_area_tolerance = {}\n",
                 float(f.relax_area_tolerance)
             )
-        } + &if f.liquid_fraction == 0.0 {
+        } + &depth_3d(c) + &if f.liquid_fraction == 0.0 {
             // Written only when set, so a dry run's config.toml is what it was before the key.
             String::new()
         } else {
@@ -230,6 +231,33 @@ msd_exclude_boundary = {mx}
     s.push_str(&starts_section(c));
     s.push_str(&super::flow::section(c));
     s
+}
+
+/// `model.boundary_x` and `model.boundary_z`, written in 3D runs only (a 2D run's
+/// config.toml is what it was before 3D).
+fn boundaries_3d(c: &Config) -> String {
+    if !c.is_3d() {
+        return String::new();
+    }
+    let b = |v: Option<crate::lattice::BoundaryY>| {
+        string(variant_name(&v.unwrap_or(crate::lattice::BoundaryY::Periodic)))
+    };
+    format!(
+        "# 3D: beyond the x faces and the z faces, \"walls\" or \"periodic\" (docs/3d.md).\nboundary_x = {}\nboundary_z = {}\n",
+        b(c.model.boundary_x),
+        b(c.model.boundary_z)
+    )
+}
+
+/// `foam.depth`, written in 3D runs only.
+fn depth_3d(c: &Config) -> String {
+    if !c.is_3d() {
+        return String::new();
+    }
+    format!(
+        "# A 3D run of width × height × depth sites (0 = a 2D run; docs/3d.md).\ndepth = {}\n",
+        c.foam.depth
+    )
 }
 
 /// A TOML key: bare when it can be, quoted otherwise.

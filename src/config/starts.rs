@@ -199,7 +199,7 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     validate_obstacles(c, file)
 }
 
-fn validate_typing(c: &Config, file: &str) -> Result<()> {
+pub(super) fn validate_typing(c: &Config, file: &str) -> Result<()> {
     let t = &c.types;
     let by = if !t.fractions.is_empty() {
         "types.fractions"

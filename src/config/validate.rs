@@ -39,6 +39,134 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
         real_in(file, key, v, bound)?;
     }
 
+    if !c.is_3d() {
+        validate_foam(c, file)?;
+    }
+
+    let p = &c.protocol;
+    real_in(
+        file,
+        "protocol.temperature",
+        p.temperature,
+        bounds::TEMPERATURE,
+    )?;
+    match p.kind {
+        super::ProtocolKind::Cycles => {
+            real_in(
+                file,
+                "protocol.max_angle_deg",
+                p.max_angle_deg,
+                bounds::SHEAR_AMPLITUDE,
+            )?;
+            int_in(file, "protocol.cycles", p.cycles, bounds::CYCLES)?;
+            int_in(file, "protocol.hot_mcs", p.hot_mcs, bounds::PHASE_MCS)?;
+            int_in(file, "protocol.cold_mcs", p.cold_mcs, bounds::PHASE_MCS)?;
+            check(p.hot_mcs + p.cold_mcs > 0, file, "protocol.hot_mcs", || {
+                "hot_mcs + cold_mcs must be at least 1".into()
+            })?;
+            int_in(
+                file,
+                "protocol.incremental",
+                p.incremental,
+                bounds::INCREMENTS,
+            )?;
+        }
+        super::ProtocolKind::Coarsening => {
+            int_in(file, "protocol.mcs", p.mcs, bounds::RUN_MCS)?;
+            int_in(
+                file,
+                "protocol.measurements",
+                p.measurements,
+                Int::new(1, p.mcs.min(100_000)),
+            )?;
+            if p.spacing == super::Spacing::Geometric {
+                int_in(file, "protocol.first_mcs", p.first_mcs, Int::new(1, p.mcs))?;
+            }
+            check_stop_bubbles(c, file)?;
+        }
+        super::ProtocolKind::Stages => {
+            check(!p.stages.is_empty(), file, "protocol.stages", || {
+                "a kind = \"stages\" protocol needs its stages, e.g. stages = [ { do = \"hold\", mcs = 100 }, { do = \"measure\" } ] (see `froth config --kind stages`)".into()
+            })?;
+            check_stop_bubbles(c, file)?;
+        }
+    }
+
+    if matches!(c.foam.init, super::InitSource::Generated(_)) && !c.is_3d() {
+        check_fits(c, file)?;
+    }
+
+    int_in(
+        file,
+        "engine.threads",
+        c.engine.threads as u64,
+        bounds::THREADS,
+    )?;
+    check(
+        !(c.model.connectivity && c.engine.sampler == crate::engine::Sampler::Stripes),
+        file,
+        "model.connectivity",
+        || {
+            "is honoured by the sequential samplers only; use engine.sampler = \"auto\", \"skip\" or \"naive\"".into()
+        },
+    )?;
+
+    let o = &c.output;
+    int_in(
+        file,
+        "output.png_scale",
+        o.png_scale as u64,
+        bounds::PNG_SCALE,
+    )?;
+    real_in(
+        file,
+        "output.checkpoint_seconds",
+        o.checkpoint_seconds,
+        bounds::SECONDS,
+    )?;
+    real_in(
+        file,
+        "output.checkpoint_inside_seconds",
+        o.checkpoint_inside_seconds,
+        bounds::SECONDS,
+    )?;
+    real_in(
+        file,
+        "output.checkpoint_budget",
+        o.checkpoint_budget,
+        bounds::CHECKPOINT_BUDGET,
+    )?;
+
+    let a = &c.analysis;
+    for (key, v, bound) in [
+        (
+            "analysis.fit_skip_cycles",
+            a.fit_skip_cycles,
+            bounds::FIT_CYCLES,
+        ),
+        (
+            "analysis.fit_noise_floor",
+            a.fit_noise_floor,
+            bounds::NOISE_FLOOR,
+        ),
+        (
+            "analysis.fit_saturation_margin",
+            a.fit_saturation_margin,
+            bounds::LOG_MARGIN,
+        ),
+        (
+            "analysis.fit_smooth_cycles",
+            a.fit_smooth_cycles,
+            bounds::FIT_CYCLES,
+        ),
+    ] {
+        real_in(file, key, v, bound)?;
+    }
+    Ok(())
+}
+
+/// The 2D foam's and cavity's keys (a 3D run's are `config::solid`'s).
+fn validate_foam(c: &Config, file: &str) -> Result<()> {
     let f = &c.foam;
     for (key, v, bound) in [
         (
@@ -131,125 +259,6 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     real_in(file, "cavity.aspect", cav.aspect, bounds::ASPECT)?;
     real_in(file, "cavity.angle_deg", cav.angle_deg, bounds::ORIENTATION)?;
 
-    let p = &c.protocol;
-    real_in(
-        file,
-        "protocol.temperature",
-        p.temperature,
-        bounds::TEMPERATURE,
-    )?;
-    match p.kind {
-        super::ProtocolKind::Cycles => {
-            real_in(
-                file,
-                "protocol.max_angle_deg",
-                p.max_angle_deg,
-                bounds::SHEAR_AMPLITUDE,
-            )?;
-            int_in(file, "protocol.cycles", p.cycles, bounds::CYCLES)?;
-            int_in(file, "protocol.hot_mcs", p.hot_mcs, bounds::PHASE_MCS)?;
-            int_in(file, "protocol.cold_mcs", p.cold_mcs, bounds::PHASE_MCS)?;
-            check(p.hot_mcs + p.cold_mcs > 0, file, "protocol.hot_mcs", || {
-                "hot_mcs + cold_mcs must be at least 1".into()
-            })?;
-            int_in(
-                file,
-                "protocol.incremental",
-                p.incremental,
-                bounds::INCREMENTS,
-            )?;
-        }
-        super::ProtocolKind::Coarsening => {
-            int_in(file, "protocol.mcs", p.mcs, bounds::RUN_MCS)?;
-            int_in(
-                file,
-                "protocol.measurements",
-                p.measurements,
-                Int::new(1, p.mcs.min(100_000)),
-            )?;
-            if p.spacing == super::Spacing::Geometric {
-                int_in(file, "protocol.first_mcs", p.first_mcs, Int::new(1, p.mcs))?;
-            }
-            check_stop_bubbles(c, file)?;
-        }
-        super::ProtocolKind::Stages => {
-            check(!p.stages.is_empty(), file, "protocol.stages", || {
-                "a kind = \"stages\" protocol needs its stages, e.g. stages = [ { do = \"hold\", mcs = 100 }, { do = \"measure\" } ] (see `froth config --kind stages`)".into()
-            })?;
-            check_stop_bubbles(c, file)?;
-        }
-    }
-
-    if matches!(c.foam.init, super::InitSource::Generated(_)) {
-        check_fits(c, file)?;
-    }
-
-    int_in(
-        file,
-        "engine.threads",
-        c.engine.threads as u64,
-        bounds::THREADS,
-    )?;
-    check(
-        !(c.model.connectivity && c.engine.sampler == crate::engine::Sampler::Stripes),
-        file,
-        "model.connectivity",
-        || {
-            "is honoured by the sequential samplers only; use engine.sampler = \"auto\", \"skip\" or \"naive\"".into()
-        },
-    )?;
-
-    let o = &c.output;
-    int_in(
-        file,
-        "output.png_scale",
-        o.png_scale as u64,
-        bounds::PNG_SCALE,
-    )?;
-    real_in(
-        file,
-        "output.checkpoint_seconds",
-        o.checkpoint_seconds,
-        bounds::SECONDS,
-    )?;
-    real_in(
-        file,
-        "output.checkpoint_inside_seconds",
-        o.checkpoint_inside_seconds,
-        bounds::SECONDS,
-    )?;
-    real_in(
-        file,
-        "output.checkpoint_budget",
-        o.checkpoint_budget,
-        bounds::CHECKPOINT_BUDGET,
-    )?;
-
-    let a = &c.analysis;
-    for (key, v, bound) in [
-        (
-            "analysis.fit_skip_cycles",
-            a.fit_skip_cycles,
-            bounds::FIT_CYCLES,
-        ),
-        (
-            "analysis.fit_noise_floor",
-            a.fit_noise_floor,
-            bounds::NOISE_FLOOR,
-        ),
-        (
-            "analysis.fit_saturation_margin",
-            a.fit_saturation_margin,
-            bounds::LOG_MARGIN,
-        ),
-        (
-            "analysis.fit_smooth_cycles",
-            a.fit_smooth_cycles,
-            bounds::FIT_CYCLES,
-        ),
-    ] {
-        real_in(file, key, v, bound)?;
-    }
     Ok(())
 }
 

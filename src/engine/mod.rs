@@ -14,6 +14,7 @@ mod geometric;
 mod masks;
 mod pairs;
 mod skip;
+mod solid;
 mod stripes;
 
 pub use boltzmann::Acceptor;
@@ -21,6 +22,7 @@ pub use dynamics::{RING, RING_KEEPS_WHOLE};
 pub use geometric::Geometric;
 pub use pairs::PairSet;
 pub use skip::SamplerMemory;
+pub use solid::{cube_keeps_whole, Boundary3Memory, Simulation3};
 pub use stripes::{stripe_count, MIN_STRIPE_ROWS};
 
 use skip::SkipState;

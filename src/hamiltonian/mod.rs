@@ -5,12 +5,14 @@ mod area;
 mod force;
 mod integer;
 mod perimeter;
+mod solid;
 
 pub use adhesion::Adhesion;
 pub use area::AreaConstraint;
 pub use force::ExternalForce;
 pub use integer::IntegerEnergy;
 pub use perimeter::Perimeter;
+pub use solid::{Hamiltonian3, Surface3};
 
 use crate::cells::{CellRead, Cells};
 use crate::lattice::{Grid, SiteRead};

@@ -173,6 +173,9 @@ fn arrangement_seeds(
     let mut weights = None;
     let all = match arrangement {
         Arrangement::Hexagonal => seeds::hexagonal_seeds(f.bubbles_x, f.bubbles_y, w, h),
+        Arrangement::Bcc | Arrangement::Cubic => {
+            unreachable!("a 3D packing in a 2D start (refused by the config check)")
+        }
         Arrangement::Voronoi => {
             let mut rng = stream_rng(config.seed, stream::INIT);
             let all = seeds::voronoi_seeds(total, w, h, periodic_y, &mut rng);

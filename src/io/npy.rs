@@ -22,6 +22,97 @@ pub fn encode_labels(labels: &[u32], width: usize, height: usize) -> Result<Vec<
     Ok(buf)
 }
 
+/// Encodes a 3D label field in [`crate::lattice::Box3::index`] order (x fastest) as a uint32
+/// `.npy` array of shape (D, H, W): numpy reads it as `[z, y, x]`.
+pub fn encode_labels3(labels: &[u32], width: usize, height: usize, depth: usize) -> Result<Vec<u8>> {
+    let mut buf = Vec::new();
+    let map = |e| FrothError::io("cannot encode npy", e);
+    let mut w = npyz::WriteOptions::<u32>::new()
+        .default_dtype()
+        .shape(&[depth as u64, height as u64, width as u64])
+        .writer(&mut buf)
+        .begin_nd()
+        .map_err(map)?;
+    w.extend(labels.iter().copied()).map_err(map)?;
+    w.finish().map_err(map)?;
+    Ok(buf)
+}
+
+/// A 3D label field read from a file, in [`crate::lattice::Box3::index`] order.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Labels3Data {
+    pub width: usize,
+    pub height: usize,
+    pub depth: usize,
+    pub ids: Vec<u32>,
+}
+
+/// Reads a 3-D integer array (D, H, W), `[z, y, x]`, of any dtype labels accept, C or
+/// Fortran order.
+pub fn read_labels3(path: &Path) -> Result<Labels3Data> {
+    let bytes = std::fs::read(path).map_err(|e| bad(path, format!("cannot read: {e}")))?;
+    decode_labels3(&bytes).map_err(|m| bad(path, m))
+}
+
+/// Decodes `.npy` bytes holding a 3D label field; the error says what is wrong with it.
+pub fn decode_labels3(bytes: &[u8]) -> std::result::Result<Labels3Data, String> {
+    let npy = npyz::NpyFile::new(bytes).map_err(not_npy)?;
+    let shape = npy.shape().to_vec();
+    if shape.len() != 3 {
+        let hint = if shape.len() == 2 {
+            " (a 2-D [y, x] array is a 2D foam: a 2D run reads it, foam.depth = 0)"
+        } else {
+            ""
+        };
+        return Err(format!(
+            "expected a 3-D array [z, y, x] of shape (D, H, W), got {} dimension(s) {:?}{hint}",
+            shape.len(),
+            shape
+        ));
+    }
+    let (d, h, w) = (shape[0] as usize, shape[1] as usize, shape[2] as usize);
+    if d == 0 || h == 0 || w == 0 {
+        return Err(format!("the array is empty (shape {shape:?})"));
+    }
+    let n = d
+        .checked_mul(h)
+        .and_then(|v| v.checked_mul(w))
+        .ok_or_else(|| format!("shape {shape:?} is too large"))?;
+    let order = npy.order();
+    let dtype = npy.dtype();
+    let values = read_any_integer(npy)
+        .ok_or_else(|| format!("dtype {dtype:?} is not an integer type; allowed: uint8/16/32/64, int32/64"))?
+        .map_err(|e| format!("truncated or unreadable data: {e}"))?;
+    if values.len() != n {
+        return Err(format!("holds {} values, the shape {shape:?} needs {n}", values.len()));
+    }
+    if let Some((i, v)) = values.iter().enumerate().find(|(_, &v)| !(0..u32::MAX as i128).contains(&v)) {
+        return Err(format!(
+            "label {v} at flat index {i} is outside 0..{} (0 = cavity/medium, 1.. = bubbles)",
+            u32::MAX
+        ));
+    }
+    let mut ids = vec![0u32; n];
+    match order {
+        npyz::Order::C => ids.iter_mut().zip(&values).for_each(|(o, &v)| *o = v as u32),
+        npyz::Order::Fortran => {
+            for z in 0..d {
+                for y in 0..h {
+                    for x in 0..w {
+                        ids[(z * h + y) * w + x] = values[z + d * (y + h * x)] as u32;
+                    }
+                }
+            }
+        }
+    }
+    Ok(Labels3Data {
+        width: w,
+        height: h,
+        depth: d,
+        ids,
+    })
+}
+
 /// Encodes a 1-D float64 array (per-bubble values, e.g. target areas) as `.npy` bytes.
 pub fn encode_values(values: &[f64]) -> Result<Vec<u8>> {
     let mut buf = Vec::new();
@@ -123,8 +214,14 @@ pub fn decode_integer_grid(
     let npy = npyz::NpyFile::new(bytes).map_err(not_npy)?;
     let shape = npy.shape().to_vec();
     if shape.len() != 2 {
+        // A 3-D array is a 3D foam: say which key reads it.
+        let hint = if shape.len() == 3 {
+            " (a (D, H, W) array is a 3D foam: a 3D run reads it, foam.depth = D)"
+        } else {
+            ""
+        };
         return Err(format!(
-            "expected a 2-D array [y, x], got {} dimension(s) {:?}",
+            "expected a 2-D array [y, x], got {} dimension(s) {:?}{hint}",
             shape.len(),
             shape
         ));

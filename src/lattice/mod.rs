@@ -3,6 +3,7 @@
 mod box3;
 mod fastdiv;
 mod grid;
+mod grid3;
 pub mod huge;
 mod neighborhood;
 mod stencil3;
@@ -10,5 +11,6 @@ mod stencil3;
 pub use box3::{Box3, Labels3, FACE_OFFSETS};
 pub use fastdiv::FastDiv;
 pub use grid::{BoundaryY, Geometry, Grid, SiteRead};
+pub use grid3::{Geometry3, Grid3};
 pub use neighborhood::{Neighborhood, MAX_ORDER};
 pub use stencil3::{Neighborhood3, MAX_ORDER_3D};
