@@ -1,12 +1,14 @@
 //! Lattice geometry that the config's checks and the initial foam both compute: the depth of
 //! the stencils' boundary layers, the lattice that fits hexagonal bubbles, the cavity's
-//! outline and mask, and the sites of obstacle shapes.
+//! outline and mask, the sites of obstacle shapes, and 3D Voronoi packings (`voronoi3`).
 
 mod cavity;
 mod obstacle;
+pub mod voronoi3;
 
 pub use cavity::{rasterise, CavityOutline, CavityShape};
 pub use obstacle::{indices_inside, ObstacleOutline};
+pub use voronoi3::{bcc_seeds, cubic_seeds, voronoi_labels};
 
 use crate::lattice::Neighborhood;
 

@@ -6,6 +6,7 @@ pub mod connectivity;
 pub mod fields;
 pub mod obstacle_force;
 pub mod shape;
+pub mod solid;
 pub mod stress;
 pub mod t1;
 pub mod texture;
