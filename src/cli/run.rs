@@ -98,6 +98,17 @@ pub(super) fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
             eprintln!("done: {what}; results in {}", out.display());
             Ok(0)
         }
+        Outcome::Complete3(summary) => {
+            eprintln!(
+                "done: a 3D run of {} MCS, {} bubbles left (from {}), strain {:.4} at the end; results in {}",
+                summary.mcs,
+                summary.bubbles_final,
+                summary.bubbles_initial,
+                summary.strain_final,
+                out.display()
+            );
+            Ok(0)
+        }
         Outcome::AlreadyComplete => {
             eprintln!(
                 "{} is already complete; nothing to do (remove it to run it again)",

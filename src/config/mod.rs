@@ -22,6 +22,7 @@ pub use crate::protocol::{ProtocolConfig, ProtocolKind, Spacing};
 
 pub use flow::FlowConfig;
 pub use render::{render_toml, types_reference};
+pub use solid::spheroid_axes;
 pub use starts::{obstacle_sites, AggregateConfig, ObstacleConfig, ObstacleShape};
 pub use types::{CellType, CellTypes, MediumType, TypesConfig};
 

@@ -192,15 +192,16 @@ msd_exclude_boundary = {mx}
                 "# A healed cell's area may sit this far from its target at MCS 0 (a fraction).\nrelax_area_tolerance = {}\n",
                 float(f.relax_area_tolerance)
             )
-        } + &depth_3d(c) + &if f.liquid_fraction == 0.0 {
-            // Written only when set, so a dry run's config.toml is what it was before the key.
-            String::new()
-        } else {
-            format!(
+        } + &depth_3d(c)
+            + &if f.liquid_fraction == 0.0 {
+                // Written only when set, so a dry run's config.toml is what it was before the key.
+                String::new()
+            } else {
+                format!(
                 "# A wet foam: this share of the free sites is liquid (the medium) at the start, in the\n# Plateau borders first, then along the films (docs/wet_foams.md).\nliquid_fraction = {}\n",
                 float(f.liquid_fraction)
             )
-        },
+            },
         shape = string(variant_name(&cav.shape)),
         ar = float(cav.area_ratio),
         aspect = float(cav.aspect),
@@ -240,7 +241,9 @@ fn boundaries_3d(c: &Config) -> String {
         return String::new();
     }
     let b = |v: Option<crate::lattice::BoundaryY>| {
-        string(variant_name(&v.unwrap_or(crate::lattice::BoundaryY::Periodic)))
+        string(variant_name(
+            &v.unwrap_or(crate::lattice::BoundaryY::Periodic),
+        ))
     };
     format!(
         "# 3D: beyond the x faces and the z faces, \"walls\" or \"periodic\" (docs/3d.md).\nboundary_x = {}\nboundary_z = {}\n",

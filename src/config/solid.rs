@@ -16,7 +16,8 @@ impl Config {
     /// The 3D lattice's shape: x and z periodic unless walled, y by `model.boundary_y`.
     pub fn box3(&self) -> Box3 {
         let m = &self.model;
-        let periodic = |b: Option<BoundaryY>| b.unwrap_or(BoundaryY::Periodic) == BoundaryY::Periodic;
+        let periodic =
+            |b: Option<BoundaryY>| b.unwrap_or(BoundaryY::Periodic) == BoundaryY::Periodic;
         Box3 {
             width: self.foam.width,
             height: self.foam.height,
@@ -45,7 +46,11 @@ impl FoamConfig {
     /// Cells per axis of a 3D packing: cubes of `bubble_area` sites (simple cubic) or of two
     /// cells each (bcc), as many along each axis as fit to the nearest whole number (≥ 1).
     pub fn packing_3d(&self, arrangement: Arrangement) -> [usize; 3] {
-        let per_cube = if arrangement == Arrangement::Bcc { 2.0 } else { 1.0 };
+        let per_cube = if arrangement == Arrangement::Bcc {
+            2.0
+        } else {
+            1.0
+        };
         let side = (per_cube * f64::from(self.bubble_area)).cbrt();
         [self.width, self.height, self.depth].map(|l| ((l as f64 / side).round() as usize).max(1))
     }
@@ -124,7 +129,10 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
         FrothError::config(
             file,
             "foam.depth",
-            format!("must be 0 (a 2D run) or an integer in 2..=65536 (a 3D run), got {}", f.depth),
+            format!(
+                "must be 0 (a 2D run) or an integer in 2..=65536 (a 3D run), got {}",
+                f.depth
+            ),
         )
     })?;
     if f.width == 0 || f.height == 0 {
@@ -163,7 +171,11 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
         }
     }
     let pad = c.pad_3d();
-    for (key, side) in [("foam.width", f.width), ("foam.height", f.height), ("foam.depth", f.depth)] {
+    for (key, side) in [
+        ("foam.width", f.width),
+        ("foam.height", f.height),
+        ("foam.depth", f.depth),
+    ] {
         if side <= 2 * pad {
             return refuse(
                 file,
@@ -197,13 +209,25 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
         );
     }
     if f.liquid_fraction != 0.0 {
-        return refuse(file, "foam.liquid_fraction", "wet foams are not built in 3D; remove it (dry foams only)");
+        return refuse(
+            file,
+            "foam.liquid_fraction",
+            "wet foams are not built in 3D; remove it (dry foams only)",
+        );
     }
     if !c.obstacles.is_empty() {
-        return refuse(file, "obstacles", "obstacles are not built in 3D; remove the [[obstacles]] tables");
+        return refuse(
+            file,
+            "obstacles",
+            "obstacles are not built in 3D; remove the [[obstacles]] tables",
+        );
     }
     if c.flow.is_some() {
-        return refuse(file, "flow", "flow measurements are not built in 3D; remove the [flow] table");
+        return refuse(
+            file,
+            "flow",
+            "flow measurements are not built in 3D; remove the [flow] table",
+        );
     }
     if c.types.from_npy.is_some() {
         return refuse(
@@ -214,28 +238,54 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
     }
     super::starts::validate_typing(c, file)?;
 
-    int_in(file, "foam.bubble_area", f.bubble_area as u64, bounds::BUBBLE_AREA)?;
+    int_in(
+        file,
+        "foam.bubble_area",
+        f.bubble_area as u64,
+        bounds::BUBBLE_AREA,
+    )?;
     let most = f.sites_3d() / 4;
     if f.bubbles > most {
         return refuse(
             file,
             "foam.bubbles",
-            format!("{} bubbles cannot fit a {}×{}×{} lattice: at most {most} (4 sites a bubble)", f.bubbles, f.width, f.height, f.depth),
+            format!(
+                "{} bubbles cannot fit a {}×{}×{} lattice: at most {most} (4 sites a bubble)",
+                f.bubbles, f.width, f.height, f.depth
+            ),
         );
     }
     let voronoi = f.init == InitSource::Generated(Arrangement::Voronoi);
-    for (key, set) in [("foam.bubbles", f.bubbles > 0), ("foam.dispersity", f.dispersity != 0.0)] {
+    for (key, set) in [
+        ("foam.bubbles", f.bubbles > 0),
+        ("foam.dispersity", f.dispersity != 0.0),
+    ] {
         if set && !voronoi {
             return refuse(file, key, "applies to a Voronoi start only (init = \"voronoi\"); a packing's cells are sized by bubble_area, a file's foam is the file's");
         }
     }
     real_in(file, "foam.dispersity", f.dispersity, bounds::DISPERSITY)?;
     int_in(file, "foam.relax_mcs", f.relax_mcs, bounds::RELAX_MCS)?;
-    real_in(file, "foam.relax_temperature", f.relax_temperature, bounds::TEMPERATURE)?;
-    real_in(file, "foam.relax_area_tolerance", f.relax_area_tolerance, bounds::RELAX_AREA_TOLERANCE)?;
+    real_in(
+        file,
+        "foam.relax_temperature",
+        f.relax_temperature,
+        bounds::TEMPERATURE,
+    )?;
+    real_in(
+        file,
+        "foam.relax_area_tolerance",
+        f.relax_area_tolerance,
+        bounds::RELAX_AREA_TOLERANCE,
+    )?;
 
     let cav = &c.cavity;
-    real_in(file, "cavity.area_ratio", cav.area_ratio, bounds::AREA_RATIO)?;
+    real_in(
+        file,
+        "cavity.area_ratio",
+        cav.area_ratio,
+        bounds::AREA_RATIO,
+    )?;
     real_in(file, "cavity.aspect", cav.aspect, bounds::ASPECT)?;
     real_in(file, "cavity.angle_deg", cav.angle_deg, bounds::ORIENTATION)?;
     let generated = matches!(f.init, InitSource::Generated(_));
@@ -249,13 +299,27 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
             );
         }
         let box_shape = cav.shape == crate::geometry::CavityShape::Rectangle;
-        let (a, b) = spheroid_axes(cav.area_ratio * f64::from(f.bubble_area), cav.aspect, box_shape);
+        let (a, b) = spheroid_axes(
+            cav.area_ratio * f64::from(f.bubble_area),
+            cav.aspect,
+            box_shape,
+        );
         fits(c, file, "cavity.area_ratio", "cavity", a, b)?;
     }
     if let Some(agg) = &c.aggregate {
-        int_in(file, "aggregate.cells", agg.cells as u64, bounds::AGGREGATE_CELLS)?;
+        int_in(
+            file,
+            "aggregate.cells",
+            agg.cells as u64,
+            bounds::AGGREGATE_CELLS,
+        )?;
         real_in(file, "aggregate.aspect", agg.aspect, bounds::ASPECT)?;
-        real_in(file, "aggregate.angle_deg", agg.angle_deg, bounds::ORIENTATION)?;
+        real_in(
+            file,
+            "aggregate.angle_deg",
+            agg.angle_deg,
+            bounds::ORIENTATION,
+        )?;
         if cav.area_ratio > 0.0 {
             return refuse(file, "aggregate", format!("an aggregate lies in the medium, which takes the cavity's place: set cavity.area_ratio = 0 with [aggregate] (it is {})", cav.area_ratio));
         }
@@ -265,7 +329,11 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
         if agg.cells > seeds {
             return refuse(file, "aggregate.cells", format!("{} cells are more than the {seeds} seeds of the foam's arrangement; lower aggregate.cells or enlarge the lattice", agg.cells));
         }
-        let (a, b) = spheroid_axes(agg.cells as f64 * f64::from(f.bubble_area), agg.aspect, false);
+        let (a, b) = spheroid_axes(
+            agg.cells as f64 * f64::from(f.bubble_area),
+            agg.aspect,
+            false,
+        );
         fits(c, file, "aggregate.cells", "aggregate", a, b)?;
     }
     Ok(())

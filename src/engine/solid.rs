@@ -63,7 +63,11 @@ impl Boundary3 {
         }
     }
 
-    fn restore(grid: &Grid3, copy_offsets: &[isize], memory: &Boundary3Memory) -> Result<Self, String> {
+    fn restore(
+        grid: &Grid3,
+        copy_offsets: &[isize],
+        memory: &Boundary3Memory,
+    ) -> Result<Self, String> {
         let mut b = Self::build(grid, copy_offsets);
         let mut sorted = memory.members.clone();
         sorted.sort_unstable();
@@ -158,7 +162,11 @@ const CUBE: [(i32, i32, i32); 26] = {
     let mut n = 0;
     let mut i = 0;
     while i < 27 {
-        let d = ((i % 3) as i32 - 1, ((i / 3) % 3) as i32 - 1, (i / 9) as i32 - 1);
+        let d = (
+            (i % 3) as i32 - 1,
+            ((i / 3) % 3) as i32 - 1,
+            (i / 9) as i32 - 1,
+        );
         if !(d.0 == 0 && d.1 == 0 && d.2 == 0) {
             out[n] = d;
             n += 1;
@@ -453,7 +461,9 @@ impl Simulation3 {
     /// volumes, surfaces, energy and the boundary sites in step.
     fn apply(&mut self, at: (usize, usize, usize), idx: usize, old: u32, new: u32, dh: f64) {
         if self.hamiltonian.surface.is_some() {
-            let (d_old, d_new) = self.hamiltonian.surface_changes(self.grid.raw(), idx, old, new);
+            let (d_old, d_new) = self
+                .hamiltonian
+                .surface_changes(self.grid.raw(), idx, old, new);
             let s = self.cells.perimeters_mut();
             s[old as usize] += d_old;
             s[new as usize] += d_new;
@@ -466,7 +476,11 @@ impl Simulation3 {
             let raw = self.grid.raw();
             let wall = self.grid.wall_id();
             let mut own = 0u8;
-            for (&off, &d) in self.copy_offsets.iter().zip(self.copy_neighborhood.offsets()) {
+            for (&off, &d) in self
+                .copy_offsets
+                .iter()
+                .zip(self.copy_neighborhood.offsets())
+            {
                 let n = raw[(idx as isize + off) as usize];
                 own += u8::from(n != new);
                 if n == wall {

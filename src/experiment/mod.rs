@@ -13,6 +13,7 @@ pub mod lock;
 pub mod output;
 pub mod record;
 pub mod rheology;
+pub mod solid;
 pub mod tracks;
 pub mod types;
 pub mod wet;
@@ -557,6 +558,8 @@ pub struct Hooks<'a> {
 #[derive(Debug, Clone)]
 pub enum Outcome {
     Complete(Box<Summary>),
+    /// A 3D run completed (`experiment::solid`).
+    Complete3(Box<solid::Summary3>),
     /// Stopped on request after this many measurements (and `mcs_into_substep` MCS into the
     /// step then running); a checkpoint was written.
     Interrupted {
@@ -574,6 +577,9 @@ pub enum Outcome {
 /// ([`Outcome::AlreadyComplete`]: running it again would give the same bytes); a complete run
 /// of another config is refused, naming the first key where they differ.
 pub fn run(config: &Config, out: &Path, hooks: Hooks) -> Result<Outcome> {
+    if config.is_3d() {
+        return solid::run(config, out, hooks);
+    }
     if output::is_complete(out) {
         return match output::config_difference(out, config) {
             None => Ok(Outcome::AlreadyComplete),
@@ -612,6 +618,9 @@ pub fn resume_dir(dir: RunDir, hooks: Hooks) -> Result<Outcome> {
     }
     let out = dir.path();
     let config = Config::from_file(&out.join("config.toml"))?;
+    if config.is_3d() {
+        return solid::resume_dir(dir, &config, hooks);
+    }
     let ck = out.join(checkpoint::FILE_NAME);
     let (exp, mut logs, seconds) = if ck.exists() {
         let resumed = checkpoint::load(&ck, &config)?;

@@ -71,7 +71,14 @@ impl Hamiltonian3 {
     /// ΔH of copying `new` into the site at storage index `site`, currently `old`, over the
     /// storage `ids` of the grid this was built for.
     #[inline(always)]
-    pub fn delta_h<C: CellRead>(&self, ids: &[u32], cells: &C, site: usize, old: u32, new: u32) -> f64 {
+    pub fn delta_h<C: CellRead>(
+        &self,
+        ids: &[u32],
+        cells: &C,
+        site: usize,
+        old: u32,
+        new: u32,
+    ) -> f64 {
         let (k_old, k_new) = (cells.kind(old) as usize, cells.kind(new) as usize);
         let (j_old, j_new) = (&self.j[k_old], &self.j[k_new]);
         let mut dh = 0.0;
@@ -177,9 +184,8 @@ impl Hamiltonian3 {
     /// force term, a work with no energy, left out).
     pub fn total(&self, grid: &Grid3, cells: &Cells) -> f64 {
         let raw = grid.raw();
-        let half: Vec<isize> = grid.storage_offsets(
-            &self.neighborhood.half_offsets().collect::<Vec<_>>(),
-        );
+        let half: Vec<isize> =
+            grid.storage_offsets(&self.neighborhood.half_offsets().collect::<Vec<_>>());
         let wall = grid.wall_id();
         let mut h = 0.0;
         for z in 0..grid.depth() {

@@ -2,6 +2,7 @@
 //! of prescribed shape, healed by a short relaxation; or a user's labelled lattice.
 
 pub mod seeds;
+pub mod solid;
 pub mod starts;
 pub mod wet;
 

@@ -24,7 +24,12 @@ pub fn encode_labels(labels: &[u32], width: usize, height: usize) -> Result<Vec<
 
 /// Encodes a 3D label field in [`crate::lattice::Box3::index`] order (x fastest) as a uint32
 /// `.npy` array of shape (D, H, W): numpy reads it as `[z, y, x]`.
-pub fn encode_labels3(labels: &[u32], width: usize, height: usize, depth: usize) -> Result<Vec<u8>> {
+pub fn encode_labels3(
+    labels: &[u32],
+    width: usize,
+    height: usize,
+    depth: usize,
+) -> Result<Vec<u8>> {
     let mut buf = Vec::new();
     let map = |e| FrothError::io("cannot encode npy", e);
     let mut w = npyz::WriteOptions::<u32>::new()
@@ -81,12 +86,21 @@ pub fn decode_labels3(bytes: &[u8]) -> std::result::Result<Labels3Data, String> 
     let order = npy.order();
     let dtype = npy.dtype();
     let values = read_any_integer(npy)
-        .ok_or_else(|| format!("dtype {dtype:?} is not an integer type; allowed: uint8/16/32/64, int32/64"))?
+        .ok_or_else(|| {
+            format!("dtype {dtype:?} is not an integer type; allowed: uint8/16/32/64, int32/64")
+        })?
         .map_err(|e| format!("truncated or unreadable data: {e}"))?;
     if values.len() != n {
-        return Err(format!("holds {} values, the shape {shape:?} needs {n}", values.len()));
+        return Err(format!(
+            "holds {} values, the shape {shape:?} needs {n}",
+            values.len()
+        ));
     }
-    if let Some((i, v)) = values.iter().enumerate().find(|(_, &v)| !(0..u32::MAX as i128).contains(&v)) {
+    if let Some((i, v)) = values
+        .iter()
+        .enumerate()
+        .find(|(_, &v)| !(0..u32::MAX as i128).contains(&v))
+    {
         return Err(format!(
             "label {v} at flat index {i} is outside 0..{} (0 = cavity/medium, 1.. = bubbles)",
             u32::MAX
@@ -94,7 +108,10 @@ pub fn decode_labels3(bytes: &[u8]) -> std::result::Result<Labels3Data, String> 
     }
     let mut ids = vec![0u32; n];
     match order {
-        npyz::Order::C => ids.iter_mut().zip(&values).for_each(|(o, &v)| *o = v as u32),
+        npyz::Order::C => ids
+            .iter_mut()
+            .zip(&values)
+            .for_each(|(o, &v)| *o = v as u32),
         npyz::Order::Fortran => {
             for z in 0..d {
                 for y in 0..h {

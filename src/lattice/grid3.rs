@@ -283,7 +283,11 @@ mod tests {
 
     #[test]
     fn every_stencil_lookup_reads_the_boundary_rule() {
-        for periodic in [[true, true, true], [true, false, true], [false, true, false]] {
+        for periodic in [
+            [true, true, true],
+            [true, false, true],
+            [false, true, false],
+        ] {
             let shape = Box3 {
                 width: 5,
                 height: 6,
@@ -300,11 +304,15 @@ mod tests {
                     for dz in -2..=2 {
                         for dy in -2..=2 {
                             for dx in -2..=2 {
-                                let got = grid.at((g.index(x, y, z) as isize
-                                    + g.offset((dx, dy, dz)))
-                                    as usize);
-                                let want = shape.offset(x, y, z, (dx, dy, dz)).map_or(wall, |j| ids[j]);
-                                assert_eq!(got, want, "{periodic:?} at {x},{y},{z} + {dx},{dy},{dz}");
+                                let got = grid
+                                    .at((g.index(x, y, z) as isize + g.offset((dx, dy, dz)))
+                                        as usize);
+                                let want =
+                                    shape.offset(x, y, z, (dx, dy, dz)).map_or(wall, |j| ids[j]);
+                                assert_eq!(
+                                    got, want,
+                                    "{periodic:?} at {x},{y},{z} + {dx},{dy},{dz}"
+                                );
                             }
                         }
                     }
@@ -313,7 +321,10 @@ mod tests {
             check(&grid, &ids);
             // `set` keeps the copies in step as `refresh_ghosts` would.
             let mut ids = ids;
-            for (i, &(x, y, z)) in [(0, 0, 0), (4, 5, 6), (1, 4, 0), (2, 2, 2)].iter().enumerate() {
+            for (i, &(x, y, z)) in [(0, 0, 0), (4, 5, 6), (1, 4, 0), (2, 2, 2)]
+                .iter()
+                .enumerate()
+            {
                 grid.set(x, y, z, 2000 + i as u32);
                 ids[shape.index(x, y, z)] = 2000 + i as u32;
             }

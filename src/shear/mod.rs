@@ -2,7 +2,7 @@
 //! bottom row (moving, full displacement height·tanθ) to the top row (fixed). Integer row
 //! shifts are tracked exactly, so returning to an angle restores the lattice exactly.
 
-use crate::lattice::Grid;
+use crate::lattice::{Grid, Grid3};
 
 /// Integer shift of every row for shear strain `gamma` = tanθ.
 pub fn row_shifts(height: usize, gamma: f64) -> Vec<i64> {
@@ -56,6 +56,30 @@ impl ShearState {
             let d = t - *cur;
             if d != 0 {
                 grid.row_mut(y).rotate_right(d.rem_euclid(w) as usize);
+            }
+            *cur = t;
+            applied.push(d);
+        }
+        grid.refresh_ghosts();
+        self.gamma = gamma;
+        applied
+    }
+}
+
+impl ShearState {
+    /// The same on a 3D lattice: every xz plane at height y slides along x by row y's
+    /// shift (each of its x rows rotated alike), so the planes z = const all shear as the 2D
+    /// lattice does. Returns the shift applied to each height.
+    pub fn slide_to3(&mut self, grid: &mut Grid3, gamma: f64) -> Vec<i64> {
+        let target = row_shifts(grid.height(), gamma);
+        let w = grid.width() as i64;
+        let mut applied = Vec::with_capacity(target.len());
+        for (y, (&t, cur)) in target.iter().zip(self.shifts.iter_mut()).enumerate() {
+            let d = t - *cur;
+            if d != 0 {
+                for z in 0..grid.depth() {
+                    grid.row_mut(y, z).rotate_right(d.rem_euclid(w) as usize);
+                }
             }
             *cur = t;
             applied.push(d);

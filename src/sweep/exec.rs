@@ -122,7 +122,7 @@ fn one(out: &Path, run: &RunSpec, stop: &Stop) -> Result<Done> {
         experiment::start(RunDir::create_locked(&dir, lock)?, exp, hooks)?
     };
     Ok(match outcome {
-        Outcome::Complete(_) | Outcome::AlreadyComplete => Done::Finished,
+        Outcome::Complete(_) | Outcome::Complete3(_) | Outcome::AlreadyComplete => Done::Finished,
         Outcome::Interrupted { .. } => Done::Interrupted,
     })
 }
