@@ -77,6 +77,20 @@ pub fn apply_overrides(
         // So is a dry foam's liquid fraction, 0.
         f.entry("liquid_fraction")
             .or_insert(toml::Value::Float(base.foam.liquid_fraction));
+        // And a 2D run's depth, 0 (`foam.depth = D` makes a 3D run).
+        f.entry("depth")
+            .or_insert(toml::Value::Integer(base.foam.depth as i64));
+    }
+    // A 2D run's config.toml has no x or z boundary: offered, and dropped again below when no
+    // override set them.
+    let mut offered_boundaries = Vec::new();
+    if let Some(toml::Value::Table(m)) = table.get_mut("model") {
+        for key in ["boundary_x", "boundary_z"] {
+            if !m.contains_key(key) {
+                m.insert(key.into(), toml::Value::String("periodic".into()));
+                offered_boundaries.push(key);
+            }
+        }
     }
     // A config without cell types renders no `[types]`: it is offered too, so that types can
     // be declared by override (`types.cells` with `types.contact`), and dropped again below
@@ -186,6 +200,13 @@ pub fn apply_overrides(
     }
     if offered_types && !overrides.iter().any(|(k, _)| k.starts_with("types.")) {
         table.remove("types");
+    }
+    if let Some(toml::Value::Table(m)) = table.get_mut("model") {
+        for key in offered_boundaries {
+            if !overrides.iter().any(|(k, _)| k == &format!("model.{key}")) {
+                m.remove(key);
+            }
+        }
     }
     if let Some(toml::Value::Table(p)) = table.get_mut("protocol") {
         let foreign = crate::config::ProtocolKind::written(p).foreign_keys();
