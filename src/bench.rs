@@ -13,7 +13,7 @@ use crate::init;
 use crate::io::npy::{decode_labels, read_labels, Labels};
 
 /// The workloads of `froth bench`.
-pub const WORKLOADS: [&str; 8] = [
+pub const WORKLOADS: [&str; 9] = [
     "peer-foam",
     "cell-sorting",
     "study-63",
@@ -22,7 +22,36 @@ pub const WORKLOADS: [&str; 8] = [
     "coarsening",
     "dry",
     "wet",
+    "foam-3d",
 ];
+
+/// The `foam-3d` workload (docs/3d.md, "Speed"): a dry 3D foam coarsening at T = 0.5 on
+/// 64³ periodic sites, 26 energy neighbours (order 3), 6 copy neighbours; 2048 Voronoi cells
+/// of 128 sites healed, then 20 MCS of warm-up before the timed MCS.
+pub const FOAM_3D_SIDE: usize = 64;
+pub const FOAM_3D_CELLS: usize = 2048;
+pub const FOAM_3D_TEMPERATURE: f64 = 0.5;
+
+/// The `foam-3d` workload's config (see [`FOAM_3D_SIDE`]); `auto` runs naive in 3D.
+pub fn foam_3d_workload_config(engine: &EngineConfig) -> Config {
+    let mut c = Config {
+        engine: engine.clone(),
+        ..Config::default()
+    };
+    c.model.boundary_y = BoundaryY::Periodic;
+    c.model.neighbor_order = 3;
+    c.model.lambda_bubble = 0.0;
+    c.cavity.area_ratio = 0.0;
+    c.foam.width = FOAM_3D_SIDE;
+    c.foam.height = FOAM_3D_SIDE;
+    c.foam.depth = FOAM_3D_SIDE;
+    c.foam.bubbles = FOAM_3D_CELLS;
+    c.foam.bubble_area = 128;
+    c.foam.relax_mcs = 2;
+    c.protocol.kind = crate::config::ProtocolKind::Coarsening;
+    c.protocol.temperature = FOAM_3D_TEMPERATURE;
+    c
+}
 
 /// The `dry` and `wet` workloads' foam: 56 × 56 hexagonal bubbles of 63 sites (about 2 × 10⁵
 /// sites), periodic, no cavity; `wet` with liquid fraction [`WET_LIQUID_FRACTION`]
@@ -392,6 +421,16 @@ pub fn run_workload(
             sim.sampler = engine.sampler;
             let t = Instant::now();
             sim.run_mcs(mcs, 0.0);
+            let seconds = t.elapsed().as_secs_f64();
+            (sim.grid.sites(), mcs, seconds, status_bytes("VmRSS:"))
+        }
+        "foam-3d" => {
+            let cfg = foam_3d_workload_config(engine);
+            cfg.validate("the foam-3d workload")?;
+            let mut sim = init::solid::prepare3(&cfg)?;
+            sim.run_mcs(20, FOAM_3D_TEMPERATURE);
+            let t = Instant::now();
+            sim.run_mcs(mcs, FOAM_3D_TEMPERATURE);
             let seconds = t.elapsed().as_secs_f64();
             (sim.grid.sites(), mcs, seconds, status_bytes("VmRSS:"))
         }

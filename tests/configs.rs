@@ -34,6 +34,12 @@ fn bad_configs_fail_with_the_stated_error() {
             Err(e) => (e, false),
             // A file's foam or array is read when the start is built: its message names that
             // file (or the start) rather than the config.
+            Ok(cfg) if cfg.is_3d() => (
+                froth::init::solid::prepare3(&cfg)
+                    .err()
+                    .unwrap_or_else(|| panic!("{} builds a start", path.display())),
+                true,
+            ),
             Ok(cfg) => (
                 froth::init::prepare(&cfg)
                     .err()

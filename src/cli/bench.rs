@@ -56,6 +56,8 @@ pub(super) fn bench(
     for name in names {
         let n = if name == "large" || name == "coarsening" {
             (mcs / 10).max(1)
+        } else if name == "foam-3d" {
+            (mcs / 20).max(1)
         } else {
             mcs
         };

@@ -121,12 +121,13 @@ pub enum Command {
         out: PathBuf,
     },
     /// Time the engine on fixed workloads (peer-foam, cell-sorting, study-63, study-99, large, dry, wet,
-    /// coarsening).
+    /// coarsening, foam-3d).
     Bench {
         /// Run only these workloads (repeatable); default: all.
         #[arg(long = "workload", value_name = "NAME")]
         workloads: Vec<String>,
-        /// Timed MCS per workload (default: 2000; `large` and `coarsening` run a tenth).
+        /// Timed MCS per workload (default: 2000; `large` and `coarsening` run a tenth, `foam-3d` a
+        /// twentieth).
         #[arg(long, default_value_t = 2000)]
         mcs: u64,
         /// The peer-foam and cell-sorting workloads' start state (default: the one built into

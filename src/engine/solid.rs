@@ -321,6 +321,23 @@ impl Simulation3 {
         Ok(())
     }
 
+    /// Whether the skip sampler's boundary sites, when it holds them, are exactly those a
+    /// fresh count finds, with their unlike counts and positions (for the tests).
+    pub fn boundary_is_exact(&self) -> bool {
+        let Some(b) = &self.boundary else {
+            return true;
+        };
+        let fresh = Boundary3::build(&self.grid, &self.copy_offsets);
+        let mut kept = b.members.clone();
+        kept.sort_unstable();
+        let consistent = b
+            .members
+            .iter()
+            .enumerate()
+            .all(|(p, &m)| b.position[m as usize] == p as u32);
+        kept == fresh.members && b.unlike == fresh.unlike && consistent
+    }
+
     /// The share of sites with an unlike copy neighbour (what the skip sampler draws from).
     pub fn boundary_fraction(&mut self) -> f64 {
         let b = self.boundary_set();
