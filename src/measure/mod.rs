@@ -7,6 +7,7 @@ pub mod fields;
 pub mod obstacle_force;
 pub mod shape;
 pub mod solid;
+pub mod solid_growth;
 pub mod stress;
 pub mod t1;
 pub mod texture;

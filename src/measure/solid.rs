@@ -23,7 +23,7 @@ use crate::cells::{kind, Cells};
 use crate::lattice::{Labels3, FACE_OFFSETS};
 
 /// One row of a 3D run's `cells_<mcs>.csv`: `id,type,volume,surface,faces,x,y,z`.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SolidCell {
     pub id: u32,
     #[serde(rename = "type")]
