@@ -5,10 +5,12 @@ use crate::error::{FrothError, Result};
 use crate::lattice::Grid;
 
 const WALL_RGB: [u8; 3] = [30, 30, 40];
-const CAVITY_RGB: [u8; 3] = [90, 150, 225];
+/// The line between two cells (the 3D slices draw it too).
+pub const BOUNDARY_RGB: [u8; 3] = WALL_RGB;
+pub const CAVITY_RGB: [u8; 3] = [90, 150, 225];
 
 /// A pale, stable colour per bubble id.
-fn bubble_rgb(id: u32) -> [u8; 3] {
+pub fn bubble_rgb(id: u32) -> [u8; 3] {
     let mut h = (id as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
     h ^= h >> 29;
     let c = |s: u32| 200 + ((h >> s) & 0x3f) as u8 % 50;

@@ -7,6 +7,7 @@ pub mod foam;
 pub mod heatmap;
 pub mod raster;
 pub mod run;
+pub mod slices;
 
 use std::path::Path;
 use std::sync::Once;
