@@ -151,3 +151,55 @@ fn the_medium_and_frozen_cells_are_not_faces() {
         );
     }
 }
+
+#[test]
+fn kelvin_cells_mean_width_and_triple_lines_are_near_the_polyhedrons() {
+    // The truncated octahedron of a BCC cube of side s has edge a = s·√2/4, mean width 3a and
+    // 36 edges (𝓜 = 36a); flat-faced, it neither grows nor shrinks: b − 𝓜/12 = 0.
+    for s in [8usize, 12, 16] {
+        let shape = Box3 {
+            width: 3 * s,
+            height: 3 * s,
+            depth: 3 * s,
+            periodic: [true; 3],
+        };
+        let ids = voronoi_labels(shape, &bcc_seeds(shape, [3; 3]));
+        let g = froth::measure::solid_growth::cell_geometry(Labels3::new(shape, &ids).unwrap());
+        let a = s as f64 * 2f64.sqrt() / 4.0;
+        let (b, m) = (g[1].mean_width, g[1].triple_lines);
+        eprintln!(
+            "s = {s}: b = {b:.3} (3a = {:.3}), M = {m:.3} (36a = {:.3}), b − M/12 = {:.3}",
+            3.0 * a,
+            36.0 * a,
+            b - m / 12.0
+        );
+        // The union of the sites' unit cubes is a little wider than the polyhedron (5 % at
+        // s = 8, 2.5 % at 16).
+        assert!(
+            b > 3.0 * a && b < 3.0 * a * 1.06,
+            "b = {b}, 3a = {}",
+            3.0 * a
+        );
+        // The edges run along ⟨110⟩: √2 lattice edges per unit length, counted against the
+        // isotropic 3/2, so 𝓜 comes out √2/1.5 = 0.943 of 36a.
+        assert!(
+            (m / (36.0 * a * 2f64.sqrt() / 1.5) - 1.0).abs() < 0.01,
+            "M = {m}"
+        );
+        // So b − 𝓜/12 is not 0 but b's excess plus 𝓜's deficit over 12: 0.42 + 0.49 = 0.91
+        // sites at s = 8 (10 % of b), 1.39 at 16 (8 %), growing with the cell like 𝓜's
+        // deficit: the lattice zero of the MacPherson–Srolovitz line lies there.
+        let expected = (b - 3.0 * a) + 36.0 * a * (1.0 - 2f64.sqrt() / 1.5) / 12.0;
+        assert!(
+            (b - m / 12.0 - expected).abs() < 0.05,
+            "{} vs {expected}",
+            b - m / 12.0
+        );
+        for c in &g[1..] {
+            assert!(
+                (c.mean_width - b).abs() < 1e-9 && c.triple_lines == m,
+                "every cell alike"
+            );
+        }
+    }
+}

@@ -4,7 +4,7 @@
 // the simulation's latest frame, its controls and its timeseries figure as it grows.
 
 import { parseNpy } from "./npy.js";
-import { drawFoam, foamStats, legend } from "./foam.js";
+import { drawFoam, foamStats, legend, sliceOf } from "./foam.js";
 import { linePlot, TOL_MUTED } from "./plot.js";
 
 const $ = (id) => document.getElementById(id);
@@ -14,6 +14,9 @@ const view = {
   mode: null, runs: [], run: null, loading: false, snapshots: [], index: 0, rows: [], summary: null, summaryText: null,
   catalogue: null, sweeps: [], sweep: null,
   frame: null, stats: null, scale: null, playing: false, colour: "bubble", walls: true,
+  // A 3D run: the snapshot's whole (D, H, W) lattice, and the slice shown (plane, position;
+  // null: the middle).
+  solid: null, plane: "xy", depthAt: null,
   // Set once the colour is picked by hand: until then a typed run opens coloured by type.
   colourChosen: false,
 };
@@ -146,6 +149,20 @@ function setFrame(frame) {
   redrawFoam();
 }
 
+/** Shows `frame`: a 2-D one as it is; a 3-D one as the slice the depth controls choose. */
+function showSolid(frame) {
+  const solid = frame.depth ? frame : null;
+  view.solid = solid;
+  $("depth-controls").hidden = !solid;
+  if (!solid) { setFrame(frame); return; }
+  const slice = sliceOf(solid, view.plane, view.depthAt ?? Math.floor([solid.depth, solid.height, solid.width][["xy", "xz", "yz"].indexOf(view.plane)] / 2));
+  view.depthAt = slice.at;
+  $("depth").max = slice.extent - 1;
+  $("depth").value = slice.at;
+  $("depth-pos").textContent = `${slice.held} = ${slice.at} / ${slice.extent - 1}`;
+  setFrame(slice);
+}
+
 // ---------------------------------------------------------------- run mode: the player
 
 async function loadSnapshot(i) {
@@ -153,8 +170,11 @@ async function loadSnapshot(i) {
   const key = `${view.run.index}/${s.name}`;
   if (!frameCache.has(key)) {
     const buffer = await (await fetchOk(`/api/run/${view.run.index}/snapshot/${s.name}`)).arrayBuffer();
-    frameCache.set(key, parseNpy(buffer));
-    if (frameCache.size > 200) frameCache.delete(frameCache.keys().next().value);
+    const frame = parseNpy(buffer);
+    frameCache.set(key, frame);
+    // A 3D lattice is W·H·D labels: keep a few, not 200.
+    const keep = frame.depth ? 6 : 200;
+    while (frameCache.size > keep) frameCache.delete(frameCache.keys().next().value);
   }
   return frameCache.get(key);
 }
@@ -176,7 +196,7 @@ async function show(i) {
   const ticket = ++showing;
   const frame = await loadSnapshot(i);
   if (ticket !== showing) return; // a later request won
-  setFrame(frame);
+  showSolid(frame);
   $("mcs").textContent = s.mcs;
   $("snap-pos").textContent = `snapshot ${i + 1} / ${view.snapshots.length}`;
   const row = rowAt(s.mcs);
@@ -786,6 +806,8 @@ function wireControls() {
   };
   $("colour").onchange = () => { view.colour = $("colour").value; view.colourChosen = true; if (view.frame) setFrame(view.frame); };
   $("walls").onchange = () => { view.walls = $("walls").checked; redrawFoam(); };
+  $("depth").addEventListener("input", () => { view.depthAt = Number($("depth").value); if (view.solid) showSolid(view.solid); });
+  $("plane").onchange = () => { view.plane = $("plane").value; view.depthAt = null; if (view.solid) showSolid(view.solid); };
   const zoom = (d) => { if (!view.frame) return; view.scale = Math.max(1, Math.min(16, (view.scale ?? fitScale(view.frame)) + d)); redrawFoam(); };
   $("zoom-in").onclick = () => zoom(1);
   $("zoom-out").onclick = () => zoom(-1);

@@ -73,6 +73,30 @@ export function foamStats(frame, periodicY, withSides = true) {
   return { area, sides, bubbles, meanArea: bubbles ? bubbleArea / bubbles : 0 };
 }
 
+/**
+ * The 2-D frame of a 3-D one (`parseNpy`'s {width, height, depth, labels}) in `plane` at `at`
+ * along the held axis: "xy" (z = at: x right, y up), "xz" (y = at: x right, z up) or "yz"
+ * (x = at: y right, z up), as `froth plot`'s slices_<mcs>.png draws them.
+ */
+export function sliceOf(frame, plane, at) {
+  const { width: w, height: h, depth: d, labels } = frame;
+  const ext = [w, h, d];
+  const [ar, au, ah] = plane === "xz" ? [0, 2, 1] : plane === "yz" ? [1, 2, 0] : [0, 1, 2];
+  const k = Math.max(0, Math.min(ext[ah] - 1, at));
+  const nr = ext[ar], nu = ext[au];
+  const out = new Uint32Array(nr * nu);
+  const c = [0, 0, 0];
+  c[ah] = k;
+  for (let u = 0; u < nu; u++) {
+    c[au] = u;
+    for (let r = 0; r < nr; r++) {
+      c[ar] = r;
+      out[u * nr + r] = labels[(c[2] * h + c[1]) * w + c[0]];
+    }
+  }
+  return { width: nr, height: nu, labels: out, held: ["x", "y", "z"][ah], at: k, extent: ext[ah] };
+}
+
 /** "#rrggbb" as [r, g, b]. */
 export const hexRgb = (h) => [1, 3, 5].map((i) => parseInt(h.slice(i, i + 2), 16));
 

@@ -33,7 +33,7 @@ class Run:
     Its files load on demand: ``config`` (a :class:`Config`), ``summary`` (a dict, None
     until the run is complete), ``meta``, ``timeseries`` / ``tracks`` / ``msd`` (pandas
     DataFrames), ``snapshots`` (the MCS of every lattice snapshot), ``lattice(mcs)`` (a numpy
-    ``uint32`` array ``[y, x]``) and ``cells(mcs)``; ``type_names``, ``cell_types`` (a typed
+    ``uint32`` array ``[y, x]``, or ``[z, y, x]`` for a 3D run) and ``cells(mcs)``; ``type_names``, ``cell_types`` (a typed
     run's ``cell_types.npy``) and ``types(mcs)`` (the type of every site).
     """
 
@@ -128,8 +128,28 @@ class Run:
 
     def lattice(self, mcs: Optional[int] = None) -> np.ndarray:
         """The lattice snapshot at ``mcs`` (default: the last) as a ``uint32`` array
-        ``[y, x]``, y = 0 the bottom row, 0 the cavity or medium."""
-        return np.load(self.path / "snapshots" / f"lattice_{self._at(mcs)}.npy")
+        ``[y, x]``, y = 0 the bottom row, 0 the cavity or medium; for a 3D run (``dimensions``
+        3) an array ``[z, y, x]`` of shape (D, H, W), x fastest in memory as froth stores it."""
+        lattice = np.load(self.path / "snapshots" / f"lattice_{self._at(mcs)}.npy")
+        if lattice.ndim not in (2, 3):
+            raise ValueError(
+                f"{self.path}: the snapshot at MCS {self._at(mcs)} has {lattice.ndim} dimensions; "
+                "froth writes [y, x] (2D) or [z, y, x] (3D) arrays"
+            )
+        return lattice
+
+    @property
+    def dimensions(self) -> int:
+        """2 for a 2D run, 3 for a 3D one (``foam.depth`` > 0): from ``summary.json`` once
+        the run is complete, else from the first snapshot's array."""
+        summary = self._json("summary.json")
+        if summary and "dimensions" in summary:
+            return int(summary["dimensions"])
+        snaps = self.snapshots
+        if snaps:
+            p = self.path / "snapshots" / f"lattice_{snaps[0]}.npy"
+            return int(np.load(p, mmap_mode="r").ndim)
+        return 2
 
     @property
     def type_names(self) -> List[str]:
@@ -146,7 +166,7 @@ class Run:
 
     def types(self, mcs: Optional[int] = None) -> np.ndarray:
         """The type of every site of the snapshot at ``mcs`` (default: the last) as a ``uint8``
-        array ``[y, x]``, laid out as :meth:`lattice`: 0 the medium, 1.. the declared types (a
+        array ``[y, x]`` (``[z, y, x]`` in 3D), laid out as :meth:`lattice`: 0 the medium, 1.. the declared types (a
         run without ``[types]``: 0 the cavity, 1 the bubbles)."""
         lattice = self.lattice(mcs)
         cell_types = self.cell_types

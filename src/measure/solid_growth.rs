@@ -1,8 +1,14 @@
 //! The growth law of a 3D foam (docs/3d.md, "The growth law"): each bubble's rate of change
 //! between two snapshots against its faces F (Glazier 1993: dV^{2/3}/dt = k·(F − F₀)) and
-//! against its mean width and triple-line length (MacPherson & Srolovitz 2007:
-//! dV/dt = −2πMγ·(L − 𝓜/6), with L the mean width and 𝓜 the total length of its triple lines),
-//! the growth exponent of ⟨V⟩, and the two lattice estimates that form needs.
+//! against its mean width and triple-line length (MacPherson & Srolovitz 2007, below), the
+//! growth exponent of ⟨V⟩, and the two lattice estimates that form needs.
+//!
+//! MacPherson & Srolovitz write dV/dt = −2πMγ·(L − 𝓜/6), 𝓜 the total length of the bubble's
+//! triple lines. With L the usual mean width (a ball's diameter 2R, b below) and the walls
+//! meeting at 120° on the triple lines, Steiner's formula gives the faces' integrated mean
+//! curvature ∫H dA = 2π·b − 𝓜·π/6, hence dV/dt = −Mγ∫(κ₁+κ₂) dA = −4πMγ·(b − 𝓜/12): their L
+//! is 2b (their form with v = Mγ(κ₁+κ₂)). The check: a Kelvin cell with flat faces (edge a:
+//! b = 3a, 𝓜 = 36a) neither grows nor shrinks. Here the fit is on b − 𝓜/12.
 //!
 //! - **mean width L**: the cell's caliper width averaged over [`DIRECTIONS`] directions spread
 //!   evenly over the sphere (a Fibonacci lattice); the width along u is the extent of the
@@ -251,8 +257,8 @@ pub fn cell_geometry(labels: Labels3) -> Vec<CellGeometry> {
         .collect()
 }
 
-/// MacPherson–Srolovitz fitted: dV/dt = a + slope·(L − 𝓜/6); the law has a = 0 and
-/// slope = −2πMγ < 0.
+/// MacPherson–Srolovitz fitted: dV/dt = a + slope·(b − 𝓜/12), b the mean width; the law has
+/// a = 0 and slope = −4πMγ < 0.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct MacPhersonSrolovitzFit {
     pub slope: f64,
@@ -263,7 +269,7 @@ pub struct MacPhersonSrolovitzFit {
     pub r2: f64,
 }
 
-/// The line through dV/dt against L − 𝓜/6 (`geometry` by id, at the first snapshot).
+/// The line through dV/dt against b − 𝓜/12 (`geometry` by id, at the first snapshot).
 pub fn macpherson_srolovitz_fit(
     rates: &[BubbleRate],
     geometry: &[CellGeometry],
@@ -272,7 +278,7 @@ pub fn macpherson_srolovitz_fit(
         .iter()
         .filter_map(|r| {
             let g = geometry.get(r.id as usize)?;
-            Some((g.mean_width - g.triple_lines / 6.0, r.dvdt))
+            Some((g.mean_width - g.triple_lines / 12.0, r.dvdt))
         })
         .unzip();
     let line = linear_fit(&x, &y)?;
@@ -464,7 +470,7 @@ mod tests {
     }
 
     #[test]
-    fn the_macpherson_srolovitz_fit_is_a_line_in_l_minus_m_over_6() {
+    fn the_macpherson_srolovitz_fit_is_a_line_in_b_minus_m_over_12() {
         let geometry: Vec<CellGeometry> = (0..30)
             .map(|i| CellGeometry {
                 mean_width: 10.0 + i as f64 * 0.3,
@@ -479,7 +485,7 @@ mod tests {
                     faces: 10,
                     volume: 100.0,
                     rate: 0.0,
-                    dvdt: -2.0 * (g.mean_width - g.triple_lines / 6.0),
+                    dvdt: -2.0 * (g.mean_width - g.triple_lines / 12.0),
                 }
             })
             .collect();
