@@ -13,7 +13,8 @@
 //! - [`rng`]: seed derivation, every random stream a pure function of the seed and its index.
 //! - [`stop`]: requests to stop a running experiment early, at a point it can resume from.
 //! - [`cells`]: the cell table, type, area and target area of every cell id.
-//! - [`lattice`]: the square lattice, id storage with boundary layers, neighbour stencils.
+//! - [`lattice`]: the square and cubic lattices, id storage with boundary layers, neighbour
+//!   stencils.
 //! - [`fit`]: least-squares fits, lines, exponential relaxation, mean squared displacement.
 //!
 //! Floor 2, on the lattice:
