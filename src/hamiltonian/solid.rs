@@ -1,7 +1,9 @@
 //! The Hamiltonian on the cubic lattice: the 2D terms with area → volume and perimeter →
-//! surface (docs/3d.md),
+//! surface (docs/3d.md):
+//!
 //! H = Σ_{pairs in the energy stencil} J(τᵢ, τⱼ)(1 − δ(σᵢ, σⱼ)) + Σ_cells λ_V (V − V_t)²
-//!   + Σ_cells λ_S (S − S_t)²,
+//! plus Σ_cells λ_S (S − S_t)²,
+//!
 //! with S a cell's surface counted on the energy stencil as the 2D perimeter is (site–wall
 //! pairs included: CompuCell3D's surface, unscaled), plus the per-type force term (a work, no
 //! total). A site–wall pair costs J(τ, wall) and is counted once. The cell table's "area" is

@@ -342,6 +342,7 @@ fn merge_fragments(sim: &mut Simulation) -> usize {
 
 /// Builds the initial foam of a config, relaxed and checked, ready for MCS 0.
 pub fn prepare(config: &Config) -> Result<Simulation> {
+    refuse_3d(config)?;
     let sim = match &config.foam.init {
         InitSource::FromNpy { from_npy } => return prepare_labels(config, &read_labels(from_npy)?),
         InitSource::FromPng {
@@ -388,6 +389,7 @@ pub fn prepare(config: &Config) -> Result<Simulation> {
 /// Builds the foam of a config from a label field already in memory, as `prepare` does for
 /// `foam.init = { from_npy = … }` (which `foam.init` the config names plays no part).
 pub fn prepare_labels(config: &Config, labels: &Labels) -> Result<Simulation> {
+    refuse_3d(config)?;
     let dynamics_seed = derive_seed(config.seed, stream::DYNAMICS);
     let (labels, obstacles) = starts::place_obstacles(config, labels, false)?;
     let mut sim = assemble(config, &labels, None, dynamics_seed)?;
@@ -395,6 +397,17 @@ pub fn prepare_labels(config: &Config, labels: &Labels) -> Result<Simulation> {
     wet::wet_start(&mut sim, config)?;
     apply_targets(&mut sim, config)?;
     Ok(settled(sim))
+}
+
+/// A 3D config builds a 3D foam (`solid::prepare3`), never a 2D one of its width and height.
+fn refuse_3d(config: &Config) -> Result<()> {
+    if config.is_3d() {
+        return Err(FrothError::Init(format!(
+            "foam.depth = {} makes a 3D run: it is run by `froth run` (experiment::solid, init::solid::prepare3), not as a 2D simulation",
+            config.foam.depth
+        )));
+    }
+    Ok(())
 }
 
 /// The cavity's target is its area at MCS 0; the energy is summed afresh.
