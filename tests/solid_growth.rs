@@ -70,3 +70,67 @@ fn bubbles_with_many_faces_grow_over_several_seeds() {
         assert!(g.k > 3.0 * g.k_stderr, "seed {seed}: {g:?}");
     }
 }
+
+#[test]
+fn froth_plot_draws_a_3d_runs_slices_depth_animations_and_coarsening_figure() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = tmp.path().join("c.toml");
+    std::fs::write(
+        &config,
+        CONFIG
+            .replace("width = 40", "width = 24")
+            .replace("height = 40", "height = 20")
+            .replace("depth = 40", "depth = 16")
+            .replace("bubbles = 240", "bubbles = 40")
+            .replace("mcs = 120", "mcs = 20"),
+    )
+    .unwrap();
+    let run = tmp.path().join("run");
+    let froth = || Command::new(env!("CARGO_BIN_EXE_froth"));
+    let ok = froth()
+        .args(["run", "--out"])
+        .arg(&run)
+        .arg(&config)
+        .stderr(std::process::Stdio::null())
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let plots = tmp.path().join("plots");
+    let ok = froth()
+        .arg("plot")
+        .arg(&run)
+        .arg("--out")
+        .arg(&plots)
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    for mcs in [0, 10, 20] {
+        for f in [
+            format!("slices_{mcs}.png"),
+            format!("slices_{mcs}.svg"),
+            format!("depth_{mcs}.gif"),
+        ] {
+            assert!(plots.join(&f).is_file(), "{f}");
+        }
+        // One GIF frame per z.
+        let gif = std::fs::read(plots.join(format!("depth_{mcs}.gif"))).unwrap();
+        let mut d = gif::DecodeOptions::new()
+            .read_info(std::io::Cursor::new(gif))
+            .unwrap();
+        let mut frames = 0;
+        while d.read_next_frame().unwrap().is_some() {
+            frames += 1;
+        }
+        assert_eq!(frames, 16);
+    }
+    for f in ["coarsening3d.png", "coarsening3d.svg", "coarsening3d.csv"] {
+        assert!(plots.join(f).is_file(), "{f}");
+    }
+    let analysis: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(plots.join("analysis3d.json")).unwrap()).unwrap();
+    let snaps = analysis["snapshots"].as_array().unwrap();
+    assert_eq!(snaps.len(), 3);
+    assert_eq!(snaps[0]["bubbles"], 40);
+    assert_eq!(snaps[0]["volume_mean"], 24.0 * 20.0 * 16.0 / 40.0);
+    assert!(analysis["last_interval"]["glazier"]["k"].is_number());
+}

@@ -534,3 +534,60 @@ fn a_seed_beyond_i64_still_lists_the_run_parameters() {
         "{runs}"
     );
 }
+
+#[test]
+fn a_3d_run_is_served_with_its_lattices_as_written_and_its_3d_figure() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = tmp.path().join("c.toml");
+    std::fs::write(
+        &config,
+        "[model]\nboundary_y = \"periodic\"\nlambda_bubble = 0.0\nneighbor_order = 3\n\
+         [foam]\ninit = \"voronoi\"\nwidth = 20\nheight = 16\ndepth = 12\nbubbles = 30\nrelax_mcs = 0\n\
+         [cavity]\narea_ratio = 0.0\n\
+         [protocol]\nkind = \"coarsening\"\ntemperature = 0.0\nmcs = 10\nmeasurements = 2\nspacing = \"even\"\n",
+    )
+    .unwrap();
+    let run = tmp.path().join("run3");
+    let status = froth()
+        .args(["run", "--out"])
+        .arg(&run)
+        .arg(&config)
+        .stderr(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let server = Server::start(&[run.to_str().unwrap()]);
+    let snapshots = server.json("/api/run/0/snapshots");
+    assert_eq!(
+        strings(&snapshots, "name"),
+        ["lattice_0.npy", "lattice_5.npy", "lattice_10.npy"]
+    );
+    for name in strings(&snapshots, "name") {
+        let (status, bytes) = server.get(&format!("/api/run/0/snapshot/{name}"));
+        assert_eq!(status, 200);
+        assert_eq!(
+            bytes,
+            std::fs::read(run.join("snapshots").join(name)).unwrap()
+        );
+        // A (D, H, W) array, as the page's npy.js reads it.
+        assert!(String::from_utf8_lossy(&bytes[..128]).contains("'shape': (12, 16, 20, )"));
+    }
+    let figures = server.json("/api/run/0/figures");
+    let names: Vec<&str> = figures["figures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["coarsening3d"]);
+    assert_eq!(figures["colourings"][0]["key"], "bubble");
+    // The page has the slice controls, its scripts read 3-D arrays and slice them.
+    let page = String::from_utf8(server.get("/").1).unwrap();
+    assert!(page.contains("id=\"depth\"") && page.contains("id=\"plane\""));
+    assert!(String::from_utf8(server.get("/npy.js").1)
+        .unwrap()
+        .contains("shape.length === 3"));
+    assert!(String::from_utf8(server.get("/foam.js").1)
+        .unwrap()
+        .contains("export function sliceOf"));
+}

@@ -10,6 +10,7 @@
 //! - [`types`]: a typed run's types, a colour and a name each, for its pictures.
 //! - [`columns`]: what kind of run it is and the columns that stand for it in a list.
 //! - [`sweep`]: a sweep directory's `groups.csv` and its figure.
+//! - [`solid`]: a 3D run's catalogue (its coarsening figure and analysis).
 
 pub mod chart;
 pub mod columns;
@@ -17,6 +18,7 @@ pub mod flow;
 pub mod foam;
 pub mod mechanics;
 pub mod run;
+pub mod solid;
 pub mod sweep;
 pub mod timeseries;
 pub mod type_figure;
@@ -30,6 +32,9 @@ pub use run::{Catalogue, Colouring, Content, Entry, RunFiles};
 pub fn of_dir(dir: &std::path::Path) -> crate::error::Result<Catalogue> {
     if !dir.join("config.toml").is_file() && sweep::is_sweep(dir) {
         return Ok(sweep::of_sweep(&sweep::Groups::read(dir)?));
+    }
+    if let Some(config) = solid::config_3d(dir) {
+        return Ok(solid::of_run3(dir, &config)?.0);
     }
     run::of_run(&RunFiles::read(dir)?)
 }

@@ -8,6 +8,7 @@ pub mod heatmap;
 pub mod raster;
 pub mod run;
 pub mod slices;
+pub mod solid_run;
 
 use std::path::Path;
 use std::sync::Once;

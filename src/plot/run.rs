@@ -33,6 +33,12 @@ use crate::lattice::Grid;
 
 /// Writes the figures of the run (or sweep) in `root` into `out`; returns the files written.
 pub fn plot_run(root: &Path, out: &Path) -> Result<Vec<PathBuf>> {
+    if root.join("config.toml").is_file() {
+        let config = Config::from_file(&root.join("config.toml"))?;
+        if config.is_3d() {
+            return super::solid_run::plot_run3(root, &config, out);
+        }
+    }
     if !root.join("config.toml").is_file() && !is_sweep(root) {
         return Err(FrothError::Input {
             path: root.to_path_buf(),

@@ -11,7 +11,7 @@ use serde_json::{json, Value};
 
 use crate::catalogue::columns::{columns, Brief};
 use crate::catalogue::sweep::{is_sweep, of_sweep, Groups};
-use crate::catalogue::{RunFiles, RunKind};
+use crate::catalogue::RunKind;
 use crate::error::{FrothError, Result};
 use crate::experiment::output::TIMESERIES;
 
@@ -82,8 +82,7 @@ impl Listing {
                 return Ok(v.clone());
             }
         }
-        let files = RunFiles::read(&run.root)?;
-        let value = Arc::new(crate::catalogue::run::of_run(&files)?.to_json());
+        let value = Arc::new(crate::catalogue::of_dir(&run.root)?.to_json());
         self.lock().insert(index, (seen, value.clone()));
         Ok(value)
     }
