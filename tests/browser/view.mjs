@@ -430,6 +430,57 @@ async function liveRun(browser) {
   stop(child);
 }
 
+// ---------------------------------------------------------------- a 3D run (issue 25)
+
+async function solidRun(browser) {
+  const runDir = join(tmp, "run3d");
+  const config = join(tmp, "run3d.toml");
+  writeFileSync(config, [
+    "[model]", 'boundary_y = "walls"', "lambda_bubble = 0.0", "neighbor_order = 3",
+    "[foam]", 'init = "voronoi"', "width = 40", "height = 32", "depth = 24", "bubbles = 120", "relax_mcs = 0",
+    "[cavity]", "area_ratio = 0.0",
+    "[protocol]", 'kind = "coarsening"', "temperature = 0.0", "mcs = 20", "measurements = 2", 'spacing = "even"', "",
+  ].join("\n"));
+  step("making a small 3D run");
+  execFileSync(froth, ["run", "--seed", "2", "--out", runDir, config], { stdio: "inherit" });
+  const { url, child } = await serve([runDir]);
+  const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+  page.on("pageerror", (e) => fail(`the page threw: ${e.message}`));
+  await page.goto(url);
+  await page.waitForFunction(() => window.frothView && window.frothView.frame && !window.frothView.loading, null, { timeout: 15000 });
+  if (await page.isHidden("#depth-controls")) fail("a 3D run's slice controls are hidden");
+  // The xy slice in the middle of the depth: 40 × 32 sites.
+  const first = await page.evaluate(() => ({ w: window.frothView.frame.width, h: window.frothView.frame.height, at: window.frothView.depthAt, labels: Array.from(window.frothView.frame.labels) }));
+  if (first.w !== 40 || first.h !== 32 || first.at !== 12) fail(`the first slice is ${first.w}×${first.h} at z = ${first.at}; want 40×32 at z = 12`);
+  // The slice is the lattice's: label at (x, y) is the npy's [12, y, x].
+  const ok = await page.evaluate(async () => {
+    const v = window.frothView;
+    const solid = v.solid;
+    const f = v.frame;
+    for (let y = 0; y < 32; y++) for (let x = 0; x < 40; x++) {
+      if (f.labels[y * 40 + x] !== solid.labels[(12 * 32 + y) * 40 + x]) return false;
+    }
+    return true;
+  });
+  if (!ok) fail("the xy slice differs from the lattice at z = 12");
+  await page.screenshot({ path: join(shots, "view-3d-xy.png") });
+  // The depth slider moves the slice; the plane choice turns it.
+  await page.fill("#depth", "3");
+  await page.dispatchEvent("#depth", "input");
+  await page.waitForFunction(() => window.frothView.depthAt === 3);
+  const pos = (await page.textContent("#depth-pos")).trim();
+  if (pos !== "z = 3 / 23") fail(`the depth readout says "${pos}", want "z = 3 / 23"`);
+  await page.selectOption("#plane", "yz");
+  await page.waitForFunction(() => window.frothView.frame.width === 32 && window.frothView.frame.height === 24);
+  if ((await page.evaluate(() => window.frothView.depthAt)) !== 20) fail("the yz slice does not start at x = W/2 = 20");
+  const colours = await canvasColours(page);
+  if (colours.bubbleColours < 10) fail(`the yz slice shows only ${colours.bubbleColours} bubble colours`);
+  await page.screenshot({ path: join(shots, "view-3d-yz.png") });
+  step(`3D run: xy slice 40×32 at z = 12, depth slider to z = 3, yz slice 32×24 at x = 20, ${colours.bubbleColours} bubble colours`);
+  await page.close();
+  stop(child);
+}
+
 let code = 0;
 let browser;
 try {
@@ -440,6 +491,7 @@ try {
   });
   await finishedRun(browser);
   await typedRun(browser);
+  await solidRun(browser);
   await catalogueView(browser);
   await liveRun(browser);
   step(`passed; screenshots in ${shots}`);
