@@ -6,6 +6,8 @@ pub mod connectivity;
 pub mod fields;
 pub mod obstacle_force;
 pub mod shape;
+pub mod solid;
+pub mod solid_growth;
 pub mod stress;
 pub mod t1;
 pub mod texture;
