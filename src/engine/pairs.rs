@@ -82,7 +82,10 @@ impl PairSet {
     /// All unlike edges between interior sites of `grid` under the copy stencil.
     pub fn build(grid: &Grid, stencil: &Neighborhood, wall: u32) -> Self {
         let vectors = stencil.offsets();
-        assert!(vectors.len() <= MAX_OFFSETS, "copy stencils have at most 64 offsets");
+        assert!(
+            vectors.len() <= MAX_OFFSETS,
+            "copy stencils have at most 64 offsets"
+        );
         let halves: Vec<(i32, i32)> = vectors.iter().copied().filter(is_forward).collect();
         let slot: Vec<u32> = vectors
             .iter()
