@@ -1,46 +1,65 @@
 """A 3D run directory read back: lattices as [z, y, x] arrays, its cells table with z."""
 
-import json
-
 import numpy as np
 
 import froth
+from conftest import cli
+
+# A small 3D coarsening run: 48 Voronoi bubbles on 16 × 12 × 10 (W × H × D) periodic sites.
+CONFIG = """seed = 3
+[model]
+boundary_y = "periodic"
+boundary_z = "periodic"
+neighbor_order = 3
+lambda_bubble = 0.0
+[foam]
+init = "voronoi"
+width = 16
+height = 12
+depth = 10
+bubbles = 48
+bubble_area = 40
+relax_mcs = 0
+[cavity]
+area_ratio = 0.0
+[protocol]
+kind = "coarsening"
+temperature = 0.5
+mcs = 20
+measurements = 2
+"""
 
 
-def _three_d_run(tmp_path):
-    """A hand-made 3D run directory: a 4 × 3 × 2 (W × H × D) lattice whose site (x, y, z)
-    holds id 1 + x + 4y + 12z, as froth writes it (x fastest, shape (D, H, W))."""
-    d = tmp_path / "run3"
-    (d / "snapshots").mkdir(parents=True)
-    (d / "config.toml").write_text("[foam]\nwidth = 4\nheight = 3\ndepth = 2\n")
-    flat = np.arange(1, 25, dtype=np.uint32)
-    np.save(d / "snapshots" / "lattice_0.npy", flat.reshape(2, 3, 4))
-    rows = ["id,type,volume,surface,faces,x,y,z"] + [
-        f"{i},1,1,6,6,{(i - 1) % 4},{(i - 1) // 4 % 3},{(i - 1) // 12}" for i in range(1, 25)
-    ]
-    (d / "snapshots" / "cells_0.csv").write_text("\n".join(rows) + "\n")
-    return d
+def _three_d_run(froth_bin, tmp_path):
+    config = tmp_path / "foam3d.toml"
+    config.write_text(CONFIG)
+    out = tmp_path / "run3"
+    cli(froth_bin, "run", config, "--out", out)
+    return out
 
 
-def test_a_3d_lattice_is_z_y_x(tmp_path):
-    run = froth.open_run(_three_d_run(tmp_path))
-    lat = run.lattice(0)
-    assert lat.shape == (2, 3, 4) and lat.dtype == np.uint32
-    for z in range(2):
-        for y in range(3):
-            for x in range(4):
-                assert lat[z, y, x] == 1 + x + 4 * y + 12 * z
+def test_a_3d_lattice_is_z_y_x(froth_bin, tmp_path):
+    run = froth.open_run(_three_d_run(froth_bin, tmp_path))
     assert run.dimensions == 3
-    types = run.types(0)
-    assert types.shape == (2, 3, 4) and types.sum() == 24
-    cells = run.cells(0)
-    assert list(cells.columns) == ["id", "type", "volume", "surface", "faces", "x", "y", "z"]
-    row = cells[cells["id"] == 23].iloc[0]
-    assert (row["x"], row["y"], row["z"]) == (2, 2, 1)
-    assert lat[int(row["z"]), int(row["y"]), int(row["x"])] == 23
-
-
-def test_dimensions_come_from_the_summary_when_complete(tmp_path):
-    d = _three_d_run(tmp_path)
-    (d / "summary.json").write_text(json.dumps({"dimensions": 3, "depth": 2}))
-    assert froth.open_run(d).dimensions == 3
+    for mcs in run.snapshots:
+        lat = run.lattice(mcs)
+        assert lat.shape == (10, 12, 16) and lat.dtype == np.uint32
+        # The file holds the same array: numpy's C order is x fastest, as froth writes it.
+        assert (lat == np.load(run.path / "snapshots" / f"lattice_{mcs}.npy")).all()
+        cells = run.cells(mcs)
+        assert list(cells.columns) == ["id", "type", "volume", "surface", "faces", "x", "y", "z"]
+        ids, counts = np.unique(lat, return_counts=True)
+        table = dict(zip(cells["id"], cells["volume"]))
+        assert all(table[i] == c for i, c in zip(ids, counts) if i != 0)
+        # A cell's (x, y, z) is its centre of mass along axes 2, 1, 0 of the array: checked on
+        # the cells that do not wrap round a periodic face, whose centre is the plain mean.
+        checked = 0
+        for _, row in cells[cells["id"] > 0].iterrows():
+            z, y, x = np.nonzero(lat == row["id"])
+            if max(np.ptp(z) / 10, np.ptp(y) / 12, np.ptp(x) / 16) >= 0.5:
+                continue
+            assert np.allclose([x.mean(), y.mean(), z.mean()], [row["x"], row["y"], row["z"]])
+            checked += 1
+        assert checked >= 10
+    types = run.types(run.snapshots[-1])
+    assert types.shape == (10, 12, 16)
