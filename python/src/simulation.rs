@@ -228,6 +228,16 @@ impl PySimulation {
         if let Some(s) = seed.filter(|s| !s.is_none()) {
             cfg.seed = unsigned(s, "seed", bounds::SEED)?;
         }
+        if cfg.is_3d() {
+            // A bad 3D config gets the message `froth run` gives it; a good one is refused
+            // because a Simulation steps a 2D foam.
+            py.detach(|| froth::init::solid::prepare3(&cfg))
+                .map_err(py_err)?;
+            return Err(bad_argument(format!(
+                "foam.depth = {}: a Simulation steps 2D foams only; run a 3D config with froth.run(config, out=...) (or `froth run`) and read it with froth.open_run: its lattices are [z, y, x] arrays",
+                cfg.foam.depth
+            )));
+        }
         let exp = py.detach(|| Experiment::new(&cfg)).map_err(py_err)?;
         let first = snapshot_files(&exp).map_err(py_err)?;
         Ok(Self::from_experiment(exp, vec![first], 0.0))

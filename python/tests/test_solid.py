@@ -63,3 +63,14 @@ def test_a_3d_lattice_is_z_y_x(froth_bin, tmp_path):
         assert checked >= 10
     types = run.types(run.snapshots[-1])
     assert types.shape == (10, 12, 16)
+
+
+def test_a_simulation_refuses_a_3d_config_with_where_to_go(tmp_path):
+    config = tmp_path / "foam3d.toml"
+    config.write_text(CONFIG)
+    import pytest
+
+    with pytest.raises(ValueError) as err:
+        froth.Simulation(froth.Config.load(config))
+    text = str(err.value)
+    assert "\n" not in text and "foam.depth = 10" in text and "froth.run" in text, text
