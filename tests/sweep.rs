@@ -241,3 +241,54 @@ fn aggregations_racing_each_other_leave_the_complete_tables() {
         assert_eq!(json["runs_missing"], serde_json::json!([]));
     }
 }
+
+#[test]
+fn a_sweep_of_3d_runs_runs_them_and_reports_their_quantities() {
+    let text = r#"
+replicates = 2
+seed = 5
+[set]
+"model.boundary_y" = "periodic"
+"model.neighbor_order" = 3
+"model.lambda_bubble" = 0.0
+"foam.init" = "voronoi"
+"foam.width" = 16
+"foam.height" = 16
+"foam.depth" = 12
+"foam.bubbles" = 60
+"foam.bubble_area" = 50
+"foam.relax_mcs" = 0
+"cavity.area_ratio" = 0.0
+"protocol.kind" = "coarsening"
+"protocol.mcs" = 30
+"protocol.measurements" = 2
+"output.snapshot_every" = 0
+[grid]
+"protocol.temperature" = [0.5, 1.0]
+"#;
+    let runs = SweepSpec::from_toml_str(text, "s3.toml", None)
+        .unwrap()
+        .runs()
+        .unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let report = execute(&runs, &out, Shard::WHOLE, 2, &Stop::new(), &|_, _, _, _| {}).unwrap();
+    assert_eq!(report.finished, 4);
+    let done = aggregate(&runs, &["protocol.temperature".to_string()], &out).unwrap();
+    assert_eq!(done.runs_complete, 4);
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert!(header.contains(&"faces_mean_final") && !header.contains(&"tau_mcs"));
+    let col = header.iter().position(|&h| h == "bubbles_final").unwrap();
+    for (line, run) in csv.lines().skip(1).zip(&runs) {
+        // Each row is its run's summary.json: 3D, fewer bubbles than it started with.
+        let summary: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(out.join("runs").join(&run.name).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(summary["dimensions"], 3);
+        let bubbles: u64 = line.split(',').nth(col).unwrap().parse().unwrap();
+        assert_eq!(Some(bubbles), summary["bubbles_final"].as_u64());
+        assert!(bubbles < 60);
+    }
+}

@@ -646,6 +646,11 @@ pub fn refit(root: &Path) -> Result<Summary> {
 
 /// Reads a run directory's `summary.json`.
 pub fn read_summary(root: &Path) -> Result<Summary> {
+    read_summary_as(root)
+}
+
+/// Reads a run directory's `summary.json` as `T` (a 2D [`Summary`] or a 3D run's).
+pub fn read_summary_as<T: serde::de::DeserializeOwned>(root: &Path) -> Result<T> {
     let path = root.join("summary.json");
     let bytes = std::fs::read(&path).map_err(|e| FrothError::Input {
         path: path.clone(),

@@ -591,8 +591,12 @@ pub fn run(config: &Config, out: &Path, hooks: Hooks) -> Result<Outcome> {
             }),
         };
     }
-    let mut exp = Experiment3::new(config)?;
-    let dir = RunDir::create(out)?;
+    let exp = Experiment3::new(config)?;
+    start(RunDir::create(out)?, exp, hooks)
+}
+
+/// Starts the 3D experiment `exp` in the fresh (locked, empty) run directory `dir`.
+pub fn start(dir: RunDir, mut exp: Experiment3, hooks: Hooks) -> Result<Outcome> {
     dir.write_config(&exp.config)?;
     write_snapshot(&dir, &exp)?;
     let mut log = Log3::create(dir.path(), &mut exp)?;

@@ -7,7 +7,8 @@ use std::path::Path;
 use super::exec::run_dir;
 use super::RunSpec;
 use crate::error::{FrothError, Result};
-use crate::experiment::output::{is_complete, read_summary};
+use crate::experiment::output::{is_complete, read_summary, read_summary_as};
+use crate::experiment::solid::Summary3;
 use crate::experiment::Summary;
 use crate::io::{csv_number, csv_records, write_atomic};
 
@@ -15,7 +16,43 @@ use crate::io::{csv_number, csv_records, write_atomic};
 #[derive(Debug, Clone)]
 pub struct RunRecord {
     pub run: RunSpec,
-    pub summary: Summary,
+    pub summary: RunSummary,
+}
+
+/// A run's `summary.json`: a 2D run's, or a 3D run's (`foam.depth > 0`).
+#[derive(Debug, Clone)]
+pub enum RunSummary {
+    Plane(Box<Summary>),
+    Solid(Box<Summary3>),
+}
+
+/// The per-run quantities of a sweep of 3D runs (their `summary.json` has no relaxation fit).
+pub const SOLID_QUANTITIES: [&str; 9] = [
+    "bubbles_final",
+    "volume_mean_final",
+    "faces_mean_final",
+    "faces_m2_final",
+    "energy_final",
+    "strain_final",
+    "volume_growth",
+    "cavity_anisotropy_initial",
+    "cavity_anisotropy_final",
+];
+
+/// The values of [`SOLID_QUANTITIES`] for one 3D run; `volume_growth` is ⟨V⟩ final / initial.
+pub fn solid_quantities(s: &Summary3) -> [Option<f64>; 9] {
+    let finite = |x: f64| x.is_finite().then_some(x);
+    [
+        Some(s.bubbles_final as f64),
+        finite(s.volume_mean_final),
+        finite(s.faces_mean_final),
+        finite(s.faces_m2_final),
+        finite(s.energy_final),
+        finite(s.strain_final),
+        finite(s.volume_mean_final / s.volume_mean_initial),
+        s.cavity_anisotropy.map(|a| a[0]),
+        s.cavity_anisotropy.map(|a| a[1]),
+    ]
 }
 
 /// The per-run quantities that `sweep.csv` and `groups.csv` report, in column order.
@@ -103,22 +140,55 @@ pub fn type_quantities(s: &Summary) -> [Option<f64>; 5] {
     ]
 }
 
-/// The names and values of the quantities a sweep reports: [`QUANTITIES`], then, in a typed
-/// sweep, [`TYPE_QUANTITIES`].
-fn reported(typed: bool) -> Vec<&'static str> {
-    let mut names = QUANTITIES.to_vec();
-    if typed {
-        names.extend(TYPE_QUANTITIES);
-    }
-    names
+/// What kind of runs a sweep holds, which sets the quantities it reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum SweepKind {
+    Plane {
+        typed: bool,
+    },
+    /// 3D runs (a grid that mixes 2D and 3D runs reports the 3D quantities, blank for 2D runs).
+    Solid,
 }
 
-fn reported_values(s: &Summary, typed: bool) -> Vec<Option<f64>> {
-    let mut values = quantities(s).to_vec();
-    if typed {
-        values.extend(type_quantities(s));
+impl SweepKind {
+    fn of(runs: &[RunSpec]) -> Self {
+        if runs.iter().any(|r| r.config.is_3d()) {
+            SweepKind::Solid
+        } else {
+            SweepKind::Plane {
+                typed: runs.iter().any(|r| !r.config.types.cells.is_empty()),
+            }
+        }
     }
-    values
+}
+
+/// The names and values of the quantities a sweep reports: [`QUANTITIES`], then, in a typed
+/// sweep, [`TYPE_QUANTITIES`]; [`SOLID_QUANTITIES`] for 3D runs.
+fn reported(kind: SweepKind) -> Vec<&'static str> {
+    match kind {
+        SweepKind::Solid => SOLID_QUANTITIES.to_vec(),
+        SweepKind::Plane { typed } => {
+            let mut names = QUANTITIES.to_vec();
+            if typed {
+                names.extend(TYPE_QUANTITIES);
+            }
+            names
+        }
+    }
+}
+
+fn reported_values(s: &RunSummary, kind: SweepKind) -> Vec<Option<f64>> {
+    match (s, kind) {
+        (RunSummary::Solid(s), SweepKind::Solid) => solid_quantities(s).to_vec(),
+        (RunSummary::Plane(s), SweepKind::Plane { typed }) => {
+            let mut values = quantities(s).to_vec();
+            if typed {
+                values.extend(type_quantities(s));
+            }
+            values
+        }
+        (_, kind) => vec![None; reported(kind).len()],
+    }
 }
 
 /// Mean and standard error of the mean of the finite values.
@@ -152,9 +222,14 @@ pub fn collect(runs: &[RunSpec], out: &Path) -> Result<Vec<RunRecord>> {
     for run in runs {
         let dir = run_dir(out, run);
         if is_complete(&dir) {
+            let summary = if run.config.is_3d() {
+                RunSummary::Solid(Box::new(read_summary_as(&dir)?))
+            } else {
+                RunSummary::Plane(Box::new(read_summary(&dir)?))
+            };
             records.push(RunRecord {
                 run: run.clone(),
-                summary: read_summary(&dir)?,
+                summary,
             });
         }
     }
@@ -204,8 +279,8 @@ pub fn aggregate(runs: &[RunSpec], keys: &[String], out: &Path) -> Result<Comple
         .and_then(|f| f.lock().map(|()| f))
         .map_err(|e| FrothError::io(format!("cannot lock {}", lock_path.display()), e))?;
     let records = collect(runs, out)?;
-    let typed = runs.iter().any(|r| !r.config.types.cells.is_empty());
-    let names = reported(typed);
+    let kind = SweepKind::of(runs);
+    let names = reported(kind);
     let mut header: Vec<String> = ["run", "point", "replicate", "seed"]
         .map(String::from)
         .to_vec();
@@ -221,7 +296,7 @@ pub fn aggregate(runs: &[RunSpec], keys: &[String], out: &Path) -> Result<Comple
         ];
         row.extend(param_values(&r.run, keys));
         row.extend(
-            reported_values(&r.summary, typed)
+            reported_values(&r.summary, kind)
                 .into_iter()
                 .map(csv_number),
         );
@@ -250,7 +325,7 @@ pub fn aggregate(runs: &[RunSpec], keys: &[String], out: &Path) -> Result<Comple
             let g = GroupStats::of(
                 members
                     .iter()
-                    .filter_map(|m| reported_values(&m.summary, typed)[k]),
+                    .filter_map(|m| reported_values(&m.summary, kind)[k]),
             );
             row.push(csv_number(g.map(|g| g.mean)));
             row.push(csv_number(g.map(|g| g.stderr)));

@@ -110,16 +110,25 @@ fn one(out: &Path, run: &RunSpec, stop: &Stop) -> Result<Done> {
     } else {
         // Killed before its config was written: nothing in it is worth keeping.
         clear_except_lock(&dir)?;
-        let exp = match experiment::Experiment::new(&run.config) {
-            Ok(exp) => exp,
-            Err(e) => {
-                // A foam that cannot start leaves no directory behind, as `froth run` does.
-                drop(lock);
-                let _ = std::fs::remove_dir(&dir);
-                return Err(e);
-            }
+        // A foam that cannot start leaves no directory behind, as `froth run` does.
+        let refused = |lock: RunLock, e| {
+            drop(lock);
+            let _ = std::fs::remove_dir(&dir);
+            Err(e)
         };
-        experiment::start(RunDir::create_locked(&dir, lock)?, exp, hooks)?
+        if run.config.is_3d() {
+            let exp = match experiment::solid::Experiment3::new(&run.config) {
+                Ok(exp) => exp,
+                Err(e) => return refused(lock, e),
+            };
+            experiment::solid::start(RunDir::create_locked(&dir, lock)?, exp, hooks)?
+        } else {
+            let exp = match experiment::Experiment::new(&run.config) {
+                Ok(exp) => exp,
+                Err(e) => return refused(lock, e),
+            };
+            experiment::start(RunDir::create_locked(&dir, lock)?, exp, hooks)?
+        }
     };
     Ok(match outcome {
         Outcome::Complete(_) | Outcome::Complete3(_) | Outcome::AlreadyComplete => Done::Finished,
