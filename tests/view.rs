@@ -596,6 +596,16 @@ fn a_3d_run_is_served_with_its_lattices_as_written_and_its_3d_figure() {
         .collect();
     assert_eq!(names, ["coarsening3d"]);
     assert_eq!(figures["colourings"][0]["key"], "bubble");
+    // The run list has it as a 3D foam, its columns from its timeseries.
+    let runs = server.json("/api/runs");
+    assert_eq!(runs[0]["kind"], "3d");
+    let columns = runs[0]["columns"].as_array().unwrap();
+    let keys: Vec<&str> = columns.iter().map(|c| c["key"].as_str().unwrap()).collect();
+    assert_eq!(keys, ["bubbles", "volume_mean", "faces_mean", "faces_m2"]);
+    assert!(
+        columns.iter().all(|c| c["value"].is_number()),
+        "{columns:?}"
+    );
     // The page has the slice controls, its scripts read 3-D arrays and slice them.
     let page = String::from_utf8(server.get("/").1).unwrap();
     assert!(page.contains("id=\"depth\"") && page.contains("id=\"plane\""));

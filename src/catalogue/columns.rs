@@ -28,6 +28,8 @@ pub enum RunKind {
     /// A run of declared cell types (cell sorting, an aggregate rounding up), whatever its
     /// protocol.
     Types,
+    /// A 3D run (`foam.depth > 0`), whatever its protocol.
+    Solid,
 }
 
 fn shears(stages: &[Stage]) -> bool {
@@ -40,6 +42,9 @@ fn shears(stages: &[Stage]) -> bool {
 
 impl RunKind {
     pub fn of(config: &Config) -> Self {
+        if config.is_3d() {
+            return RunKind::Solid;
+        }
         if !config.types.cells.is_empty() {
             return RunKind::Types;
         }
@@ -58,6 +63,7 @@ impl RunKind {
             RunKind::Rheology => "rheology",
             RunKind::Stages => "stages",
             RunKind::Types => "types",
+            RunKind::Solid => "3d",
         }
     }
 
@@ -68,6 +74,7 @@ impl RunKind {
             RunKind::Rheology => "sheared (rheology)",
             RunKind::Stages => "stage protocol",
             RunKind::Types => "cell types",
+            RunKind::Solid => "3D foam",
         }
     }
 }
@@ -347,6 +354,42 @@ pub fn columns(kind: RunKind, brief: &Brief, keys: &[String]) -> Vec<Column> {
                 "μ₂",
                 "second moment of p(n) at the last snapshot",
                 foam.and_then(|f| f.mu2_final),
+                3,
+            ));
+        }
+        RunKind::Solid => {
+            // A 3D run's summary is not the 2D one: the columns come from its timeseries.
+            let (first, last) = (brief.first("bubbles"), brief.last("bubbles"));
+            let mut n = numeric(
+                "bubbles",
+                "N",
+                "bubbles at the first → last measurement",
+                last,
+                6,
+            );
+            if let (Some(a), Some(b)) = (first, last) {
+                n.text = format!("{} → {}", short(a, 6), short(b, 6));
+            }
+            out.push(n);
+            out.push(numeric(
+                "volume_mean",
+                "⟨V⟩",
+                "mean bubble volume (sites) at the last measurement",
+                brief.last("volume_mean"),
+                4,
+            ));
+            out.push(numeric(
+                "faces_mean",
+                "⟨F⟩",
+                "mean number of faces at the last measurement",
+                brief.last("faces_mean"),
+                4,
+            ));
+            out.push(numeric(
+                "faces_m2",
+                "μ₂",
+                "second moment of p(F) at the last measurement",
+                brief.last("faces_m2"),
                 3,
             ));
         }
