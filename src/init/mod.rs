@@ -420,14 +420,24 @@ fn settled(mut sim: Simulation) -> Simulation {
 
 /// Sets every bubble's target area by `foam.targets` (uniform ones are already set).
 fn apply_targets(sim: &mut Simulation, config: &Config) -> Result<()> {
-    let bubbles: Vec<u32> = sim.cells.cell_ids().collect();
+    if set_targets(&mut sim.cells, sim.frozen_kinds, config)? {
+        sim.resync_energy();
+    }
+    Ok(())
+}
+
+/// Sets the target area (volume, in 3D) of every cell of `cells` by `foam.targets`, cells of
+/// the `frozen_kinds` left as they are; false when the targets are uniform (already set), so
+/// nothing changed. The 2D and the 3D starts both call it.
+pub(crate) fn set_targets(cells: &mut Cells, frozen_kinds: u16, config: &Config) -> Result<bool> {
+    let bubbles: Vec<u32> = cells.cell_ids().collect();
     match &config.foam.targets {
-        Targets::Rule(TargetRule::Uniform) => return Ok(()),
+        Targets::Rule(TargetRule::Uniform) => return Ok(false),
         Targets::Rule(TargetRule::AsSeeded) => {
             for id in bubbles {
-                let a = sim.cells.area(id);
+                let a = cells.area(id);
                 if a > 0 {
-                    sim.cells.set_target(id, a as f64);
+                    cells.set_target(id, a as f64);
                 }
             }
         }
@@ -437,16 +447,16 @@ fn apply_targets(sim: &mut Simulation, config: &Config) -> Result<()> {
                 path: from_npy.clone(),
                 message: m,
             };
-            if values.len() != sim.cells.len() {
+            if values.len() != cells.len() {
                 return Err(bad(format!(
                     "holds {} targets, the lattice has {} cells (ids 0..{}; entry id is the target of bubble id, entry 0, the cavity/medium, is not used)",
                     values.len(),
-                    sim.cells.len(),
-                    sim.cells.len() - 1
+                    cells.len(),
+                    cells.len() - 1
                 )));
             }
             for id in bubbles {
-                if (sim.frozen_kinds >> sim.cells.kind(id)) & 1 == 1 {
+                if (frozen_kinds >> cells.kind(id)) & 1 == 1 {
                     // A frozen cell never changes: its target plays no part.
                     continue;
                 }
@@ -456,12 +466,11 @@ fn apply_targets(sim: &mut Simulation, config: &Config) -> Result<()> {
                         "entry {id} (bubble {id}) is {t}; every bubble's target must be a finite number > 0"
                     )));
                 }
-                sim.cells.set_target(id, t);
+                cells.set_target(id, t);
             }
         }
     }
-    sim.resync_energy();
-    Ok(())
+    Ok(true)
 }
 
 /// Rounds of relaxation tried before a foam that stays out of tolerance is an error.

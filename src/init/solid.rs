@@ -13,7 +13,7 @@ use crate::engine::{Sampler, Simulation3};
 use crate::error::{FrothError, Result};
 use crate::geometry::voronoi3::{bcc_seeds, cubic_seeds, voronoi_labels, Seed};
 use crate::hamiltonian::{AreaConstraint, Hamiltonian3, Surface3};
-use crate::io::npy::{read_labels3, read_values};
+use crate::io::npy::read_labels3;
 use crate::lattice::{Box3, Grid3, Neighborhood3, FACE_OFFSETS};
 use crate::rng::{derive_seed, stream, stream_rng};
 
@@ -444,43 +444,9 @@ fn type_cells3(sim: &mut Simulation3, config: &Config) -> Result<()> {
 
 /// Sets every cell's target volume by `foam.targets` (uniform ones are already set).
 fn apply_targets3(sim: &mut Simulation3, config: &Config) -> Result<()> {
-    let cells: Vec<u32> = sim.cells.cell_ids().collect();
-    match &config.foam.targets {
-        Targets::Rule(TargetRule::Uniform) => return Ok(()),
-        Targets::Rule(TargetRule::AsSeeded) => {
-            for id in cells {
-                let v = sim.cells.area(id);
-                if v > 0 {
-                    sim.cells.set_target(id, v as f64);
-                }
-            }
-        }
-        Targets::FromNpy { from_npy } => {
-            let values = read_values(from_npy)?;
-            let bad = |m: String| FrothError::Input {
-                path: from_npy.clone(),
-                message: m,
-            };
-            if values.len() != sim.cells.len() {
-                return Err(bad(format!(
-                    "holds {} targets, the lattice has {} cells (ids 0..{}; entry id is the target of cell id, entry 0, the cavity/medium, is not used)",
-                    values.len(),
-                    sim.cells.len(),
-                    sim.cells.len() - 1
-                )));
-            }
-            for id in cells {
-                let t = values[id as usize];
-                if !(t.is_finite() && t > 0.0) {
-                    return Err(bad(format!(
-                        "entry {id} is {t}; every cell's target must be a finite number > 0"
-                    )));
-                }
-                sim.cells.set_target(id, t);
-            }
-        }
+    if super::set_targets(&mut sim.cells, sim.frozen_kinds, config)? {
+        sim.resync_energy();
     }
-    sim.resync_energy();
     Ok(())
 }
 
