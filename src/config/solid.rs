@@ -2,8 +2,9 @@
 //! the shapes its cavity and aggregate take, and the refusals both ways — a 3D key on a 2D
 //! run, a 2D-only thing on a 3D run — each one line naming the key.
 
+use super::validate::{int_in, real_in};
 use super::{Arrangement, BoundaryY, Config, FoamConfig, InitSource};
-use crate::bounds::{self, Int, Real};
+use crate::bounds;
 use crate::error::{FrothError, Result};
 use crate::lattice::{Box3, Neighborhood3, MAX_ORDER_3D};
 
@@ -82,14 +83,6 @@ pub fn spheroid_axes(volume: f64, aspect: f64, box_shape: bool) -> (f64, f64) {
 
 fn refuse(file: &str, key: &str, message: impl Into<String>) -> Result<()> {
     Err(FrothError::config(file, key, message.into()))
-}
-
-fn int_in(file: &str, key: &str, v: u64, bound: Int) -> Result<()> {
-    bound.check(v).map(drop).map_err(|e| e.at_key(file, key))
-}
-
-fn real_in(file: &str, key: &str, v: f64, bound: Real) -> Result<()> {
-    bound.check(v).map(drop).map_err(|e| e.at_key(file, key))
 }
 
 /// A 2D run (`foam.depth = 0`) refuses what only a 3D lattice has.
@@ -264,20 +257,7 @@ pub(super) fn validate(c: &Config, file: &str) -> Result<()> {
             return refuse(file, key, "applies to a Voronoi start only (init = \"voronoi\"); a packing's cells are sized by bubble_area, a file's foam is the file's");
         }
     }
-    real_in(file, "foam.dispersity", f.dispersity, bounds::DISPERSITY)?;
-    int_in(file, "foam.relax_mcs", f.relax_mcs, bounds::RELAX_MCS)?;
-    real_in(
-        file,
-        "foam.relax_temperature",
-        f.relax_temperature,
-        bounds::TEMPERATURE,
-    )?;
-    real_in(
-        file,
-        "foam.relax_area_tolerance",
-        f.relax_area_tolerance,
-        bounds::RELAX_AREA_TOLERANCE,
-    )?;
+    super::validate::check_seeding_and_healing(file, f)?;
 
     let cav = &c.cavity;
     real_in(

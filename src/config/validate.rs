@@ -13,11 +13,11 @@ fn check(ok: bool, file: &str, key: &str, message: impl FnOnce() -> String) -> R
     }
 }
 
-fn real_in(file: &str, key: &str, v: f64, bound: Real) -> Result<()> {
+pub(super) fn real_in(file: &str, key: &str, v: f64, bound: Real) -> Result<()> {
     bound.check(v).map(drop).map_err(|e| e.at_key(file, key))
 }
 
-fn int_in(file: &str, key: &str, v: u64, bound: Int) -> Result<()> {
+pub(super) fn int_in(file: &str, key: &str, v: u64, bound: Int) -> Result<()> {
     bound.check(v).map(drop).map_err(|e| e.at_key(file, key))
 }
 
@@ -221,20 +221,7 @@ fn validate_foam(c: &Config, file: &str) -> Result<()> {
             f.bubbles
         )
     })?;
-    real_in(file, "foam.dispersity", f.dispersity, bounds::DISPERSITY)?;
-    int_in(file, "foam.relax_mcs", f.relax_mcs, bounds::RELAX_MCS)?;
-    real_in(
-        file,
-        "foam.relax_temperature",
-        f.relax_temperature,
-        bounds::TEMPERATURE,
-    )?;
-    real_in(
-        file,
-        "foam.relax_area_tolerance",
-        f.relax_area_tolerance,
-        bounds::RELAX_AREA_TOLERANCE,
-    )?;
+    check_seeding_and_healing(file, f)?;
 
     let cav = &c.cavity;
     real_in(
@@ -398,5 +385,24 @@ fn check_fits(c: &Config, file: &str) -> Result<()> {
             },
         )?;
     }
+    Ok(())
+}
+
+/// The keys of a seeded start's size spread and of its healing, in 2D and in 3D.
+pub(super) fn check_seeding_and_healing(file: &str, f: &super::FoamConfig) -> Result<()> {
+    real_in(file, "foam.dispersity", f.dispersity, bounds::DISPERSITY)?;
+    int_in(file, "foam.relax_mcs", f.relax_mcs, bounds::RELAX_MCS)?;
+    real_in(
+        file,
+        "foam.relax_temperature",
+        f.relax_temperature,
+        bounds::TEMPERATURE,
+    )?;
+    real_in(
+        file,
+        "foam.relax_area_tolerance",
+        f.relax_area_tolerance,
+        bounds::RELAX_AREA_TOLERANCE,
+    )?;
     Ok(())
 }
