@@ -20,6 +20,7 @@ Usage: tests/readme/run.py [--target-dir DIR] [--python PY] [--keep]
 """
 
 import argparse
+import glob
 import json
 import os
 import re
@@ -165,9 +166,7 @@ def promised_files(cmd):
             files.append(("run", out))
         elif sub == "plot":
             target = [a for a in args if not a.startswith("-")][0]
-            # A sweep's directory (froth sweep writes under sweeps/) gets its groups figure.
-            figure = "groups.png" if target.startswith("sweeps/") else "timeseries.png"
-            files.append(("file", os.path.join(out or os.path.join(target, "plots"), figure)))
+            files.append(("plot", (target, out or os.path.join(target, "plots"))))
         elif sub == "paper" and out:
             files.append(("file", os.path.join(out, "reproduction.md")))
         elif sub == "calibrate" and out:
@@ -208,6 +207,27 @@ def check_promises(work, cmd, before_runs):
             for f in ("summary.json", "timeseries.csv", "config.toml"):
                 if not os.path.isfile(os.path.join(work, path, f)):
                     problems.append(f"missing {path}/{f}")
+        elif kind == "plot":
+            # What froth plot draws depends on the directory: a sweep's (under sweeps/) its
+            # groups figure, a 3D run's its coarsening figure and slices, any other run's the
+            # timeseries.
+            target, plots = path
+            try:
+                with open(os.path.join(work, target, "summary.json")) as f:
+                    solid = json.load(f).get("dimensions") == 3
+            except (OSError, ValueError):
+                solid = False
+            if target.startswith("sweeps/"):
+                wanted = ["groups.png"]
+            elif solid:
+                slices = sorted(glob.glob(os.path.join(work, plots, "slices_*.png")))
+                wanted = ["coarsening3d.png"] + [os.path.relpath(slices[0], os.path.join(work, plots)) if slices else "slices_<mcs>.png"]
+            else:
+                wanted = ["timeseries.png"]
+            for name in wanted:
+                full = os.path.join(work, plots, name)
+                if not os.path.isfile(full) or os.path.getsize(full) == 0:
+                    problems.append(f"missing or empty {os.path.join(plots, name)}")
         elif kind == "file":
             if path is None:
                 continue
