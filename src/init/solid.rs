@@ -401,39 +401,10 @@ fn type_cells3(sim: &mut Simulation3, config: &Config) -> Result<()> {
         return Ok(());
     }
     let types = config.cell_types();
-    let n = sim.cells.len();
-    let (alive, empty): (Vec<u32>, Vec<u32>) =
-        (1..n as u32).partition(|&id| sim.cells.area(id) > 0);
-    let order: Vec<u8> = (1..types.names.len() as u8).collect();
-    let shares: Vec<f64> = order
-        .iter()
-        .map(|&k| {
-            t.fractions
-                .get(&types.names[k as usize])
-                .copied()
-                .unwrap_or(0.0)
-        })
-        .collect();
-    let counts = super::starts::largest_remainder_counts(&shares, alive.len());
-    let mut list: Vec<u8> = order
-        .iter()
-        .zip(&counts)
-        .flat_map(|(&k, &c)| std::iter::repeat_n(k, c))
-        .collect();
-    let mut rng = stream_rng(config.seed, stream::TYPES);
-    for i in (1..list.len()).rev() {
-        let j = rng.random_range(0..=i);
-        list.swap(i, j);
-    }
-    let idle = (1..types.names.len() as u8)
-        .find(|&k| (types.frozen >> k) & 1 == 0)
-        .unwrap_or(types.start);
+    let ids: Vec<u32> = (1..sim.cells.len() as u32).collect();
+    let kinds = super::starts::types_by_fraction(&sim.cells, &ids, config, &types);
     let bubble_area = f64::from(config.foam.bubble_area);
-    for (id, k) in alive
-        .into_iter()
-        .zip(list)
-        .chain(empty.into_iter().map(|id| (id, idle)))
-    {
+    for (id, k) in kinds {
         sim.cells.set_kind(id, k);
         sim.cells
             .set_target(id, types.target_area[k as usize].unwrap_or(bubble_area));

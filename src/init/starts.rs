@@ -7,8 +7,8 @@ use std::path::Path;
 
 use rand::RngExt;
 
-use crate::cells::kind;
-use crate::config::{obstacle_sites, Config, InitSource, ObstacleShape};
+use crate::cells::{kind, Cells};
+use crate::config::{obstacle_sites, CellTypes, Config, InitSource, ObstacleShape};
 use crate::engine::Simulation;
 use crate::error::{FrothError, Result};
 use crate::io::npy::{read_integer_grid, read_mask, Labels};
@@ -258,43 +258,9 @@ pub fn type_cells(
             .position(|c| c.name == name)
             .map(|i| i as u8 + 1)
     };
-    // A cell with no site plays no part; it takes the first type that is not frozen.
-    let idle = (1..types.names.len() as u8)
-        .find(|&k| (types.frozen >> k) & 1 == 0)
-        .unwrap_or(types.start);
+    let idle = idle_type(&types);
     let kinds: Option<Vec<(u32, u8)>> = if !t.fractions.is_empty() {
-        let (alive, empty): (Vec<u32>, Vec<u32>) =
-            foam.iter().partition(|&&id| sim.cells.area(id) > 0);
-        let order: Vec<u8> = (1..types.names.len() as u8).collect();
-        let shares: Vec<f64> = order
-            .iter()
-            .map(|&k| {
-                t.fractions
-                    .get(&types.names[k as usize])
-                    .copied()
-                    .unwrap_or(0.0)
-            })
-            .collect();
-        let counts = largest_remainder_counts(&shares, alive.len());
-        let mut list: Vec<u8> = order
-            .iter()
-            .zip(&counts)
-            .flat_map(|(&k, &c)| std::iter::repeat_n(k, c))
-            .collect();
-        // Fisher–Yates on a stream of its own: which cells get which type is a pure function
-        // of the seed, and no other stream is disturbed.
-        let mut rng = stream_rng(config.seed, stream::TYPES);
-        for i in (1..list.len()).rev() {
-            let j = rng.random_range(0..=i);
-            list.swap(i, j);
-        }
-        Some(
-            alive
-                .into_iter()
-                .zip(list)
-                .chain(empty.into_iter().map(|id| (id, idle)))
-                .collect(),
-        )
+        Some(types_by_fraction(&sim.cells, &foam, config, &types))
     } else if let Some(path) = &t.from_npy {
         Some(types_from_array(
             sim,
@@ -472,4 +438,53 @@ fn types_from_array(
 /// Whether a config's foam is seeded by froth (its ids froth's own) rather than read.
 pub fn is_generated(config: &Config) -> bool {
     matches!(config.foam.init, InitSource::Generated(_))
+}
+
+/// The type a cell with no site takes: it plays no part, so the first type that is not frozen.
+pub(super) fn idle_type(types: &CellTypes) -> u8 {
+    (1..types.names.len() as u8)
+        .find(|&k| (types.frozen >> k) & 1 == 0)
+        .unwrap_or(types.start)
+}
+
+/// The types of the cells `ids` by `types.fractions`: exact largest-remainder counts over the
+/// cells with sites, shared among them by a seeded shuffle; cells without a site get
+/// [`idle_type`]. Used by the 2D and the 3D starts.
+pub(super) fn types_by_fraction(
+    cells: &Cells,
+    ids: &[u32],
+    config: &Config,
+    types: &CellTypes,
+) -> Vec<(u32, u8)> {
+    let fractions = &config.types.fractions;
+    let (alive, empty): (Vec<u32>, Vec<u32>) = ids.iter().partition(|&&id| cells.area(id) > 0);
+    let order: Vec<u8> = (1..types.names.len() as u8).collect();
+    let shares: Vec<f64> = order
+        .iter()
+        .map(|&k| {
+            fractions
+                .get(&types.names[k as usize])
+                .copied()
+                .unwrap_or(0.0)
+        })
+        .collect();
+    let counts = largest_remainder_counts(&shares, alive.len());
+    let mut list: Vec<u8> = order
+        .iter()
+        .zip(&counts)
+        .flat_map(|(&k, &c)| std::iter::repeat_n(k, c))
+        .collect();
+    // Fisher–Yates on a stream of its own: which cells get which type is a pure function of
+    // the seed, and no other stream is disturbed.
+    let mut rng = stream_rng(config.seed, stream::TYPES);
+    for i in (1..list.len()).rev() {
+        let j = rng.random_range(0..=i);
+        list.swap(i, j);
+    }
+    let idle = idle_type(types);
+    alive
+        .into_iter()
+        .zip(list)
+        .chain(empty.into_iter().map(|id| (id, idle)))
+        .collect()
 }
