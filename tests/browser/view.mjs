@@ -45,6 +45,26 @@ function stop(child) {
   if (child.exitCode === null) child.kill("SIGTERM");
 }
 
+/**
+ * Opens `url` in `page`. The server is asked first from node, so that a failure says whether
+ * froth view or the browser stalled; a navigation that stalls (seen once on a loaded CI machine,
+ * 2026-12-22, the first page of the run) is tried again, three tries of 45 s each.
+ */
+async function open(page, url) {
+  const answer = await fetch(url, { signal: AbortSignal.timeout(20000) }).catch((e) => fail(`froth view did not answer ${url} from node: ${e.message}`));
+  if (!answer.ok) fail(`froth view answered ${url} with ${answer.status}`);
+  await answer.arrayBuffer();
+  for (let attempt = 1; ; attempt++) {
+    try {
+      await page.goto(url, { waitUntil: "load", timeout: 45000 });
+      return;
+    } catch (e) {
+      if (attempt >= 3) fail(`the browser could not load ${url} in ${attempt} tries: ${e.message}`);
+      step(`loading ${url} stalled (try ${attempt}: ${e.message.split("\n")[0]}); trying again`);
+    }
+  }
+}
+
 /** The colours on the foam canvas: how many pixels of the cavity's, how many distinct others. */
 async function canvasColours(page) {
   return page.evaluate(() => {
@@ -77,7 +97,7 @@ async function finishedRun(browser) {
   step(`froth view serves ${url}`);
   const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
   page.on("pageerror", (e) => fail(`the page threw: ${e.message}`));
-  await page.goto(url);
+  await open(page, url);
   await page.waitForFunction(() => window.frothView && window.frothView.frame && document.getElementById("ecc").textContent !== "–", null, { timeout: 15000 });
 
   const colours = await canvasColours(page);
@@ -143,7 +163,7 @@ async function typedRun(browser) {
   const names = cat.types.names;
   const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
   page.on("pageerror", (e) => fail(`the page threw: ${e.message}`));
-  await page.goto(url);
+  await open(page, url);
   await page.waitForFunction(() => window.frothView && window.frothView.frame && !window.frothView.loading, null, { timeout: 15000 });
   // It opens coloured by type, the catalogue's first colouring.
   const options = await page.evaluate(() => [...document.getElementById("colour").options].map((o) => o.value));
@@ -186,7 +206,7 @@ async function flowRun(browser) {
   const { url, child } = await serve([runDir]);
   const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
   page.on("pageerror", (e) => fail(`the page threw: ${e.message}`));
-  await page.goto(url);
+  await open(page, url);
   await page.waitForFunction(() => window.frothView && window.frothView.frame && !window.frothView.loading, null, { timeout: 15000 });
   const shown = await page.evaluate(() => [!document.getElementById("flow-toggle").hidden, window.frothView.flow.length]);
   if (!shown[0] || shown[1] !== boxes) fail(`flow run: toggle shown ${shown[0]}, ${shown[1]} boxes loaded, flow.csv has ${boxes}`);
@@ -316,7 +336,7 @@ async function catalogueView(browser) {
 
   // Numbers as written: the parser keeps integers beyond 2^53 exact, on both of its paths.
   const parsed = await (async () => {
-    await page.goto(url);
+    await open(page, url);
     await page.waitForFunction(() => window.frothJson && window.frothView.runs.length, null, { timeout: 15000 });
     return page.evaluate(() => {
       const text = '{"s":"a\\"b 12345678901234567890\\\\","seed":442511062514212596,"n":-9007199254740993,"ok":9007199254740991,"f":1.5e300,"g":-0.25,"l":[18446744073709551615]}';
@@ -421,7 +441,7 @@ async function liveRun(browser) {
   step(`froth view --live serves ${url}`);
   const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
   page.on("pageerror", (e) => fail(`the page threw: ${e.message}`));
-  await page.goto(url);
+  await open(page, url);
   await page.waitForFunction(() => window.frothLive && window.frothLive.framesDrawn >= 3 && window.frothLive.state, null, { timeout: 15000 });
   const mcs0 = Number(await page.textContent("#mcs"));
   await page.waitForFunction((m) => Number(document.getElementById("mcs").textContent) > m + 50, mcs0, { timeout: 10000 });
@@ -475,7 +495,7 @@ async function solidRun(browser) {
   const { url, child } = await serve([runDir]);
   const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
   page.on("pageerror", (e) => fail(`the page threw: ${e.message}`));
-  await page.goto(url);
+  await open(page, url);
   await page.waitForFunction(() => window.frothView && window.frothView.frame && !window.frothView.loading, null, { timeout: 15000 });
   if (await page.isHidden("#depth-controls")) fail("a 3D run's slice controls are hidden");
   // The xy slice in the middle of the depth: 40 × 32 sites.
@@ -516,7 +536,7 @@ try {
   browser = await chromium.launch({
     executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
     headless: true,
-    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-proxy-server"],
   });
   await finishedRun(browser);
   await typedRun(browser);
