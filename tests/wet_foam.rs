@@ -388,3 +388,68 @@ fn a_wet_runs_timeseries_draws_the_liquid_not_a_cavity() {
     let phi = &figure.panels[0].series[0].points;
     assert!(phi.iter().all(|p| (p.1 - 0.1).abs() < 0.002), "{phi:?}");
 }
+
+/// A wet foam whose energies are integers runs the integer form that counts the medium's
+/// neighbours apart (`form::BY_MEDIUM`); the same model at half the scale (J, λ and T halved:
+/// halves are exact in binary, so every ΔH / T is the same number) has fractional J and runs
+/// the floating-point form. Both give the same lattice, site for site, with every sampler, on
+/// walled and periodic lattices, and the tracked energy stays the recomputed one.
+#[test]
+fn the_integer_wet_foam_follows_the_floating_point_chain_exactly() {
+    use froth::config::Sampler;
+    use froth::lattice::BoundaryY;
+    for (boundary, sampler) in [
+        (BoundaryY::Walls, Sampler::Naive),
+        (BoundaryY::Walls, Sampler::Skip),
+        (BoundaryY::Periodic, Sampler::Skip),
+        (BoundaryY::Periodic, Sampler::Auto),
+    ] {
+        let sim_at = |scale: f64| {
+            let mut c = wet(8, 8, 40, Arrangement::Hexagonal, 0.1);
+            c.seed = 11;
+            c.model.boundary_y = boundary;
+            c.model.j_bubble_bubble = 3.0 * scale;
+            c.model.j_bubble_cavity = 2.0 * scale;
+            c.model.lambda_bubble = 2.0 * scale;
+            c.model.lambda_cavity = 1.0 * scale;
+            c.model.j_wall = 3.0 * scale;
+            c.foam.relax_temperature *= scale;
+            c.engine.sampler = sampler;
+            c.validate("test").unwrap();
+            let mut sim = prepare(&c).unwrap();
+            for t in [3.0, 0.0, 1.0] {
+                sim.run_mcs(30, t * scale);
+            }
+            sim
+        };
+        let (integer, real) = (sim_at(1.0), sim_at(0.5));
+        let what = format!("{boundary:?}, {sampler:?}");
+        let form = |s: &Simulation| {
+            froth::hamiltonian::IntegerEnergy::new(&s.hamiltonian, &s.cells).map(|i| i.by_medium())
+        };
+        assert_eq!(
+            (form(&integer), form(&real)),
+            (Some(true), None),
+            "{what}: the forms run"
+        );
+        assert!(
+            integer.stats.accepted > 1000,
+            "{what}: too few copies to compare"
+        );
+        let (a, b) = (integer.grid.interior(), real.grid.interior());
+        let differ = a.iter().zip(&b).filter(|(x, y)| x != y).count();
+        assert_eq!(differ, 0, "{what}: {differ} of {} sites differ", a.len());
+        assert_eq!(integer.stats.accepted, real.stats.accepted, "{what}");
+        let full = integer.recompute_energy();
+        assert_eq!(
+            integer.energy(),
+            full,
+            "{what}: tracked vs recomputed energy"
+        );
+        assert_eq!(
+            2.0 * real.recompute_energy(),
+            full,
+            "{what}: the half-scale energy"
+        );
+    }
+}

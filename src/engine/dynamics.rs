@@ -53,6 +53,9 @@ pub(super) mod form {
     pub const INTEGER: u8 = 1;
     /// Integer over the 3×3 square (order 2).
     pub const SQUARE3: u8 = 2;
+    /// Integer over any stencil with J of its own for the medium's pairs (one cell type beside
+    /// the medium: a wet foam, an aggregate): both neighbour counts, not their difference.
+    pub const BY_MEDIUM: u8 = 3;
 
     use crate::hamiltonian::{Hamiltonian, IntegerEnergy};
 
@@ -63,6 +66,7 @@ pub(super) mod form {
         match (integer, hamiltonian.adhesion.square()) {
             _ if frozen => REAL,
             (None, _) => REAL,
+            (Some(i), _) if i.by_medium() => BY_MEDIUM,
             (Some(_), Some(3)) => SQUARE3,
             (Some(_), _) => INTEGER,
         }
@@ -78,6 +82,9 @@ macro_rules! by_form {
             }
             $crate::engine::dynamics::form::INTEGER => {
                 $body::<{ $crate::engine::dynamics::form::INTEGER }>($($arg),*)
+            }
+            $crate::engine::dynamics::form::BY_MEDIUM => {
+                $body::<{ $crate::engine::dynamics::form::BY_MEDIUM }>($($arg),*)
             }
             _ => $body::<{ $crate::engine::dynamics::form::REAL }>($($arg),*),
         }
@@ -283,6 +290,19 @@ impl Dynamics<'_> {
                     perimeters: self.perimeters,
                 };
                 return Delta::Real(self.hamiltonian.delta_h_in(ids, &cells, idx, old, new));
+            }
+            form::BY_MEDIUM => {
+                let (n_old, n_new) = adhesion.count_each(ids, idx, old, new);
+                // The wall sites in reach depend on the row, looked up only for the medium's
+                // copies on a walled lattice.
+                let walls = match (old == 0 || new == 0) && adhesion.walled() {
+                    true => adhesion.walls_on_row(self.stride_div.div_rem(idx).0),
+                    false => 0,
+                };
+                return Delta::Integer(
+                    self.integer
+                        .delta_from_counts(n_old, n_new, walls, old, new),
+                );
             }
             // SAFETY: this form is chosen only for the 3×3 stencil.
             form::SQUARE3 => unsafe {

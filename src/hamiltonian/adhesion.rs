@@ -1,7 +1,7 @@
 //! Boundary energy: Σ over unordered neighbour pairs of J(τᵢ, τⱼ)·(1 − δ(σᵢ, σⱼ)).
 
 use crate::cells::{kind, CellRead, Cells};
-use crate::lattice::{Grid, Neighborhood, SiteRead};
+use crate::lattice::{BoundaryY, Grid, Neighborhood, SiteRead};
 
 #[derive(Debug, Clone)]
 pub struct Adhesion {
@@ -17,6 +17,10 @@ pub struct Adhesion {
     /// The one J of every pair that can occur (bubble–bubble, bubble–cavity, site–wall), when
     /// they are all equal: ΔH then only counts neighbours, with no type lookups.
     uniform: Option<f64>,
+    /// Per storage row, how many of a site's stencil sites lie in the walls (empty when the
+    /// lattice is periodic): with one cell type and the medium, ΔH of a copy into or out of
+    /// the medium needs them, and they depend on the row alone.
+    wall_rows: Vec<i32>,
 }
 
 impl Adhesion {
@@ -63,6 +67,21 @@ impl Adhesion {
             (24, 2) => Some(5),
             _ => None,
         };
+        let wall_rows = match grid.boundary_y() {
+            BoundaryY::Periodic => Vec::new(),
+            BoundaryY::Walls => {
+                let (pad, height) = (grid.pad() as i64, grid.height() as i64);
+                (0..height + 2 * pad)
+                    .map(|row| {
+                        let outside = |&&(_, dy): &&(i32, i32)| {
+                            let r = row + dy as i64;
+                            r < pad || r >= pad + height
+                        };
+                        neighborhood.offsets().iter().filter(outside).count() as i32
+                    })
+                    .collect()
+            }
+        };
         Self {
             j,
             neighborhood,
@@ -70,7 +89,28 @@ impl Adhesion {
             square,
             stride: grid.stride(),
             uniform,
+            wall_rows,
         }
+    }
+
+    /// How many sites of the stencil around a site on storage row `row` are wall.
+    #[inline(always)]
+    pub fn walls_on_row(&self, row: usize) -> i32 {
+        match self.wall_rows.is_empty() {
+            true => 0,
+            false => self.wall_rows[row],
+        }
+    }
+
+    /// [`Adhesion::walls_on_row`] of the site at storage index `site`.
+    pub fn walls_near(&self, site: usize) -> i32 {
+        self.walls_on_row(site / self.stride)
+    }
+
+    /// Whether any site's stencil can reach a wall.
+    #[inline(always)]
+    pub fn walled(&self) -> bool {
+        !self.wall_rows.is_empty()
     }
 
     /// The common J when all pair energies are equal.
@@ -134,6 +174,41 @@ impl Adhesion {
             _ => {}
         }
         self.count_difference_stencil(ids, site, old, new)
+    }
+
+    /// (#neighbours of id `old`, #neighbours of id `new`) over the stencil around the site at
+    /// storage index `site` (which holds `old` and is not counted): both counts, for ΔH when J
+    /// depends on whether a side is the medium.
+    #[inline(always)]
+    pub fn count_each<R: SiteRead + ?Sized>(
+        &self,
+        ids: &R,
+        site: usize,
+        old: u32,
+        new: u32,
+    ) -> (i32, i32) {
+        #[cfg(target_arch = "x86_64")]
+        match self.square {
+            // SAFETY: `square` is the stencil's side (as in `count_difference`).
+            Some(5) => {
+                return unsafe {
+                    count_each_square5_sse2(ids.base_ptr(), site, self.stride, old, new)
+                }
+            }
+            Some(3) => {
+                return unsafe {
+                    count_each_square3_sse2(ids.base_ptr(), site, self.stride, old, new)
+                }
+            }
+            _ => {}
+        }
+        let (mut n_old, mut n_new) = (0i32, 0i32);
+        for &off in &self.offsets {
+            let n = ids.read((site as isize + off) as usize);
+            n_old += (n == old) as i32;
+            n_new += (n == new) as i32;
+        }
+        (n_old, n_new)
     }
 
     /// The same by one load per stencil offset, for any stencil.
@@ -339,6 +414,71 @@ unsafe fn count_square3_sse2(
         acc = _mm_add_epi32(acc, _mm_and_si128(d, keep));
     }
     horizontal_sum(acc) - 1
+}
+
+/// [`count_square5_sse2`]'s two counts apart, (#`old` − 1, #`new`): a match of `new` adds
+/// 2¹⁶ to its lane, so one horizontal sum holds both (each count is at most 25).
+///
+/// # Safety
+/// As [`count_square5_sse2`].
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn count_each_square5_sse2(
+    base: *const u32,
+    site: usize,
+    stride: usize,
+    old: u32,
+    new: u32,
+) -> (i32, i32) {
+    use std::arch::x86_64::*;
+    let vo = _mm_set1_epi32(old as i32);
+    let vn = _mm_set1_epi32(new as i32);
+    let mut acc = _mm_setzero_si128();
+    let mut right = _mm_setzero_si128();
+    let first = base.add(site - 2 * stride - 2);
+    for r in 0..5 {
+        let row = first.add(r * stride);
+        let v = _mm_loadu_si128(row as *const __m128i);
+        acc = _mm_sub_epi32(acc, _mm_cmpeq_epi32(v, vo));
+        acc = _mm_sub_epi32(acc, _mm_slli_epi32::<16>(_mm_cmpeq_epi32(v, vn)));
+        let w = _mm_loadu_si128(row.add(1) as *const __m128i);
+        right = _mm_sub_epi32(right, _mm_cmpeq_epi32(w, vo));
+        right = _mm_sub_epi32(right, _mm_slli_epi32::<16>(_mm_cmpeq_epi32(w, vn)));
+    }
+    let tail = _mm_cvtsi128_si32(_mm_srli_si128::<12>(right));
+    let packed = horizontal_sum(acc) + tail;
+    ((packed & 0xffff) - 1, packed >> 16)
+}
+
+/// [`count_square3_sse2`]'s two counts apart, packed as in [`count_each_square5_sse2`].
+///
+/// # Safety
+/// As [`count_square3_sse2`].
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn count_each_square3_sse2(
+    base: *const u32,
+    site: usize,
+    stride: usize,
+    old: u32,
+    new: u32,
+) -> (i32, i32) {
+    use std::arch::x86_64::*;
+    let vo = _mm_set1_epi32(old as i32);
+    let vn = _mm_set1_epi32(new as i32);
+    let keep = _mm_set_epi32(0, -1, -1, -1);
+    let mut acc = _mm_setzero_si128();
+    let first = base.add(site - stride - 1);
+    for r in 0..3 {
+        let v = _mm_loadu_si128(first.add(r * stride) as *const __m128i);
+        let m = _mm_add_epi32(
+            _mm_cmpeq_epi32(v, vo),
+            _mm_slli_epi32::<16>(_mm_cmpeq_epi32(v, vn)),
+        );
+        acc = _mm_sub_epi32(acc, _mm_and_si128(m, keep));
+    }
+    let packed = horizontal_sum(acc);
+    ((packed & 0xffff) - 1, packed >> 16)
 }
 
 /// Sum of the four 32-bit lanes.

@@ -1,8 +1,10 @@
-//! The Hamiltonian in integer arithmetic, for the common case where J is the same for every
-//! pair, every J, λ and target area is an integer and there is no perimeter or force term: ΔH is then an exact integer, computed
-//! from one neighbour count and one packed (λ, A − A_target) record per cell, with no type
-//! lookups and no floating point. It equals the floating-point ΔH exactly (every term is an
-//! integer far below 2⁵³), so the dynamics are the same bit for bit.
+//! The Hamiltonian in integer arithmetic, for the common cases where every J, λ and target area
+//! is an integer, there is no perimeter or force term, and either J is the same for every pair
+//! or the cells are of one type beside the medium (a wet foam's bubbles and liquid, a foam with
+//! a cavity of its own J, an aggregate in medium): ΔH is then an exact integer, computed from
+//! neighbour counts and one packed (λ, A − A_target) record per cell, with no type lookups and
+//! no floating point. It equals the floating-point ΔH exactly (every term is an integer far
+//! below 2⁵³), so the dynamics are the same bit for bit.
 
 use super::Hamiltonian;
 use crate::cells::{kind, Cells};
@@ -10,20 +12,69 @@ use crate::lattice::SiteRead;
 
 #[derive(Debug, Clone, Default)]
 pub struct IntegerEnergy {
+    /// J between two cells (of the one type, when J is not uniform).
     j: i64,
+    /// J's departures for pairs with the medium, when J is not uniform.
+    medium: Option<MediumContact>,
     /// Per cell id (the wall included), with e = A − A_target and λ its type's: the area
     /// energy change of losing a site, λ((e−1)² − e²) = λ(1 − 2e), of gaining one,
     /// λ(1 + 2e), and 2λ, by which both move when e does.
     cells: Vec<[i64; 3]>,
 }
 
+/// With every cell of one type k beside the medium (id 0): the medium's J against the cells'.
+/// ΔH of a copy between two cells is then J(k, k)·(#old − #new) over the stencil, as with
+/// uniform J; a copy into the medium adds D(N − 2·#new − w) + E·w and one out of it subtracts
+/// D(N − 2·#old − w) + E·w, with N the stencil's size and w its wall sites (docs/wet_foams.md,
+/// "Speed", derives it).
+#[derive(Debug, Clone, Copy)]
+struct MediumContact {
+    /// J(k, medium) − J(k, k).
+    d: i64,
+    /// J(medium, wall) − J(k, wall).
+    e: i64,
+    /// The stencil's size.
+    n: i64,
+}
+
+/// The medium's cell id.
+const MEDIUM_ID: u32 = 0;
+
 impl IntegerEnergy {
     /// The integer form of `hamiltonian` for the current `cells`, if it has one.
     pub fn new(hamiltonian: &Hamiltonian, cells: &Cells) -> Option<Self> {
-        let j = as_int(hamiltonian.adhesion.uniform_j()?)?;
         if hamiltonian.has_extra_terms() {
             return None;
         }
+        let adhesion = &hamiltonian.adhesion;
+        let (j, medium) = match adhesion.uniform_j() {
+            Some(j) => (as_int(j)?, None),
+            None => {
+                // One type for every cell but the medium, which is id 0 (of the medium's type,
+                // or of the cells' own when there is no medium).
+                let k = if cells.len() > 1 {
+                    cells.kind(1)
+                } else {
+                    kind::BUBBLE
+                };
+                if !(1..cells.len() as u32).all(|id| cells.kind(id) == k)
+                    || ![kind::MEDIUM, k].contains(&cells.kind(MEDIUM_ID))
+                {
+                    return None;
+                }
+                let j = |a: u8, b: u8| as_int(adhesion.j(a, b)).map(i64::from);
+                let (jkk, jkw) = (j(k, k)?, j(k, kind::WALL)?);
+                let contact = match cells.kind(MEDIUM_ID) == kind::MEDIUM {
+                    true => MediumContact {
+                        d: j(k, kind::MEDIUM)? - jkk,
+                        e: j(kind::MEDIUM, kind::WALL)? - jkw,
+                        n: adhesion.neighborhood().len() as i64,
+                    },
+                    false => MediumContact { d: 0, e: 0, n: 0 },
+                };
+                (jkk as i32, Some(contact))
+            }
+        };
         // Built before every sampler call (once per MCS in the experiment): λ by type first,
         // then one pass over the cells.
         let lambdas: [Option<i32>; kind::COUNT] =
@@ -38,8 +89,15 @@ impl IntegerEnergy {
         }
         Some(Self {
             j: j as i64,
+            medium,
             cells: records,
         })
+    }
+
+    /// Whether J differs for the medium's pairs: ΔH then needs both neighbour counts
+    /// ([`IntegerEnergy::delta_from_counts`]), not only their difference.
+    pub fn by_medium(&self) -> bool {
+        self.medium.is_some()
     }
 
     /// ΔH of copying `new` into the site at storage index `site`, currently `old`.
@@ -52,8 +110,29 @@ impl IntegerEnergy {
         old: u32,
         new: u32,
     ) -> i64 {
-        let d = hamiltonian.adhesion.count_difference(ids, site, old, new);
+        let adhesion = &hamiltonian.adhesion;
+        if self.by_medium() {
+            let (n_old, n_new) = adhesion.count_each(ids, site, old, new);
+            return self.delta_from_counts(n_old, n_new, adhesion.walls_near(site), old, new);
+        }
+        let d = adhesion.count_difference(ids, site, old, new);
         self.delta_from_count(d, old, new)
+    }
+
+    /// ΔH of copying `new` into a site now `old`, whose stencil holds `n_old` sites of `old`
+    /// (itself excluded), `n_new` of `new` and `walls` of the wall, when
+    /// [`IntegerEnergy::by_medium`]. `walls` is only read for a copy into or out of the medium.
+    #[inline(always)]
+    pub fn delta_from_counts(&self, n_old: i32, n_new: i32, walls: i32, old: u32, new: u32) -> i64 {
+        let MediumContact { d, e, n } = self.medium.unwrap_or(MediumContact { d: 0, e: 0, n: 0 });
+        let (sign, count) = match (old == MEDIUM_ID, new == MEDIUM_ID) {
+            (false, true) => (1, n_new),
+            (true, false) => (-1, n_old),
+            _ => (0, 0),
+        };
+        let walls = walls as i64;
+        let medium = sign * (d * (n - 2 * count as i64 - walls) + e * walls);
+        self.delta_from_count(n_old - n_new, old, new) + medium
     }
 
     /// ΔH of copying `new` into a site now `old`, whose stencil holds `d` more sites of `old`
