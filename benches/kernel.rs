@@ -66,7 +66,9 @@ fn delta_h(c: &mut Criterion) {
         b.iter(|| {
             moves
                 .iter()
-                .map(|&(i, o, n)| integer.delta_h(&sim.hamiltonian, sim.grid.raw(), i, o, n))
+                .map(|&(i, o, n)| {
+                    integer.delta_h(&sim.hamiltonian, &sim.cells, sim.grid.raw(), i, o, n)
+                })
                 .sum::<i64>()
         })
     });

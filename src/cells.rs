@@ -209,6 +209,11 @@ impl Cells {
         &self.kinds[..self.len()]
     }
 
+    /// Every id's type, the wall's included (last): what the energy's lookups index.
+    pub fn kinds_with_wall(&self) -> &[u8] {
+        &self.kinds
+    }
+
     pub fn targets(&self) -> &[f64] {
         &self.targets[..self.len()]
     }

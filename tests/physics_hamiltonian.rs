@@ -140,7 +140,7 @@ proptest! {
                 continue;
             }
             let dh = ham.delta_h(&grid, &c, idx, old, new);
-            prop_assert_eq!(integer.delta_h(&ham, grid.raw(), idx, old, new) as f64, dh);
+            prop_assert_eq!(integer.delta_h(&ham, &c, grid.raw(), idx, old, new) as f64, dh);
             grid.set(x, y, new);
             c.transfer(old, new);
             integer.transfer(old, new);
@@ -150,15 +150,17 @@ proptest! {
     /// foam's liquid) and the wall's, integer λ and targets, the integer form counts both ids'
     /// neighbours and the walls in reach, and gives the floating-point ΔH move after move, on
     /// walled and periodic lattices of every order; with the medium's id turned into a
-    /// bubble it still agrees; with two cell types it declines.
+    /// bubble it still agrees. With two cell types (a contact matrix) it looks up each
+    /// neighbour's type and agrees too; with a fractional J among them it declines.
     #[test]
-    fn integer_delta_h_by_medium_equals_the_floating_point_one(
+    fn integer_delta_h_by_medium_or_type_equals_the_floating_point_one(
         case in lattice_case(2),
         j in proptest::collection::vec(0i32..6, 4),
         lambda in proptest::collection::vec(0i32..4, 2),
         target in 1i32..40,
         moves in proptest::collection::vec((0usize..169, 0u32..1000), 1..30),
-        variant in 0usize..4,
+        variant in 0usize..5,
+        j_other in proptest::collection::vec(0i32..20, 3),
     ) {
         let (order, n) = (case.order, case.size.2);
         let (mut grid, mut c) = random_lattice(&case, target as f64);
@@ -169,25 +171,35 @@ proptest! {
         jm[cv][bb] = (j[0] + 1 + j[1]) as f64; jm[bb][cv] = jm[cv][bb];
         jm[cv][wl] = j[2] as f64; jm[wl][cv] = j[2] as f64;
         jm[bb][wl] = j[3] as f64; jm[wl][bb] = j[3] as f64;
-        match variant {
-            1 => c.set_kind(0, kind::BUBBLE),
-            2 if n > 2 => c.set_kind(2, 2),
-            _ => {}
+        // A second cell type (2) for cell 2, with J of its own against every type.
+        let two_types = variant >= 2 && n > 2;
+        if two_types {
+            c.set_kind(2, 2);
+            let fractional = if variant == 4 { 0.5 } else { 0.0 };
+            for (other, &jo) in [cv, bb, wl].iter().zip(&j_other) {
+                jm[2][*other] = jo as f64 + fractional;
+                jm[*other][2] = jm[2][*other];
+            }
+            jm[2][2] = (j_other[0] + j_other[1]) as f64;
         }
-        let ham = hamiltonian(order, jm, lambdas(lambda[0] as f64, lambda[1] as f64), &grid);
+        if variant == 1 {
+            c.set_kind(0, kind::BUBBLE);
+        }
+        let mut lam = lambdas(lambda[0] as f64, lambda[1] as f64);
+        lam[2] = lambda[1] as f64 + 1.0;
+        let ham = hamiltonian(order, jm, lam, &grid);
         prop_assert!(ham.adhesion.uniform_j().is_none());
         let integer = IntegerEnergy::new(&ham, &c);
-        let two_types = variant == 2 && n > 2;
-        prop_assert_eq!(integer.is_some(), !two_types);
+        prop_assert_eq!(integer.is_some(), !(two_types && variant == 4));
         let Some(mut integer) = integer else { return Ok(()) };
-        prop_assert!(integer.by_medium());
+        prop_assert_eq!((integer.by_medium(), integer.by_type()), (!two_types, two_types));
         for m in moves {
             let (x, y, idx, old, new) = decode_move(&grid, n, m);
             if old == new {
                 continue;
             }
             let dh = ham.delta_h(&grid, &c, idx, old, new);
-            prop_assert_eq!(integer.delta_h(&ham, grid.raw(), idx, old, new) as f64, dh,
+            prop_assert_eq!(integer.delta_h(&ham, &c, grid.raw(), idx, old, new) as f64, dh,
                 "order {} {:?}: copy {} → {} at ({}, {})", order, case.by, old, new, x, y);
             grid.set(x, y, new);
             c.transfer(old, new);

@@ -56,6 +56,9 @@ pub(super) mod form {
     /// Integer over any stencil with J of its own for the medium's pairs (one cell type beside
     /// the medium: a wet foam, an aggregate): both neighbour counts, not their difference.
     pub const BY_MEDIUM: u8 = 3;
+    /// Integer over any stencil with an integer contact matrix of several cell types (cell
+    /// sorting): each neighbour's type looked up.
+    pub const BY_TYPE: u8 = 4;
 
     use crate::hamiltonian::{Hamiltonian, IntegerEnergy};
 
@@ -67,6 +70,7 @@ pub(super) mod form {
             _ if frozen => REAL,
             (None, _) => REAL,
             (Some(i), _) if i.by_medium() => BY_MEDIUM,
+            (Some(i), _) if i.by_type() => BY_TYPE,
             (Some(_), Some(3)) => SQUARE3,
             (Some(_), _) => INTEGER,
         }
@@ -85,6 +89,9 @@ macro_rules! by_form {
             }
             $crate::engine::dynamics::form::BY_MEDIUM => {
                 $body::<{ $crate::engine::dynamics::form::BY_MEDIUM }>($($arg),*)
+            }
+            $crate::engine::dynamics::form::BY_TYPE => {
+                $body::<{ $crate::engine::dynamics::form::BY_TYPE }>($($arg),*)
             }
             _ => $body::<{ $crate::engine::dynamics::form::REAL }>($($arg),*),
         }
@@ -303,6 +310,11 @@ impl Dynamics<'_> {
                     self.integer
                         .delta_from_counts(n_old, n_new, walls, old, new),
                 );
+            }
+            form::BY_TYPE => {
+                let table = self.integer.contact();
+                let contact = adhesion.contact_delta(ids, self.kinds, table, idx, old, new);
+                return Delta::Integer(self.integer.delta_from_contact(contact, old, new));
             }
             // SAFETY: this form is chosen only for the 3×3 stencil.
             form::SQUARE3 => unsafe {

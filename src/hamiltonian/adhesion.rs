@@ -211,6 +211,43 @@ impl Adhesion {
         (n_old, n_new)
     }
 
+    /// Σ over the stencil around the site at storage index `site` (now `old`) of J(new, n)·[n ≠
+    /// new] − J(old, n)·[n ≠ old], with J the integer `table` indexed `[type · COUNT + type]`
+    /// and `kinds` the cells' types: the boundary ΔH of any integer contact matrix. Summed as
+    /// Σ (J(new, n) − J(old, n)) over every neighbour, less the neighbours of the same id.
+    #[inline(always)]
+    pub fn contact_delta<R: SiteRead + ?Sized>(
+        &self,
+        ids: &R,
+        kinds: &[u8],
+        table: &[i32; kind::COUNT * kind::COUNT],
+        site: usize,
+        old: u32,
+        new: u32,
+    ) -> i64 {
+        const MASK: usize = kind::COUNT - 1;
+        let (k_old, k_new) = (
+            kinds[old as usize] as usize & MASK,
+            kinds[new as usize] as usize & MASK,
+        );
+        let row = |k: usize| -> &[i32; kind::COUNT] {
+            table[k * kind::COUNT..][..kind::COUNT]
+                .try_into()
+                .expect("a row of the table")
+        };
+        let (j_old, j_new) = (row(k_old), row(k_new));
+        let (mut sum, mut n_old, mut n_new) = (0i32, 0i32, 0i32);
+        for &off in &self.offsets {
+            let n = ids.read((site as isize + off) as usize);
+            // The masks keep the index in the row (COUNT is a power of two), so no check.
+            let k = kinds[n as usize] as usize & MASK;
+            sum += j_new[k] - j_old[k];
+            n_old += (n == old) as i32;
+            n_new += (n == new) as i32;
+        }
+        (sum - n_new * j_new[k_new] + n_old * j_old[k_old]) as i64
+    }
+
     /// The same by one load per stencil offset, for any stencil.
     #[inline(always)]
     fn count_difference_stencil<R: SiteRead + ?Sized>(

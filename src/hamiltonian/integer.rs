@@ -16,6 +16,9 @@ pub struct IntegerEnergy {
     j: i64,
     /// J's departures for pairs with the medium, when J is not uniform.
     medium: Option<MediumContact>,
+    /// J by type pair (`[type · COUNT + type]`), for any other integer contact matrix: ΔH then
+    /// looks up each neighbour's type.
+    contact: Option<Box<[i32; kind::COUNT * kind::COUNT]>>,
     /// Per cell id (the wall included), with e = A − A_target and λ its type's: the area
     /// energy change of losing a site, λ((e−1)² − e²) = λ(1 − 2e), of gaining one,
     /// λ(1 + 2e), and 2λ, by which both move when e does.
@@ -47,33 +50,15 @@ impl IntegerEnergy {
             return None;
         }
         let adhesion = &hamiltonian.adhesion;
-        let (j, medium) = match adhesion.uniform_j() {
-            Some(j) => (as_int(j)?, None),
-            None => {
-                // One type for every cell but the medium, which is id 0 (of the medium's type,
-                // or of the cells' own when there is no medium).
-                let k = if cells.len() > 1 {
-                    cells.kind(1)
-                } else {
-                    kind::BUBBLE
-                };
-                if !(1..cells.len() as u32).all(|id| cells.kind(id) == k)
-                    || ![kind::MEDIUM, k].contains(&cells.kind(MEDIUM_ID))
-                {
-                    return None;
+        let (j, medium, contact) = match adhesion.uniform_j() {
+            Some(j) => (as_int(j)?, None, None),
+            None => match medium_contact(adhesion, cells) {
+                Some(r) => {
+                    let (j, medium) = r?;
+                    (j, Some(medium), None)
                 }
-                let j = |a: u8, b: u8| as_int(adhesion.j(a, b)).map(i64::from);
-                let (jkk, jkw) = (j(k, k)?, j(k, kind::WALL)?);
-                let contact = match cells.kind(MEDIUM_ID) == kind::MEDIUM {
-                    true => MediumContact {
-                        d: j(k, kind::MEDIUM)? - jkk,
-                        e: j(kind::MEDIUM, kind::WALL)? - jkw,
-                        n: adhesion.neighborhood().len() as i64,
-                    },
-                    false => MediumContact { d: 0, e: 0, n: 0 },
-                };
-                (jkk as i32, Some(contact))
-            }
+                None => (0, None, Some(contact_table(adhesion, cells)?)),
+            },
         };
         // Built before every sampler call (once per MCS in the experiment): λ by type first,
         // then one pass over the cells.
@@ -90,8 +75,29 @@ impl IntegerEnergy {
         Some(Self {
             j: j as i64,
             medium,
+            contact,
             cells: records,
         })
+    }
+
+    /// Whether ΔH looks up the neighbours' types ([`IntegerEnergy::delta_from_contact`]): a
+    /// contact matrix of more than one cell type.
+    pub fn by_type(&self) -> bool {
+        self.contact.is_some()
+    }
+
+    /// The contact table, when [`IntegerEnergy::by_type`] (else all zero).
+    #[inline(always)]
+    pub fn contact(&self) -> &[i32; kind::COUNT * kind::COUNT] {
+        static NONE: [i32; kind::COUNT * kind::COUNT] = [0; kind::COUNT * kind::COUNT];
+        self.contact.as_deref().unwrap_or(&NONE)
+    }
+
+    /// ΔH of copying `new` into a site now `old` whose boundary energy changes by `contact`
+    /// ([`Adhesion::contact_delta`](super::Adhesion::contact_delta)).
+    #[inline(always)]
+    pub fn delta_from_contact(&self, contact: i64, old: u32, new: u32) -> i64 {
+        contact + self.cells[old as usize][0] + self.cells[new as usize][1]
     }
 
     /// Whether J differs for the medium's pairs: ΔH then needs both neighbour counts
@@ -105,12 +111,18 @@ impl IntegerEnergy {
     pub fn delta_h<R: SiteRead + ?Sized>(
         &self,
         hamiltonian: &Hamiltonian,
+        cells: &Cells,
         ids: &R,
         site: usize,
         old: u32,
         new: u32,
     ) -> i64 {
         let adhesion = &hamiltonian.adhesion;
+        if self.by_type() {
+            let kinds = cells.kinds_with_wall();
+            let contact = adhesion.contact_delta(ids, kinds, self.contact(), site, old, new);
+            return self.delta_from_contact(contact, old, new);
+        }
         if self.by_medium() {
             let (n_old, n_new) = adhesion.count_each(ids, site, old, new);
             return self.delta_from_counts(n_old, n_new, adhesion.walls_near(site), old, new);
@@ -152,6 +164,62 @@ impl IntegerEnergy {
         *loss -= *step;
         *gain += *step;
     }
+}
+
+/// With every cell of one type k beside the medium: `Some` of J(k, k) and the medium's
+/// departures, if those are integers (`Some(None)` if not); `None` when the cells are of more
+/// than one type.
+fn medium_contact(
+    adhesion: &super::Adhesion,
+    cells: &Cells,
+) -> Option<Option<(i32, MediumContact)>> {
+    // One type for every cell but the medium, which is id 0 (of the medium's type, or of the
+    // cells' own when there is no medium).
+    let k = if cells.len() > 1 {
+        cells.kind(1)
+    } else {
+        kind::BUBBLE
+    };
+    if !(1..cells.len() as u32).all(|id| cells.kind(id) == k)
+        || ![kind::MEDIUM, k].contains(&cells.kind(MEDIUM_ID))
+    {
+        return None;
+    }
+    let j = |a: u8, b: u8| as_int(adhesion.j(a, b)).map(i64::from);
+    let integers = || {
+        let (jkk, jkw) = (j(k, k)?, j(k, kind::WALL)?);
+        let contact = match cells.kind(MEDIUM_ID) == kind::MEDIUM {
+            true => MediumContact {
+                d: j(k, kind::MEDIUM)? - jkk,
+                e: j(kind::MEDIUM, kind::WALL)? - jkw,
+                n: adhesion.neighborhood().len() as i64,
+            },
+            false => MediumContact { d: 0, e: 0, n: 0 },
+        };
+        Some((jkk as i32, contact))
+    };
+    Some(integers())
+}
+
+/// J as an integer table over the types the cells and the wall have, if every such J is an
+/// integer (the other entries 0).
+fn contact_table(
+    adhesion: &super::Adhesion,
+    cells: &Cells,
+) -> Option<Box<[i32; kind::COUNT * kind::COUNT]>> {
+    let mut present = 1u32 << kind::WALL;
+    for id in 0..cells.len() as u32 {
+        present |= 1 << cells.kind(id);
+    }
+    let mut table = Box::new([0i32; kind::COUNT * kind::COUNT]);
+    for a in 0..kind::COUNT {
+        for b in 0..kind::COUNT {
+            if present >> a & 1 != 0 && present >> b & 1 != 0 {
+                table[a * kind::COUNT + b] = as_int(adhesion.j(a as u8, b as u8))?;
+            }
+        }
+    }
+    Some(table)
 }
 
 /// `v` as an `i32` when it is an integer of moderate size (ΔH then stays exact in `i64` and
