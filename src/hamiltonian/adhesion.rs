@@ -192,12 +192,24 @@ impl Adhesion {
             // SAFETY: `square` is the stencil's side (as in `count_difference`).
             Some(5) => {
                 return unsafe {
-                    count_each_square5_sse2(ids.base_ptr(), site, self.stride, old, new)
+                    unpack(tally_square5_sse2::<PACKED>(
+                        ids.base_ptr(),
+                        site,
+                        self.stride,
+                        old,
+                        new,
+                    ))
                 }
             }
             Some(3) => {
                 return unsafe {
-                    count_each_square3_sse2(ids.base_ptr(), site, self.stride, old, new)
+                    unpack(tally_square3_sse2::<PACKED>(
+                        ids.base_ptr(),
+                        site,
+                        self.stride,
+                        old,
+                        new,
+                    ))
                 }
             }
             _ => {}
@@ -291,9 +303,9 @@ impl Adhesion {
             // is at least as deep (asserted in `new`), and the storage has spare ids after its
             // last row for the fourth lane of the 3-wide rows, so every load is inside it.
             if SIDE == 5 {
-                count_square5_sse2(ids.base_ptr(), site, self.stride, old, new)
+                tally_square5_sse2::<DIFFERENCE>(ids.base_ptr(), site, self.stride, old, new) - 1
             } else {
-                count_square3_sse2(ids.base_ptr(), site, self.stride, old, new)
+                tally_square3_sse2::<DIFFERENCE>(ids.base_ptr(), site, self.stride, old, new) - 1
             }
         }
         #[cfg(not(target_arch = "x86_64"))]
@@ -389,14 +401,26 @@ impl Adhesion {
     }
 }
 
-/// (#`old` − 1) − #`new` over the 5×5 square centred on storage index `site`, whose centre
-/// holds `old`: each row in two overlapping 4-wide SSE2 compares (columns 0–3 and 1–4).
+/// How a square kernel weighs a match of `new`: −1 (the tally is #`old` − #`new`) or 2¹⁶ (the
+/// two counts packed in one sum, each below 2¹⁶: [`unpack`]).
+const DIFFERENCE: bool = false;
+const PACKED: bool = true;
+
+/// (#`old` − 1, #`new`) from a [`PACKED`] tally (the centre, which holds `old`, taken off).
+#[inline(always)]
+fn unpack(tally: i32) -> (i32, i32) {
+    ((tally & 0xffff) - 1, tally >> 16)
+}
+
+/// Matches of `old` plus the weighted matches of `new` (see [`PACKED`]) over the 5×5 square
+/// centred on storage index `site`: each row in two overlapping 4-wide SSE2 compares (columns
+/// 0–3 and 1–4). The centre counts as a match of `old`.
 ///
 /// # Safety
 /// All 25 sites must lie inside the storage starting at `base`.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-unsafe fn count_square5_sse2(
+unsafe fn tally_square5_sse2<const PACK: bool>(
     base: *const u32,
     site: usize,
     stride: usize,
@@ -406,6 +430,12 @@ unsafe fn count_square5_sse2(
     use std::arch::x86_64::*;
     let vo = _mm_set1_epi32(old as i32);
     let vn = _mm_set1_epi32(new as i32);
+    // cmpeq gives −1 per match: a tally gains one per `old` and loses one per `new`, or
+    // gains 2¹⁶ (the match shifted left by 16, subtracted).
+    let add_new = |acc: __m128i, v: __m128i| match PACK {
+        PACKED => _mm_sub_epi32(acc, _mm_slli_epi32::<16>(_mm_cmpeq_epi32(v, vn))),
+        DIFFERENCE => _mm_add_epi32(acc, _mm_cmpeq_epi32(v, vn)),
+    };
     // Columns 0..3 of each row in `acc`; columns 1..4 in `right`, of which only lane 3
     // (column 4) is kept: a second vector compare per row costs fewer instructions than the
     // scalar fifth site did, and frees the general registers the loop around it needs.
@@ -415,15 +445,12 @@ unsafe fn count_square5_sse2(
     for r in 0..5 {
         let row = first.add(r * stride);
         let v = _mm_loadu_si128(row as *const __m128i);
-        // cmpeq gives −1 per match: acc gains one per `old` and loses one per `new`.
-        acc = _mm_sub_epi32(acc, _mm_cmpeq_epi32(v, vo));
-        acc = _mm_add_epi32(acc, _mm_cmpeq_epi32(v, vn));
+        acc = add_new(_mm_sub_epi32(acc, _mm_cmpeq_epi32(v, vo)), v);
         let w = _mm_loadu_si128(row.add(1) as *const __m128i);
-        right = _mm_sub_epi32(right, _mm_cmpeq_epi32(w, vo));
-        right = _mm_add_epi32(right, _mm_cmpeq_epi32(w, vn));
+        right = add_new(_mm_sub_epi32(right, _mm_cmpeq_epi32(w, vo)), w);
     }
     let tail = _mm_cvtsi128_si32(_mm_srli_si128::<12>(right));
-    horizontal_sum(acc) + tail - 1
+    horizontal_sum(acc) + tail
 }
 
 /// The same over the 3×3 square: one 4-wide compare per row, the fourth lane masked off.
@@ -432,7 +459,7 @@ unsafe fn count_square5_sse2(
 /// The 3×3 square must lie inside the storage at `base`, with one more id readable after it.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-unsafe fn count_square3_sse2(
+unsafe fn tally_square3_sse2<const PACK: bool>(
     base: *const u32,
     site: usize,
     stride: usize,
@@ -447,75 +474,19 @@ unsafe fn count_square3_sse2(
     let first = base.add(site - stride - 1);
     for r in 0..3 {
         let v = _mm_loadu_si128(first.add(r * stride) as *const __m128i);
-        let d = _mm_sub_epi32(_mm_cmpeq_epi32(v, vn), _mm_cmpeq_epi32(v, vo));
+        let d = match PACK {
+            PACKED => _mm_sub_epi32(
+                _mm_setzero_si128(),
+                _mm_add_epi32(
+                    _mm_cmpeq_epi32(v, vo),
+                    _mm_slli_epi32::<16>(_mm_cmpeq_epi32(v, vn)),
+                ),
+            ),
+            DIFFERENCE => _mm_sub_epi32(_mm_cmpeq_epi32(v, vn), _mm_cmpeq_epi32(v, vo)),
+        };
         acc = _mm_add_epi32(acc, _mm_and_si128(d, keep));
     }
-    horizontal_sum(acc) - 1
-}
-
-/// [`count_square5_sse2`]'s two counts apart, (#`old` − 1, #`new`): a match of `new` adds
-/// 2¹⁶ to its lane, so one horizontal sum holds both (each count is at most 25).
-///
-/// # Safety
-/// As [`count_square5_sse2`].
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-unsafe fn count_each_square5_sse2(
-    base: *const u32,
-    site: usize,
-    stride: usize,
-    old: u32,
-    new: u32,
-) -> (i32, i32) {
-    use std::arch::x86_64::*;
-    let vo = _mm_set1_epi32(old as i32);
-    let vn = _mm_set1_epi32(new as i32);
-    let mut acc = _mm_setzero_si128();
-    let mut right = _mm_setzero_si128();
-    let first = base.add(site - 2 * stride - 2);
-    for r in 0..5 {
-        let row = first.add(r * stride);
-        let v = _mm_loadu_si128(row as *const __m128i);
-        acc = _mm_sub_epi32(acc, _mm_cmpeq_epi32(v, vo));
-        acc = _mm_sub_epi32(acc, _mm_slli_epi32::<16>(_mm_cmpeq_epi32(v, vn)));
-        let w = _mm_loadu_si128(row.add(1) as *const __m128i);
-        right = _mm_sub_epi32(right, _mm_cmpeq_epi32(w, vo));
-        right = _mm_sub_epi32(right, _mm_slli_epi32::<16>(_mm_cmpeq_epi32(w, vn)));
-    }
-    let tail = _mm_cvtsi128_si32(_mm_srli_si128::<12>(right));
-    let packed = horizontal_sum(acc) + tail;
-    ((packed & 0xffff) - 1, packed >> 16)
-}
-
-/// [`count_square3_sse2`]'s two counts apart, packed as in [`count_each_square5_sse2`].
-///
-/// # Safety
-/// As [`count_square3_sse2`].
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-unsafe fn count_each_square3_sse2(
-    base: *const u32,
-    site: usize,
-    stride: usize,
-    old: u32,
-    new: u32,
-) -> (i32, i32) {
-    use std::arch::x86_64::*;
-    let vo = _mm_set1_epi32(old as i32);
-    let vn = _mm_set1_epi32(new as i32);
-    let keep = _mm_set_epi32(0, -1, -1, -1);
-    let mut acc = _mm_setzero_si128();
-    let first = base.add(site - stride - 1);
-    for r in 0..3 {
-        let v = _mm_loadu_si128(first.add(r * stride) as *const __m128i);
-        let m = _mm_add_epi32(
-            _mm_cmpeq_epi32(v, vo),
-            _mm_slli_epi32::<16>(_mm_cmpeq_epi32(v, vn)),
-        );
-        acc = _mm_sub_epi32(acc, _mm_and_si128(m, keep));
-    }
-    let packed = horizontal_sum(acc);
-    ((packed & 0xffff) - 1, packed >> 16)
+    horizontal_sum(acc)
 }
 
 /// Sum of the four 32-bit lanes.
