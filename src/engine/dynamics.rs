@@ -312,8 +312,7 @@ impl Dynamics<'_> {
                 );
             }
             form::BY_TYPE => {
-                let table = self.integer.contact();
-                let contact = adhesion.contact_delta(ids, self.kinds, table, idx, old, new);
+                let contact = adhesion.contact_delta(ids, self.kinds, idx, old, new);
                 return Delta::Integer(self.integer.delta_from_contact(contact, old, new));
             }
             // SAFETY: this form is chosen only for the 3×3 stencil.

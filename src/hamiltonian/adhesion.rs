@@ -17,6 +17,9 @@ pub struct Adhesion {
     /// The one J of every pair that can occur (bubble–bubble, bubble–cavity, site–wall), when
     /// they are all equal: ΔH then only counts neighbours, with no type lookups.
     uniform: Option<f64>,
+    /// J as integers, `[type · COUNT + type]`, each 0 where J is not one: the integer form's
+    /// table for a contact matrix (which checks the pairs it needs are integers).
+    integer_j: Box<[i32; kind::COUNT * kind::COUNT]>,
     /// Per storage row, how many of a site's stencil sites lie in the walls (empty when the
     /// lattice is periodic): with one cell type and the medium, ΔH of a copy into or out of
     /// the medium needs them, and they depend on the row alone.
@@ -82,6 +85,12 @@ impl Adhesion {
                     .collect()
             }
         };
+        let mut integer_j = Box::new([0i32; kind::COUNT * kind::COUNT]);
+        for (a, row) in j.iter().enumerate() {
+            for (b, &v) in row.iter().enumerate() {
+                integer_j[a * kind::COUNT + b] = super::integer::as_int(v).unwrap_or(0);
+            }
+        }
         Self {
             j,
             neighborhood,
@@ -89,6 +98,7 @@ impl Adhesion {
             square,
             stride: grid.stride(),
             uniform,
+            integer_j,
             wall_rows,
         }
     }
@@ -111,6 +121,11 @@ impl Adhesion {
     #[inline(always)]
     pub fn walled(&self) -> bool {
         !self.wall_rows.is_empty()
+    }
+
+    /// J(a, b) as an integer, if it is one.
+    pub fn integer_j(&self, a: u8, b: u8) -> Option<i32> {
+        super::integer::as_int(self.j(a, b))
     }
 
     /// The common J when all pair energies are equal.
@@ -224,20 +239,21 @@ impl Adhesion {
     }
 
     /// Σ over the stencil around the site at storage index `site` (now `old`) of J(new, n)·[n ≠
-    /// new] − J(old, n)·[n ≠ old], with J the integer `table` indexed `[type · COUNT + type]`
-    /// and `kinds` the cells' types: the boundary ΔH of any integer contact matrix. Summed as
-    /// Σ (J(new, n) − J(old, n)) over every neighbour, less the neighbours of the same id.
+    /// new] − J(old, n)·[n ≠ old], with `kinds` every id's type: the boundary ΔH of an integer
+    /// contact matrix, exact when every J between the types present is an integer (the caller
+    /// checks: [`Adhesion::integer_j`]). Summed as Σ (J(new, n) − J(old, n)) over every
+    /// neighbour, less the neighbours of the same id.
     #[inline(always)]
     pub fn contact_delta<R: SiteRead + ?Sized>(
         &self,
         ids: &R,
         kinds: &[u8],
-        table: &[i32; kind::COUNT * kind::COUNT],
         site: usize,
         old: u32,
         new: u32,
     ) -> i64 {
         const MASK: usize = kind::COUNT - 1;
+        let table = &*self.integer_j;
         let (k_old, k_new) = (
             kinds[old as usize] as usize & MASK,
             kinds[new as usize] as usize & MASK,

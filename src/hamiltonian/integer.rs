@@ -16,9 +16,9 @@ pub struct IntegerEnergy {
     j: i64,
     /// J's departures for pairs with the medium, when J is not uniform.
     medium: Option<MediumContact>,
-    /// J by type pair (`[type · COUNT + type]`), for any other integer contact matrix: ΔH then
-    /// looks up each neighbour's type.
-    contact: Option<Box<[i32; kind::COUNT * kind::COUNT]>>,
+    /// Any other contact matrix, integer between the types present: ΔH then looks up each
+    /// neighbour's type ([`Adhesion::contact_delta`](super::Adhesion::contact_delta)).
+    by_type: bool,
     /// Per cell id (the wall included), with e = A − A_target and λ its type's: the area
     /// energy change of losing a site, λ((e−1)² − e²) = λ(1 − 2e), of gaining one,
     /// λ(1 + 2e), and 2λ, by which both move when e does.
@@ -50,14 +50,18 @@ impl IntegerEnergy {
             return None;
         }
         let adhesion = &hamiltonian.adhesion;
-        let (j, medium, contact) = match adhesion.uniform_j() {
-            Some(j) => (as_int(j)?, None, None),
+        let (j, medium, by_type) = match adhesion.uniform_j() {
+            Some(j) => (as_int(j)?, None, false),
             None => match medium_contact(adhesion, cells) {
                 Some(r) => {
                     let (j, medium) = r?;
-                    (j, Some(medium), None)
+                    (j, Some(medium), false)
                 }
-                None => (0, None, Some(contact_table(adhesion, cells)?)),
+                None => (
+                    0,
+                    None,
+                    integer_between_present(adhesion, cells).then_some(true)?,
+                ),
             },
         };
         // Built before every sampler call (once per MCS in the experiment): λ by type first,
@@ -75,7 +79,7 @@ impl IntegerEnergy {
         Some(Self {
             j: j as i64,
             medium,
-            contact,
+            by_type,
             cells: records,
         })
     }
@@ -83,14 +87,7 @@ impl IntegerEnergy {
     /// Whether ΔH looks up the neighbours' types ([`IntegerEnergy::delta_from_contact`]): a
     /// contact matrix of more than one cell type.
     pub fn by_type(&self) -> bool {
-        self.contact.is_some()
-    }
-
-    /// The contact table, when [`IntegerEnergy::by_type`] (else all zero).
-    #[inline(always)]
-    pub fn contact(&self) -> &[i32; kind::COUNT * kind::COUNT] {
-        static NONE: [i32; kind::COUNT * kind::COUNT] = [0; kind::COUNT * kind::COUNT];
-        self.contact.as_deref().unwrap_or(&NONE)
+        self.by_type
     }
 
     /// ΔH of copying `new` into a site now `old` whose boundary energy changes by `contact`
@@ -120,7 +117,7 @@ impl IntegerEnergy {
         let adhesion = &hamiltonian.adhesion;
         if self.by_type() {
             let kinds = cells.kinds_with_wall();
-            let contact = adhesion.contact_delta(ids, kinds, self.contact(), site, old, new);
+            let contact = adhesion.contact_delta(ids, kinds, site, old, new);
             return self.delta_from_contact(contact, old, new);
         }
         if self.by_medium() {
@@ -201,30 +198,19 @@ fn medium_contact(
     Some(integers())
 }
 
-/// J as an integer table over the types the cells and the wall have, if every such J is an
-/// integer (the other entries 0).
-fn contact_table(
-    adhesion: &super::Adhesion,
-    cells: &Cells,
-) -> Option<Box<[i32; kind::COUNT * kind::COUNT]>> {
+/// Whether J is an integer between every two of the types the cells and the wall have.
+fn integer_between_present(adhesion: &super::Adhesion, cells: &Cells) -> bool {
     let mut present = 1u32 << kind::WALL;
     for id in 0..cells.len() as u32 {
         present |= 1 << cells.kind(id);
     }
-    let mut table = Box::new([0i32; kind::COUNT * kind::COUNT]);
-    for a in 0..kind::COUNT {
-        for b in 0..kind::COUNT {
-            if present >> a & 1 != 0 && present >> b & 1 != 0 {
-                table[a * kind::COUNT + b] = as_int(adhesion.j(a as u8, b as u8))?;
-            }
-        }
-    }
-    Some(table)
+    let types = || (0..kind::COUNT as u8).filter(|&k| present >> k & 1 != 0);
+    types().all(|a| types().all(|b| adhesion.integer_j(a, b).is_some()))
 }
 
 /// `v` as an `i32` when it is an integer of moderate size (ΔH then stays exact in `i64` and
 /// in `f64`).
-fn as_int(v: f64) -> Option<i32> {
+pub(super) fn as_int(v: f64) -> Option<i32> {
     let i = v as i32;
     (i as f64 == v && v.abs() < 1e6).then_some(i)
 }
