@@ -146,6 +146,7 @@ proptest! {
             integer.transfer(old, new);
         }
     }
+
     /// With integer J that differ for the medium's pairs (id 0, the cavity's type: a wet
     /// foam's liquid) and the wall's, integer λ and targets, the integer form counts both ids'
     /// neighbours and the walls in reach, and gives the floating-point ΔH move after move, on

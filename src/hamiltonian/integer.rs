@@ -1,10 +1,12 @@
 //! The Hamiltonian in integer arithmetic, for the common cases where every J, λ and target area
-//! is an integer, there is no perimeter or force term, and either J is the same for every pair
-//! or the cells are of one type beside the medium (a wet foam's bubbles and liquid, a foam with
-//! a cavity of its own J, an aggregate in medium): ΔH is then an exact integer, computed from
-//! neighbour counts and one packed (λ, A − A_target) record per cell, with no type lookups and
-//! no floating point. It equals the floating-point ΔH exactly (every term is an integer far
-//! below 2⁵³), so the dynamics are the same bit for bit.
+//! is an integer and there is no perimeter or force term: ΔH is then an exact integer, computed
+//! from neighbour counts and one packed (λ, A − A_target) record per cell, with no floating
+//! point. Three shapes of J: one J for every pair (one count, the difference of the two ids'),
+//! the cells of one type beside the medium (a wet foam's bubbles and liquid, a foam with a
+//! cavity of its own J, an aggregate in medium: both ids' counts and the walls in reach, still
+//! no type lookups), and any other contact matrix (each neighbour's type looked up). It equals
+//! the floating-point ΔH exactly (every term is an integer far below 2⁵³), so the dynamics are
+//! the same bit for bit.
 
 use super::Hamiltonian;
 use crate::cells::{kind, Cells};
@@ -53,15 +55,9 @@ impl IntegerEnergy {
         let (j, medium, by_type) = match adhesion.uniform_j() {
             Some(j) => (as_int(j)?, None, false),
             None => match medium_contact(adhesion, cells) {
-                Some(r) => {
-                    let (j, medium) = r?;
-                    (j, Some(medium), false)
-                }
-                None => (
-                    0,
-                    None,
-                    integer_between_present(adhesion, cells).then_some(true)?,
-                ),
+                Some((j, medium)) => (j, Some(medium), false),
+                None if integer_between_present(adhesion, cells) => (0, None, true),
+                None => return None,
             },
         };
         // Built before every sampler call (once per MCS in the experiment): λ by type first,
@@ -163,13 +159,10 @@ impl IntegerEnergy {
     }
 }
 
-/// With every cell of one type k beside the medium: `Some` of J(k, k) and the medium's
-/// departures, if those are integers (`Some(None)` if not); `None` when the cells are of more
-/// than one type.
-fn medium_contact(
-    adhesion: &super::Adhesion,
-    cells: &Cells,
-) -> Option<Option<(i32, MediumContact)>> {
+/// With every cell of one type k beside the medium and the J involved integers: J(k, k) and the
+/// medium's departures. `None` otherwise (a fractional J there fails the contact-matrix form
+/// too, which checks the same pairs and more).
+fn medium_contact(adhesion: &super::Adhesion, cells: &Cells) -> Option<(i32, MediumContact)> {
     // One type for every cell but the medium, which is id 0 (of the medium's type, or of the
     // cells' own when there is no medium).
     let k = if cells.len() > 1 {
@@ -182,20 +175,17 @@ fn medium_contact(
     {
         return None;
     }
-    let j = |a: u8, b: u8| as_int(adhesion.j(a, b)).map(i64::from);
-    let integers = || {
-        let (jkk, jkw) = (j(k, k)?, j(k, kind::WALL)?);
-        let contact = match cells.kind(MEDIUM_ID) == kind::MEDIUM {
-            true => MediumContact {
-                d: j(k, kind::MEDIUM)? - jkk,
-                e: j(kind::MEDIUM, kind::WALL)? - jkw,
-                n: adhesion.neighborhood().len() as i64,
-            },
-            false => MediumContact { d: 0, e: 0, n: 0 },
-        };
-        Some((jkk as i32, contact))
+    let j = |a: u8, b: u8| adhesion.integer_j(a, b).map(i64::from);
+    let (jkk, jkw) = (j(k, k)?, j(k, kind::WALL)?);
+    let contact = match cells.kind(MEDIUM_ID) == kind::MEDIUM {
+        true => MediumContact {
+            d: j(k, kind::MEDIUM)? - jkk,
+            e: j(kind::MEDIUM, kind::WALL)? - jkw,
+            n: adhesion.neighborhood().len() as i64,
+        },
+        false => MediumContact { d: 0, e: 0, n: 0 },
     };
-    Some(integers())
+    Some((jkk as i32, contact))
 }
 
 /// Whether J is an integer between every two of the types the cells and the wall have.
