@@ -283,3 +283,63 @@ fn lambdas(cavity: f64, bubble: f64) -> [f64; kind::COUNT] {
     l[kind::BUBBLE as usize] = bubble;
     l
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(60))]
+
+    /// The AVX2 counts of the 5×5 square (the x86-64-v3 and v4 loops' kernel for order 5)
+    /// equal the neighbours counted one by one, at every interior site (the last row's and
+    /// column's included: their loads reach furthest into the padding and the spare ids) and
+    /// for every other id, walled and periodic. Skipped on a processor without AVX2.
+    #[test]
+    fn avx2_square5_counts_equal_the_neighbours_counted_one_by_one(
+        case in lattice_case(2),
+        width in 9usize..14,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if !std::arch::is_x86_feature_detected!("avx2") {
+                return Ok(());
+            }
+            let case = LatticeCase { order: 5, size: (width, case.size.1, case.size.2), ..case };
+            let n = case.size.2;
+            let (grid, _) = random_lattice(&case, 10.0);
+            let mut jm = [[1.0; kind::COUNT]; kind::COUNT];
+            jm[kind::CAVITY as usize][kind::BUBBLE as usize] = 2.0;
+            jm[kind::BUBBLE as usize][kind::CAVITY as usize] = 2.0;
+            let ham = hamiltonian(5, jm, lambdas(1.0, 1.0), &grid);
+            let adhesion = &ham.adhesion;
+            prop_assert_eq!(adhesion.square(), Some(5));
+            let stride = grid.stride() as isize;
+            for y in 0..grid.height() {
+                for x in 0..grid.width() {
+                    let idx = grid.index(x, y);
+                    let old = grid.at(idx);
+                    // A copy needs a new id: the kernels' callers never pass old == new.
+                    for new in (0..n as u32).filter(|&new| new != old) {
+                        let (mut n_old, mut n_new) = (0, 0);
+                        for dy in -2isize..=2 {
+                            for dx in -2isize..=2 {
+                                if (dx, dy) == (0, 0) {
+                                    continue;
+                                }
+                                let id = grid.at((idx as isize + dy * stride + dx) as usize);
+                                n_old += (id == old) as i32;
+                                n_new += (id == new) as i32;
+                            }
+                        }
+                        // SAFETY: the stencil is the 5×5 square and the processor has AVX2.
+                        let (each, difference) = unsafe {
+                            (
+                                adhesion.count_each_square5_avx2(grid.raw(), idx, old, new),
+                                adhesion.count_difference_square5_avx2(grid.raw(), idx, old, new),
+                            )
+                        };
+                        prop_assert_eq!(each, (n_old, n_new), "({}, {}) {:?}", x, y, case.by);
+                        prop_assert_eq!(difference, n_old - n_new);
+                    }
+                }
+            }
+        }
+    }
+}

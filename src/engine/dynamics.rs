@@ -22,6 +22,9 @@ pub(super) struct Dynamics<'a> {
     hamiltonian: &'a Hamiltonian,
     /// How ΔH is computed, one of [`form`]'s constants (the loops are compiled for one).
     form: u8,
+    /// The 5×5 square counted by AVX2: the stencil is that square and the loop runs at a
+    /// level that has AVX2 (one predicted branch per draw; the baseline loop never takes it).
+    square5_avx2: bool,
     /// The energy in integers, kept in step with the areas, when `form` is an integer one
     /// (empty otherwise).
     integer: IntegerEnergy,
@@ -144,6 +147,8 @@ impl Simulation {
             perimeters,
             hamiltonian: &self.hamiltonian,
             form,
+            square5_avx2: self.hamiltonian.adhesion.square() == Some(5)
+                && super::cpu::level() != super::cpu::Level::Baseline,
             integer: integer.unwrap_or_default(),
             acceptor: &self.acceptor,
             copy_offsets: &self.copy_offsets,
@@ -299,7 +304,12 @@ impl Dynamics<'_> {
                 return Delta::Real(self.hamiltonian.delta_h_in(ids, &cells, idx, old, new));
             }
             form::BY_MEDIUM => {
-                let (n_old, n_new) = adhesion.count_each(ids, idx, old, new);
+                let (n_old, n_new) = match self.square5_avx2 {
+                    // SAFETY: the stencil is the 5×5 square and the processor has AVX2.
+                    #[cfg(target_arch = "x86_64")]
+                    true => unsafe { adhesion.count_each_square5_avx2(ids, idx, old, new) },
+                    _ => adhesion.count_each(ids, idx, old, new),
+                };
                 // The wall sites in reach depend on the row, looked up only for the medium's
                 // copies on a walled lattice.
                 let walls = match (old == 0 || new == 0) && adhesion.walled() {
@@ -318,6 +328,11 @@ impl Dynamics<'_> {
             // SAFETY: this form is chosen only for the 3×3 stencil.
             form::SQUARE3 => unsafe {
                 adhesion.count_difference_square::<3, _>(ids, idx, old, new)
+            },
+            // SAFETY: the stencil is the 5×5 square and the processor has AVX2.
+            #[cfg(target_arch = "x86_64")]
+            _ if self.square5_avx2 => unsafe {
+                adhesion.count_difference_square5_avx2(ids, idx, old, new)
             },
             _ => adhesion.count_difference(ids, idx, old, new),
         };

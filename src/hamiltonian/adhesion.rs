@@ -328,6 +328,51 @@ impl Adhesion {
         self.count_difference_stencil(ids, site, old, new)
     }
 
+    /// [`Adhesion::count_difference`] for the 5×5 square by AVX2, for loops compiled for a
+    /// level that has it: the same count.
+    ///
+    /// # Safety
+    /// [`Adhesion::square`] must be `Some(5)` and the processor must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    pub unsafe fn count_difference_square5_avx2<R: SiteRead + ?Sized>(
+        &self,
+        ids: &R,
+        site: usize,
+        old: u32,
+        new: u32,
+    ) -> i32 {
+        debug_assert_eq!(self.square, Some(5));
+        // SAFETY: the 5×5 square lies inside the padding (asserted in `new`); the three ids
+        // read past a row's fifth are the next ids of the storage, and past the last row its
+        // spare ids (STORAGE_SLACK ≥ 3, asserted below).
+        tally_square5_avx2::<DIFFERENCE>(ids.base_ptr(), site, self.stride, old, new) - 1
+    }
+
+    /// [`Adhesion::count_each`] for the 5×5 square by AVX2: the same counts.
+    ///
+    /// # Safety
+    /// As [`Adhesion::count_difference_square5_avx2`].
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    pub unsafe fn count_each_square5_avx2<R: SiteRead + ?Sized>(
+        &self,
+        ids: &R,
+        site: usize,
+        old: u32,
+        new: u32,
+    ) -> (i32, i32) {
+        debug_assert_eq!(self.square, Some(5));
+        // SAFETY: as in `count_difference_square5_avx2`.
+        unpack(tally_square5_avx2::<PACKED>(
+            ids.base_ptr(),
+            site,
+            self.stride,
+            old,
+            new,
+        ))
+    }
+
     #[inline(always)]
     fn delta_h_general<R: SiteRead + ?Sized, C: CellRead>(
         &self,
@@ -467,6 +512,47 @@ unsafe fn tally_square5_sse2<const PACK: bool>(
     }
     let tail = _mm_cvtsi128_si32(_mm_srli_si128::<12>(right));
     horizontal_sum(acc) + tail
+}
+
+const _: () = assert!(crate::lattice::STORAGE_SLACK >= 3);
+
+/// [`tally_square5_sse2`] by one 8-wide AVX2 compare per row (columns 0–7, the last three
+/// masked off at the end): half the loads and compares of the two 4-wide ones. Not marked
+/// `#[target_feature]` (that would forbid `inline(always)`, and a call here costs more than
+/// the kernel): its intrinsics inline into the loops compiled for x86-64-v3 and v4, the only
+/// ones that reach it.
+///
+/// # Safety
+/// The processor must have AVX2, and the 25 sites plus the three ids after each row's fifth
+/// must lie inside the storage starting at `base`.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn tally_square5_avx2<const PACK: bool>(
+    base: *const u32,
+    site: usize,
+    stride: usize,
+    old: u32,
+    new: u32,
+) -> i32 {
+    use std::arch::x86_64::*;
+    let vo = _mm256_set1_epi32(old as i32);
+    let vn = _mm256_set1_epi32(new as i32);
+    let mut acc = _mm256_setzero_si256();
+    let first = base.add(site - 2 * stride - 2);
+    for r in 0..5 {
+        let v = _mm256_loadu_si256(first.add(r * stride) as *const __m256i);
+        acc = _mm256_sub_epi32(acc, _mm256_cmpeq_epi32(v, vo));
+        acc = match PACK {
+            PACKED => _mm256_sub_epi32(acc, _mm256_slli_epi32::<16>(_mm256_cmpeq_epi32(v, vn))),
+            DIFFERENCE => _mm256_add_epi32(acc, _mm256_cmpeq_epi32(v, vn)),
+        };
+    }
+    let acc = _mm256_and_si256(acc, _mm256_setr_epi32(-1, -1, -1, -1, -1, 0, 0, 0));
+    let half = _mm_add_epi32(
+        _mm256_castsi256_si128(acc),
+        _mm256_extracti128_si256::<1>(acc),
+    );
+    horizontal_sum(half)
 }
 
 /// The same over the 3×3 square: one 4-wide compare per row, the fourth lane masked off.

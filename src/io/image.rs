@@ -64,6 +64,9 @@ pub fn encode_png(width: usize, height: usize, rgb: &[u8]) -> Result<Vec<u8>> {
         let mut enc = png::Encoder::new(&mut out, width as u32, height as u32);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
+        // fdeflate's coder tuned for PNG: zlib's level 6 took 12 % of the default run's
+        // instructions (its 21 snapshots), for files half the size.
+        enc.set_compression(png::Compression::Fast);
         let to_io = |e: png::EncodingError| {
             FrothError::io("cannot encode png", std::io::Error::other(e.to_string()))
         };

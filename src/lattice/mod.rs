@@ -10,7 +10,7 @@ mod stencil3;
 
 pub use box3::{Box3, Labels3, FACE_OFFSETS};
 pub use fastdiv::FastDiv;
-pub use grid::{BoundaryY, Geometry, Grid, SiteRead};
+pub use grid::{BoundaryY, Geometry, Grid, SiteRead, STORAGE_SLACK};
 pub use grid3::{Geometry3, Grid3};
 pub use neighborhood::{Neighborhood, MAX_ORDER};
 pub use stencil3::{Neighborhood3, MAX_ORDER_3D};
