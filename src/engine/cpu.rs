@@ -105,11 +105,11 @@ macro_rules! by_cpu_level {
                 match $crate::engine::cpu::level() {
                     // SAFETY: `level` found every feature the variant is compiled for.
                     $crate::engine::cpu::Level::V4 => {
-                        return unsafe { $crate::engine::dynamics::by_form!(form, v4(self, attempts, integer)) };
+                        return unsafe { $crate::engine::dynamics::by_form!(wide form, v4(self, attempts, integer)) };
                     }
                     // SAFETY: as above.
                     $crate::engine::cpu::Level::V3 => {
-                        return unsafe { $crate::engine::dynamics::by_form!(form, v3(self, attempts, integer)) };
+                        return unsafe { $crate::engine::dynamics::by_form!(wide form, v3(self, attempts, integer)) };
                     }
                     $crate::engine::cpu::Level::Baseline => {}
                 }

@@ -22,9 +22,6 @@ pub(super) struct Dynamics<'a> {
     hamiltonian: &'a Hamiltonian,
     /// How ΔH is computed, one of [`form`]'s constants (the loops are compiled for one).
     form: u8,
-    /// The 5×5 square counted by AVX2: the stencil is that square and the loop runs at a
-    /// level that has AVX2 (one predicted branch per draw; the baseline loop never takes it).
-    square5_avx2: bool,
     /// The energy in integers, kept in step with the areas, when `form` is an integer one
     /// (empty otherwise).
     integer: IntegerEnergy,
@@ -62,6 +59,16 @@ pub(super) mod form {
     /// Integer over any stencil with an integer contact matrix of several cell types (cell
     /// sorting): each neighbour's type looked up.
     pub const BY_TYPE: u8 = 4;
+    /// Added to the form of a loop compiled for a level with AVX2 (x86-64-v3, v4): its 5×5
+    /// counts take 8 ids per compare. A bit of the form, not a run-time flag, so that the
+    /// baseline loops hold no trace of the AVX2 path (as a flag it cost them 6 % more
+    /// instructions).
+    pub const WIDE: u8 = 0x80;
+
+    /// The form without [`WIDE`].
+    pub const fn base(f: u8) -> u8 {
+        f & !WIDE
+    }
 
     use crate::hamiltonian::{Hamiltonian, IntegerEnergy};
 
@@ -80,23 +87,30 @@ pub(super) mod form {
     }
 }
 
-/// Calls `$body::<F>($args)` with the const `F` equal to the run-time form `$form`.
+/// Calls `$body::<F>($args)` with the const `F` equal to the run-time form `$form` (plus
+/// [`form::WIDE`] after `wide`).
 macro_rules! by_form {
+    (wide $form:expr, $body:ident($($arg:expr),* $(,)?)) => {
+        $crate::engine::dynamics::by_form!(@ $crate::engine::dynamics::form::WIDE, $form, $body($($arg),*))
+    };
     ($form:expr, $body:ident($($arg:expr),* $(,)?)) => {
+        $crate::engine::dynamics::by_form!(@ 0, $form, $body($($arg),*))
+    };
+    (@ $wide:expr, $form:expr, $body:ident($($arg:expr),*)) => {
         match $form {
             $crate::engine::dynamics::form::SQUARE3 => {
-                $body::<{ $crate::engine::dynamics::form::SQUARE3 }>($($arg),*)
+                $body::<{ $crate::engine::dynamics::form::SQUARE3 | $wide }>($($arg),*)
             }
             $crate::engine::dynamics::form::INTEGER => {
-                $body::<{ $crate::engine::dynamics::form::INTEGER }>($($arg),*)
+                $body::<{ $crate::engine::dynamics::form::INTEGER | $wide }>($($arg),*)
             }
             $crate::engine::dynamics::form::BY_MEDIUM => {
-                $body::<{ $crate::engine::dynamics::form::BY_MEDIUM }>($($arg),*)
+                $body::<{ $crate::engine::dynamics::form::BY_MEDIUM | $wide }>($($arg),*)
             }
             $crate::engine::dynamics::form::BY_TYPE => {
-                $body::<{ $crate::engine::dynamics::form::BY_TYPE }>($($arg),*)
+                $body::<{ $crate::engine::dynamics::form::BY_TYPE | $wide }>($($arg),*)
             }
-            _ => $body::<{ $crate::engine::dynamics::form::REAL }>($($arg),*),
+            _ => $body::<{ $crate::engine::dynamics::form::REAL | $wide }>($($arg),*),
         }
     };
 }
@@ -147,8 +161,6 @@ impl Simulation {
             perimeters,
             hamiltonian: &self.hamiltonian,
             form,
-            square5_avx2: self.hamiltonian.adhesion.square() == Some(5)
-                && super::cpu::level() != super::cpu::Level::Baseline,
             integer: integer.unwrap_or_default(),
             acceptor: &self.acceptor,
             copy_offsets: &self.copy_offsets,
@@ -278,7 +290,7 @@ impl Dynamics<'_> {
     /// runs with one, see [`form::of`]).
     #[inline(always)]
     fn frozen<const F: u8>(&self, old: u32, new: u32) -> bool {
-        F == form::REAL
+        form::base(F) == form::REAL
             && self.frozen_kinds != 0
             && ((self.frozen_kinds >> self.kinds[old as usize])
                 | (self.frozen_kinds >> self.kinds[new as usize]))
@@ -290,10 +302,12 @@ impl Dynamics<'_> {
     /// be `self.form`); changes nothing.
     #[inline(always)]
     pub fn delta_h<const F: u8>(&self, idx: usize, old: u32, new: u32) -> Delta {
-        debug_assert_eq!(F, self.form);
+        debug_assert_eq!(form::base(F), self.form);
         let adhesion = &self.hamiltonian.adhesion;
         let ids = &*self.ids;
-        let count = match F {
+        // The 5×5 square by AVX2: only loops compiled for a level that has it carry WIDE.
+        let square5_avx2 = F & form::WIDE != 0 && adhesion.square() == Some(5);
+        let count = match form::base(F) {
             form::REAL => {
                 let cells = CellView {
                     kinds: self.kinds,
@@ -304,8 +318,9 @@ impl Dynamics<'_> {
                 return Delta::Real(self.hamiltonian.delta_h_in(ids, &cells, idx, old, new));
             }
             form::BY_MEDIUM => {
-                let (n_old, n_new) = match self.square5_avx2 {
-                    // SAFETY: the stencil is the 5×5 square and the processor has AVX2.
+                let (n_old, n_new) = match square5_avx2 {
+                    // SAFETY: the stencil is the 5×5 square, and only the loops compiled
+                    // for (and run on) a level with AVX2 have WIDE in their form.
                     #[cfg(target_arch = "x86_64")]
                     true => unsafe { adhesion.count_each_square5_avx2(ids, idx, old, new) },
                     _ => adhesion.count_each(ids, idx, old, new),
@@ -329,9 +344,10 @@ impl Dynamics<'_> {
             form::SQUARE3 => unsafe {
                 adhesion.count_difference_square::<3, _>(ids, idx, old, new)
             },
-            // SAFETY: the stencil is the 5×5 square and the processor has AVX2.
+            // SAFETY: the stencil is the 5×5 square, and only the loops compiled for (and run
+            // on) a level with AVX2 have WIDE in their form.
             #[cfg(target_arch = "x86_64")]
-            _ if self.square5_avx2 => unsafe {
+            _ if square5_avx2 => unsafe {
                 adhesion.count_difference_square5_avx2(ids, idx, old, new)
             },
             _ => adhesion.count_difference(ids, idx, old, new),
@@ -352,7 +368,7 @@ impl Dynamics<'_> {
     /// counters in step.
     #[inline(always)]
     pub fn apply<const F: u8>(&mut self, idx: usize, old: u32, new: u32, delta: Delta) -> Copied {
-        if F != form::REAL {
+        if form::base(F) != form::REAL {
             self.integer.transfer(old, new);
         } else if let Some(p) = &self.hamiltonian.perimeter {
             let (d_old, d_new) = p.changes(&*self.ids, idx, old, new);

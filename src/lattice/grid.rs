@@ -132,7 +132,7 @@ pub struct Grid {
 }
 
 impl Grid {
-    /// A grid filled with `fill`; `pad` is the deepest stencil reach it must serve.
+    /// A grid filled with `fill`; `pad` is the deepest stencil reach it must serve (at least 1).
     pub fn new(
         width: usize,
         height: usize,
@@ -141,6 +141,9 @@ impl Grid {
         wall_id: u32,
         fill: u32,
     ) -> Self {
+        // At least one ghost layer: the wall measurements read a corner's four sites from the
+        // storage, across the edges too.
+        let pad = pad.max(1);
         assert!(
             width > 2 * pad && height > 2 * pad,
             "lattice too small for its stencil"

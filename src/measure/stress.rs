@@ -88,6 +88,9 @@ const W: usize = 3;
 /// below and above the interior are the wall) and cy = r with periodic y.
 struct Corners<'a> {
     grid: &'a Grid,
+    /// The lattice storage: its ghost columns, and its ghost or wall rows, already hold what
+    /// lies across each edge, so a corner's four sites are four loads.
+    storage: &'a [u32],
     cells: &'a Cells,
     wall: u32,
     width: usize,
@@ -104,30 +107,21 @@ enum Walk {
 }
 
 impl Corners<'_> {
-    /// The id of site (x, y): x periodic, y periodic or the wall beyond the interior rows.
-    fn site(&self, x: usize, y: isize) -> u32 {
-        let h = self.grid.height() as isize;
-        let y = if self.periodic_y {
-            y.rem_euclid(h)
-        } else if y < 0 || y >= h {
-            return self.wall;
-        } else {
-            y
-        };
-        debug_assert!(x < self.width, "callers pass x already wrapped");
-        self.grid.get(x, y as usize)
-    }
-
-    /// The ids of the four sites round corner (cx, r), counter-clockwise from the lower left.
+    /// The ids of the four sites round corner (cx, r), counter-clockwise from the lower left:
+    /// the sites (cx, cy), (cx + 1, cy), (cx + 1, cy + 1), (cx, cy + 1), read from the storage,
+    /// where column `width` is the ghost of column 0, and the rows below and above the
+    /// interior are the wall (walled) or the ghosts of the top and bottom rows (periodic).
     fn around(&self, cx: usize, r: usize) -> [u32; 4] {
-        let cy = r as isize - isize::from(!self.periodic_y);
-        let x1 = self.east(cx);
-        [
-            self.site(cx, cy),
-            self.site(x1, cy),
-            self.site(x1, cy + 1),
-            self.site(cx, cy + 1),
-        ]
+        debug_assert!(
+            cx < self.width && r < self.rows,
+            "callers pass wrapped corners"
+        );
+        // Walled, corner row r lies between site rows r − 1 and r: one storage row lower.
+        let row = r + self.grid.pad() - usize::from(!self.periodic_y);
+        let i = row * self.grid.stride() + cx + self.grid.pad();
+        let stride = self.grid.stride();
+        let s = self.storage;
+        [s[i], s[i + 1], s[i + stride + 1], s[i + stride]]
     }
 
     /// Whether the cells on either side of a dual edge make a wall that counts: two different
@@ -281,6 +275,7 @@ pub fn each_wall(grid: &Grid, cells: &Cells, mut f: impl FnMut(FoundWall)) -> us
     let periodic_y = grid.boundary_y() == BoundaryY::Periodic;
     let c = Corners {
         grid,
+        storage: grid.raw(),
         cells,
         wall: cells.wall_id(),
         width: grid.width(),
