@@ -64,14 +64,20 @@ impl IntegerEnergy {
         // then one pass over the cells.
         let lambdas: [Option<i32>; kind::COUNT] =
             std::array::from_fn(|k| as_int(hamiltonian.area.lambda(k as u8)));
-        let mut records = Vec::with_capacity(cells.len() + 1);
-        for id in 0..=cells.len() as u32 {
-            let lambda = lambdas[cells.kind(id) as usize]?;
-            let target = as_int(cells.target(id))?;
-            let area = i32::try_from(cells.area(id)).ok()?;
+        let (kinds, areas, targets) = cells.parts();
+        let mut records = Vec::with_capacity(kinds.len());
+        for ((&kind, &area), &target) in kinds.iter().zip(areas).zip(targets) {
+            let lambda = lambdas[kind as usize]?;
+            let target = as_int(target)?;
+            let area = i32::try_from(area).ok()?;
             let (lambda, e) = (lambda as i64, area as i64 - target as i64);
             records.push([lambda * (1 - 2 * e), lambda * (1 + 2 * e), 2 * lambda]);
         }
+        debug_assert_eq!(
+            records.len(),
+            cells.len() + 1,
+            "a record per id and the wall"
+        );
         Some(Self {
             j: j as i64,
             medium,

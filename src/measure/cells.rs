@@ -20,8 +20,16 @@ pub struct CellStats {
     pub y: f64,
 }
 
-fn wrap(d: f64, l: f64) -> f64 {
-    d - l * ((d / l) + 0.5).floor()
+/// The periodic image of a whole-site offset `d` (|d| < `l`) nearest to 0: in [−l/2, l/2),
+/// what d − l·⌊d/l + ½⌋ gives (exactly, as |d| < l keeps d/l at least 1/(2l) from ±½).
+fn wrap(d: i64, l: i64) -> i64 {
+    if 2 * d >= l {
+        d - l
+    } else if 2 * d < -l {
+        d + l
+    } else {
+        d
+    }
 }
 
 /// Statistics of every cell that has at least one site, by id.
@@ -31,20 +39,22 @@ pub fn cell_stats(grid: &Grid, cells: &Cells) -> Vec<CellStats> {
     let wall = cells.wall_id();
     let periodic_y = grid.boundary_y() == BoundaryY::Periodic;
     let mut acc = vec![MomentAccumulator::default(); n];
-    let mut reference: Vec<Option<(f64, f64)>> = vec![None; n];
+    let mut reference: Vec<Option<(i64, i64)>> = vec![None; n];
     let mut perimeter = vec![0u64; n];
     let mut contacts: Vec<Vec<u32>> = vec![Vec::new(); n];
     for y in 0..h {
         for x in 0..w {
             let id = grid.get(x, y);
             let c = id as usize;
-            let r = *reference[c].get_or_insert((x as f64, y as f64));
+            let (x, y) = (x as i64, y as i64);
+            let r = *reference[c].get_or_insert((x, y));
             let dy = if periodic_y {
-                wrap(y as f64 - r.1, h as f64)
+                wrap(y - r.1, h as i64)
             } else {
-                y as f64 - r.1
+                y - r.1
             };
-            acc[c].add(wrap(x as f64 - r.0, w as f64), dy);
+            acc[c].add(wrap(x - r.0, w as i64) as f64, dy as f64);
+            let (x, y) = (x as usize, y as usize);
             for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
                 let nb = grid.neighbor(x, y, dx, dy);
                 if nb != id && nb != wall {
@@ -59,7 +69,7 @@ pub fn cell_stats(grid: &Grid, cells: &Cells) -> Vec<CellStats> {
         let Some(shape) = acc[c].shape() else {
             continue;
         };
-        let r = reference[c].unwrap_or((0.0, 0.0));
+        let r = reference[c].map_or((0.0, 0.0), |(x, y)| (x as f64, y as f64));
         contacts[c].sort_unstable();
         contacts[c].dedup();
         let sx = (shape.x + r.0).rem_euclid(w as f64);
