@@ -59,7 +59,10 @@ pub fn cell_stats(grid: &Grid, cells: &Cells) -> Vec<CellStats> {
                 let nb = grid.neighbor(x, y, dx, dy);
                 if nb != id && nb != wall {
                     perimeter[c] += 1;
-                    contacts[c].push(nb);
+                    // A repeat of the last contact is dropped now rather than sorted away.
+                    if contacts[c].last() != Some(&nb) {
+                        contacts[c].push(nb);
+                    }
                 }
             }
         }

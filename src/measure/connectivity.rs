@@ -1,6 +1,6 @@
 //! Connected pieces of cells under first-neighbour adjacency (x periodic, y as the grid says).
 
-use crate::lattice::{BoundaryY, Grid};
+use crate::lattice::{BoundaryY, FastDiv, Grid};
 
 /// For every cell id below `n_cells`, the sizes of its connected pieces, largest first.
 pub fn pieces(grid: &Grid, n_cells: usize) -> Vec<Vec<usize>> {
@@ -40,7 +40,11 @@ pub fn component_labels(grid: &Grid) -> Components {
 /// rest: the pieces of their union); `component_ids` holds each component's class.
 pub fn component_labels_by(grid: &Grid, class: impl Fn(u32) -> u32) -> Components {
     let (w, h) = (grid.width(), grid.height());
-    let id_at = |s: usize| class(grid.get(s % w, s / w));
+    // Row-major ids and a division by multiply: a site's id and coordinates cost a load and a
+    // multiply, not two divisions (this fill runs at every measured row).
+    let ids = grid.interior();
+    let by_width = FastDiv::new(w.max(1));
+    let id_at = |s: usize| class(ids[s]);
     let mut labels = vec![u32::MAX; w * h];
     let mut component_ids = Vec::new();
     let mut count = 0u32;
@@ -55,7 +59,7 @@ pub fn component_labels_by(grid: &Grid, class: impl Fn(u32) -> u32) -> Component
         labels[start] = count;
         stack.push(start);
         while let Some(s) = stack.pop() {
-            let (x, y) = (s % w, s / w);
+            let (y, x) = by_width.div_rem(s);
             let mut visit = |n: usize| {
                 if labels[n] == u32::MAX && id_at(n) == id {
                     labels[n] = count;

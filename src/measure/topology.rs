@@ -60,7 +60,9 @@ pub fn topology(grid: &Grid, cells: &Cells) -> Topology {
                 }
                 if nb == wall || !kind::is_cell(cells.kind(nb)) {
                     boundary[id as usize] = true;
-                } else {
+                } else if neighbours[id as usize].last() != Some(&nb) {
+                    // Sites along a wall meet the same neighbour in a row: the repeat is
+                    // dropped here rather than sorted away.
                     neighbours[id as usize].push(nb);
                 }
             }
