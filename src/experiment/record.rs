@@ -7,7 +7,7 @@ use crate::engine::Simulation;
 use crate::measure::stress::wall_stress;
 use crate::measure::texture::{elastic_strain, texture_of, Sym2};
 use crate::measure::topology::{topology, Topology};
-use crate::measure::{cell_shape, changed_pairs, contact_pairs, foam_health};
+use crate::measure::{cell_shape, changed_pairs, foam_health};
 use crate::measure::{cell_stats, CellStats};
 use crate::protocol::Phase;
 
@@ -165,17 +165,17 @@ impl Recorder {
             self.cavity_reference = Some((s.x, s.y));
         }
         let health = foam_health(&sim.grid, &sim.cells, sim.frozen_kinds);
-        let contacts = contact_pairs(&sim.grid, &sim.cells);
+        let census = Census {
+            stats: cell_stats(&sim.grid, &sim.cells),
+            topology: topology(&sim.grid, &sim.cells),
+        };
+        let contacts = census.topology.contact_pairs();
         let (lost, gained) = if substep == 0 && phase == Phase::Start {
             (0, 0)
         } else {
             changed_pairs(&self.contacts, &contacts)
         };
         self.contacts = contacts;
-        let census = Census {
-            stats: cell_stats(&sim.grid, &sim.cells),
-            topology: topology(&sim.grid, &sim.cells),
-        };
         let m = texture_of(&sim.grid, &sim.cells, &census.stats, &census.topology).map(|t| t.m);
         if substep == 0 && phase == Phase::Start {
             self.texture_reference = m.map(|m| [m.xx, m.xy, m.yy]);

@@ -5,31 +5,14 @@
 //! leaving or joining the cavity's rim is not counted; only bubble–bubble contacts are. An
 //! ideal T1 (four bubbles, one contact lost, one gained) changes two pairs.
 
-use crate::cells::{kind, Cells};
+use super::topology::topology;
+use crate::cells::Cells;
 use crate::lattice::Grid;
 
-/// Every unordered pair `(a, b)`, `a < b`, of bubbles sharing a wall; sorted, unique.
+/// Every unordered pair `(a, b)`, `a < b`, of bubbles sharing a wall; sorted, unique (see
+/// [`Topology::contact_pairs`](super::topology::Topology::contact_pairs)).
 pub fn contact_pairs(grid: &Grid, cells: &Cells) -> Vec<(u32, u32)> {
-    let (w, h) = (grid.width(), grid.height());
-    let mut pairs = Vec::new();
-    for y in 0..h {
-        for x in 0..w {
-            let a = grid.get(x, y);
-            if !kind::is_cell(cells.kind(a)) {
-                continue;
-            }
-            // Beyond the top row the neighbour is the wall id (walls) or wraps (periodic).
-            for (dx, dy) in [(1, 0), (0, 1)] {
-                let b = grid.neighbor(x, y, dx, dy);
-                if b != a && b != cells.wall_id() && kind::is_cell(cells.kind(b)) {
-                    pairs.push((a.min(b), a.max(b)));
-                }
-            }
-        }
-    }
-    pairs.sort_unstable();
-    pairs.dedup();
-    pairs
+    topology(grid, cells).contact_pairs()
 }
 
 /// Calls `f(pair, lost)` for each pair in exactly one of two sorted, unique lists, in sorted

@@ -22,6 +22,17 @@ pub struct Topology {
 }
 
 impl Topology {
+    /// Every unordered pair `(a, b)`, `a < b`, of bubbles sharing a wall (first neighbours),
+    /// sorted and unique: the neighbour lists read as pairs (they are sorted, and symmetric).
+    pub fn contact_pairs(&self) -> Vec<(u32, u32)> {
+        let mut pairs = Vec::new();
+        for (a, neighbours) in self.neighbours.iter().enumerate() {
+            let a = a as u32;
+            pairs.extend(neighbours.iter().filter(|&&b| b > a).map(|&b| (a, b)));
+        }
+        pairs
+    }
+
     /// Ids of live bubbles away from walls and cavity: those the statistics use.
     pub fn bulk(&self) -> Vec<u32> {
         (0..self.neighbours.len())
