@@ -40,11 +40,14 @@ pub fn component_labels(grid: &Grid) -> Components {
 /// rest: the pieces of their union); `component_ids` holds each component's class.
 pub fn component_labels_by(grid: &Grid, class: impl Fn(u32) -> u32) -> Components {
     let (w, h) = (grid.width(), grid.height());
-    // Row-major ids and a division by multiply: a site's id and coordinates cost a load and a
-    // multiply, not two divisions (this fill runs at every measured row).
-    let ids = grid.interior();
+    // A division by multiply: a site's coordinates cost a multiply, not two divisions (this
+    // fill runs at every measured row); the ids are read in place, not copied (on 2048² a
+    // copy would add 16 MiB to the peak).
     let by_width = FastDiv::new(w.max(1));
-    let id_at = |s: usize| class(ids[s]);
+    let id_at = |s: usize| {
+        let (y, x) = by_width.div_rem(s);
+        class(grid.get(x, y))
+    };
     let mut labels = vec![u32::MAX; w * h];
     let mut component_ids = Vec::new();
     let mut count = 0u32;
