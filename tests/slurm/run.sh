@@ -92,12 +92,13 @@ done
 sinfo -h -o %t | grep -qE '^idle' || { say "node never became idle: $(sinfo -h 2>&1)"; exit 1; }
 say "cluster up: $(sinfo -h -o '%P %D %t %c CPUs')"
 
-# --- the sweep: 8 runs of a few seconds each --------------------------------------------------
+# --- the sweep: 8 runs of a few seconds each (long enough that a SIGTERM lands inside a run's
+# shear cycles, not in its last moments, where the run completes instead of checkpointing) -----
 cat > "$WORK/sweep.toml" <<'SWEEP'
 replicates = 4
 seed = 21
 [set]
-"protocol.cycles" = 60
+"protocol.cycles" = 150
 "protocol.hot_mcs" = 60
 "protocol.cold_mcs" = 60
 foam = { bubbles_x = 10, bubbles_y = 10, bubble_area = 40 }
@@ -125,8 +126,10 @@ complete_runs() { count_files meta.json; }
 
 JOB=$(submit)
 say "submitted array job $JOB; waiting for it to be part-way"
-for _ in $(seq 240); do
-    [ "$(complete_runs)" -ge 2 ] && break
+# Part-way: two runs complete and another one under way (its checkpoint written, so it is past
+# its start-up).
+for _ in $(seq 480); do
+    [ "$(complete_runs)" -ge 2 ] && [ "$(count_files checkpoint.bin)" -ge 1 ] && break
     sleep 0.25
 done
 RUNNING=$(squeue -h -j "$JOB" -t RUNNING | wc -l)
