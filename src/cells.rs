@@ -196,12 +196,12 @@ impl Cells {
         &self.perimeters[..self.len()]
     }
 
-    /// Every area counter, the wall's included, for the parallel sampler.
     /// Every id's type, area and target, the wall's included (last): one pass over all three.
     pub fn parts(&self) -> (&[u8], &[i64], &[f64]) {
         (&self.kinds, &self.areas, &self.targets)
     }
 
+    /// Every area counter, the wall's included, for the parallel sampler.
     pub fn areas_mut(&mut self) -> &mut [i64] {
         &mut self.areas
     }

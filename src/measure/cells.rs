@@ -46,15 +46,14 @@ pub fn cell_stats(grid: &Grid, cells: &Cells) -> Vec<CellStats> {
         for x in 0..w {
             let id = grid.get(x, y);
             let c = id as usize;
-            let (x, y) = (x as i64, y as i64);
-            let r = *reference[c].get_or_insert((x, y));
+            let (xi, yi) = (x as i64, y as i64);
+            let r = *reference[c].get_or_insert((xi, yi));
             let dy = if periodic_y {
-                wrap(y - r.1, h as i64)
+                wrap(yi - r.1, h as i64)
             } else {
-                y - r.1
+                yi - r.1
             };
-            acc[c].add(wrap(x - r.0, w as i64) as f64, dy as f64);
-            let (x, y) = (x as usize, y as usize);
+            acc[c].add(wrap(xi - r.0, w as i64) as f64, dy as f64);
             for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
                 let nb = grid.neighbor(x, y, dx, dy);
                 if nb != id && nb != wall {

@@ -88,9 +88,6 @@ const W: usize = 3;
 /// below and above the interior are the wall) and cy = r with periodic y.
 struct Corners<'a> {
     grid: &'a Grid,
-    /// The lattice storage: its ghost columns, and its ghost or wall rows, already hold what
-    /// lies across each edge, so a corner's four sites are four loads.
-    storage: &'a [u32],
     cells: &'a Cells,
     wall: u32,
     width: usize,
@@ -116,11 +113,11 @@ impl Corners<'_> {
             cx < self.width && r < self.rows,
             "callers pass wrapped corners"
         );
-        // Walled, corner row r lies between site rows r − 1 and r: one storage row lower.
-        let row = r + self.grid.pad() - usize::from(!self.periodic_y);
-        let i = row * self.grid.stride() + cx + self.grid.pad();
-        let stride = self.grid.stride();
-        let s = self.storage;
+        // The storage's ghost columns, and its ghost or wall rows, already hold what lies
+        // across each edge, so the four sites are four loads. Walled, corner row r lies
+        // between site rows r − 1 and r: one storage row lower.
+        let (pad, stride, s) = (self.grid.pad(), self.grid.stride(), self.grid.raw());
+        let i = (r + pad - usize::from(!self.periodic_y)) * stride + cx + pad;
         [s[i], s[i + 1], s[i + stride + 1], s[i + stride]]
     }
 
@@ -275,7 +272,6 @@ pub fn each_wall(grid: &Grid, cells: &Cells, mut f: impl FnMut(FoundWall)) -> us
     let periodic_y = grid.boundary_y() == BoundaryY::Periodic;
     let c = Corners {
         grid,
-        storage: grid.raw(),
         cells,
         wall: cells.wall_id(),
         width: grid.width(),
