@@ -7,6 +7,7 @@ pub mod aggregate_relaxation;
 pub mod analysis;
 pub mod checkpoint;
 pub mod diffusion;
+pub mod drive;
 pub mod flow;
 pub mod foam;
 pub mod lock;
@@ -16,57 +17,27 @@ pub mod rheology;
 pub mod solid;
 pub mod tracks;
 pub mod types;
+pub mod walk;
 pub mod wet;
 
 use std::path::Path;
-use std::time::Instant;
 
-use serde::{Deserialize, Serialize};
-
-use crate::config::{Config, ProtocolKind};
+use crate::config::Config;
 use crate::engine::Simulation;
 use crate::error::Result;
 use crate::init;
-use crate::protocol::{increment, Label, Phase, Program, Step};
+use crate::protocol::{Label, Phase, Program};
 use crate::shear::ShearState;
-use crate::stop::Stop;
 
 pub use output::{Meta, RunDir, Summary, Timeseries, Tracks};
 pub use record::{Census, Recorder, Row};
 pub use tracks::{TrackPoint, Tracker};
 pub use types::TypeColumns;
+pub use walk::{Advance, StagePosition};
 
-/// What a progress display is told after every sub-step.
-#[derive(Debug, Clone, Copy)]
-pub struct Progress {
-    pub cycle: u64,
-    pub cycles: u64,
-    /// Measurements made (shear cycles: sub-steps, four a cycle).
-    pub substep: u64,
-    /// Measurements of the whole protocol.
-    pub substeps_total: u64,
-    /// Bubbles alive at the last measurement.
-    pub bubbles: usize,
-    pub mcs: u64,
-    /// MCS of the whole protocol.
-    pub mcs_total: u64,
-    pub eccentricity: f64,
-    pub attempts_per_second: f64,
-    pub mcs_per_second: f64,
-}
-
-/// What [`Experiment::advance`] stopped at.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Advance {
-    /// A measurement was made (a measure step, or a stage's `measure_every`).
-    Measured,
-    /// A snapshot step was reached: the caller writes the snapshot.
-    Snapshot,
-    /// `pause` asked to stop; the run continues from here exactly.
-    Paused,
-    /// The protocol is done.
-    Finished,
-}
+use drive::{Ended, Persisted};
+pub use drive::{Hooks, Progress};
+use walk::{Driver, Walk};
 
 /// A running experiment: the simulation, the shear position and the measurements so far. A
 /// clone goes on exactly as the original would (the random stream is cloned with it).
@@ -77,14 +48,7 @@ pub struct Experiment {
     pub shear: ShearState,
     pub recorder: Recorder,
     pub rows: Vec<Row>,
-    substeps_done: u64,
-    /// The row just measured is one a stage's `snapshot_every` keeps a snapshot of (set by
-    /// the measurement, read before the next advance: never stored in a checkpoint).
-    snapshot_now: bool,
-    position: StagePosition,
-    program: Program,
-    /// A measurement found at most `protocol.stop_bubbles` bubbles.
-    stopped: bool,
+    walk: Walk,
     pub tracker: Tracker,
     /// Track points measured and not yet written.
     tracks: Vec<TrackPoint>,
@@ -123,11 +87,7 @@ impl Experiment {
             shear,
             recorder,
             rows: vec![row],
-            substeps_done: 0,
-            snapshot_now: false,
-            position: StagePosition::default(),
-            program: crate::protocol::program(&config.protocol),
-            stopped: false,
+            walk: Walk::at(config, 0, StagePosition::default()),
             tracker: Tracker::default(),
             tracks: Vec::new(),
             types,
@@ -154,11 +114,7 @@ impl Experiment {
             shear,
             recorder,
             rows,
-            substeps_done,
-            snapshot_now: false,
-            position,
-            program: crate::protocol::program(&config.protocol),
-            stopped: false,
+            walk: Walk::at(config, substeps_done, position),
             tracker,
             tracks: Vec::new(),
             types: TypeColumns::of(config),
@@ -188,72 +144,27 @@ impl Experiment {
     }
 
     pub fn substeps_done(&self) -> u64 {
-        self.substeps_done
+        self.walk.substeps_done()
     }
 
     /// Measurements of the whole protocol (shear cycles: 4 a cycle).
     pub fn total_substeps(&self) -> u64 {
-        self.program.measurements()
+        self.walk.program().measurements()
     }
 
     pub fn program(&self) -> &Program {
-        &self.program
+        self.walk.program()
     }
 
     /// Done: every step run, or a measurement down to `stop_bubbles` bubbles.
     pub fn finished(&self) -> bool {
-        self.stopped || self.position.step >= self.end()
+        self.walk.finished()
     }
 
-    /// The position past the last step. A stage protocol has one more, its closing row: the
-    /// run's end is measured even when its stages do not end with a measurement.
-    fn end(&self) -> u64 {
-        self.program.len() + u64::from(self.config.protocol.kind == ProtocolKind::Stages)
-    }
-
-    /// Whether the run keeps a snapshot where [`advance`](Self::advance) just stopped: at a
-    /// snapshot step, or after a measurement [`snapshot_due`](Self::snapshot_due); never at the
-    /// end, whose snapshot the finished run writes.
+    /// Whether the run keeps a snapshot where [`advance`](Self::advance) just stopped
+    /// ([`walk::snapshot_after`]).
     pub fn snapshot_after(&self, advance: Advance) -> bool {
-        let due = match advance {
-            Advance::Snapshot => true,
-            Advance::Measured => self.snapshot_due(),
-            Advance::Paused | Advance::Finished => false,
-        };
-        due && !self.finished()
-    }
-
-    /// Whether the measurement just made is one to keep a snapshot of: every `snapshot_every`
-    /// cycles, or coarsening measurements (a stage protocol has snapshot steps instead).
-    fn snapshot_due(&self) -> bool {
-        let every = self.config.output.snapshot_every;
-        let done = self.substeps_done;
-        every > 0
-            && match self.config.protocol.kind {
-                ProtocolKind::Cycles => done.is_multiple_of(4) && (done / 4).is_multiple_of(every),
-                ProtocolKind::Coarsening => done.is_multiple_of(every),
-                ProtocolKind::Stages => false,
-            }
-            // A stage's `snapshot_every` counts its own rows, whatever `snapshot_every` says.
-            || self.snapshot_now
-    }
-
-    /// Slides the rows to strain `gamma`. A slide step always brings the energy and the
-    /// sampler up to date (as froth always did); a strain driven every MCS only drops what
-    /// moved, and only when some row did.
-    fn slide(&mut self, gamma: f64, always: bool) {
-        let shifts = self.shear.slide_to(&mut self.sim.grid, gamma);
-        if self.config.output.tracks {
-            self.tracker
-                .follow_slide(&self.sim.grid, &self.sim.cells, &shifts);
-        }
-        if always {
-            self.recorder.follow_slide(&shifts);
-            self.sim.resync_energy();
-        } else if shifts.iter().any(|&d| d != 0) {
-            self.recorder.follow_slide(&shifts);
-            self.sim.rows_slid();
-        }
+        walk::snapshot_after(self, advance)
     }
 
     /// Slides the rows to strain `gamma` by hand, outside the protocol (the Python API): the
@@ -269,13 +180,13 @@ impl Experiment {
             phase: Phase::Manual,
             temperature,
         };
-        self.measure(label, false);
+        walk::measure(self, label, false);
         self.rows.last().expect("a row was just pushed")
     }
 
     /// Where the run stands in its program.
     pub fn position(&self) -> StagePosition {
-        self.position
+        self.walk.position()
     }
 
     /// Runs on to the next measurement (or the end), snapshot steps passed over.
@@ -289,193 +200,74 @@ impl Experiment {
         while let Advance::Snapshot = self.advance(every, observer, &|| false) {}
     }
 
-    /// Runs the program on from where it stands, checking `pause` after every MCS, up to the
-    /// next measurement or snapshot step, the end, or a pause. A paused run continues exactly
-    /// where it left off — from this state or from its checkpoint — so pausing never changes
-    /// the trajectory.
+    /// Runs the program on from where it stands ([`walk::advance`]), showing the simulation
+    /// and the shear angle to `observer` after each slide and every `every` MCS.
     pub fn advance(
         &mut self,
         every: u64,
         observer: &mut dyn FnMut(&Simulation, f64),
         pause: &dyn Fn() -> bool,
     ) -> Advance {
-        self.snapshot_now = false;
-        loop {
-            if self.finished() {
-                return Advance::Finished;
-            }
-            let index = self.position.step;
-            let Some(step) = self.program.at(index).cloned() else {
-                // The closing row of a stage protocol, unless its last step just measured.
-                self.next_step();
-                let last = self.rows.last();
-                if last.is_some_and(|r| r.mcs == self.sim.mcs && r.strain == self.shear.gamma()) {
-                    continue;
-                }
-                let label = self
-                    .program
-                    .label_before(index)
-                    .unwrap_or(self.start_label());
-                self.substeps_done += 1;
-                self.measure(label, true);
-                return Advance::Measured;
-            };
-            let done = match step {
-                Step::Measure { label } => {
-                    let label = label
-                        .or_else(|| self.program.label_before(index))
-                        .unwrap_or(self.start_label());
-                    self.substeps_done += 1;
-                    self.measure(label, true);
-                    self.next_step();
-                    return Advance::Measured;
-                }
-                Step::Snapshot => {
-                    self.next_step();
-                    return Advance::Snapshot;
-                }
-                Step::Slide {
-                    target,
-                    steps,
-                    mcs,
-                    temperature,
-                    measure_every,
-                    snapshot_every,
-                    label,
-                } => {
-                    let from = *self.position.from_strain.get_or_insert(self.shear.gamma());
-                    let to = target.strain_from(from);
-                    let total = steps * mcs;
-                    loop {
-                        // Increments owed before the next MCS (all of them when none follow).
-                        let due = self
-                            .position
-                            .mcs
-                            .checked_div(mcs)
-                            .map_or(steps, |done| (done + 1).min(steps));
-                        while self.position.pieces < due {
-                            let k = self.position.pieces + 1;
-                            self.slide(increment(from, to, k, steps), true);
-                            self.position.pieces = k;
-                            if every > 0 {
-                                observer(&self.sim, self.shear.angle_deg());
-                            }
-                        }
-                        if self.position.mcs >= total {
-                            break None;
-                        }
-                        let tick = Tick {
-                            temperature,
-                            label,
-                            measure_every,
-                            snapshot_every,
-                            total,
-                            driven: false,
-                        };
-                        if let Some(stop) = self.tick(tick, every, observer, pause) {
-                            break Some(stop);
-                        }
-                    }
-                }
-                Step::Run {
-                    mcs,
-                    temperature,
-                    drive,
-                    measure_every,
-                    snapshot_every,
-                    label,
-                } => {
-                    let from = *self.position.from_strain.get_or_insert(self.shear.gamma());
-                    loop {
-                        if self.position.mcs >= mcs {
-                            break None;
-                        }
-                        if drive != crate::protocol::Drive::Still {
-                            self.slide(drive.strain(from, self.position.mcs + 1), false);
-                        }
-                        let tick = Tick {
-                            temperature,
-                            label,
-                            measure_every,
-                            snapshot_every,
-                            total: mcs,
-                            driven: drive != crate::protocol::Drive::Still,
-                        };
-                        if let Some(stop) = self.tick(tick, every, observer, pause) {
-                            break Some(stop);
-                        }
-                    }
-                }
-            };
-            match done {
-                None => self.next_step(),
-                Some(stop) => return stop,
-            }
+        let observe = &mut |e: &Self| observer(&e.sim, e.shear.angle_deg());
+        walk::advance(self, every, observe, pause)
+    }
+}
+
+impl Driver for Experiment {
+    fn config(&self) -> &Config {
+        &self.config
+    }
+
+    fn walk(&self) -> &Walk {
+        &self.walk
+    }
+
+    fn walk_mut(&mut self) -> &mut Walk {
+        &mut self.walk
+    }
+
+    fn strain(&self) -> f64 {
+        self.shear.gamma()
+    }
+
+    fn mcs(&self) -> u64 {
+        self.sim.mcs
+    }
+
+    fn last_row_at(&self) -> Option<(u64, f64)> {
+        self.rows.last().map(|r| (r.mcs, r.strain))
+    }
+
+    /// A slide step always brings the energy and the sampler up to date (as froth always
+    /// did); a strain driven every MCS only drops what moved, and only when some row did.
+    fn slide(&mut self, gamma: f64, step: bool) {
+        let shifts = self.shear.slide_to(&mut self.sim.grid, gamma);
+        if self.config.output.tracks {
+            self.tracker
+                .follow_slide(&self.sim.grid, &self.sim.cells, &shifts);
+        }
+        if step {
+            self.recorder.follow_slide(&shifts);
+            self.sim.resync_energy();
+        } else if shifts.iter().any(|&d| d != 0) {
+            self.recorder.follow_slide(&shifts);
+            self.sim.rows_slid();
         }
     }
 
-    /// One MCS of the current step, its rows, and a pause check; `Some` to return that.
-    fn tick(
-        &mut self,
-        tick: Tick,
-        every: u64,
-        observer: &mut dyn FnMut(&Simulation, f64),
-        pause: &dyn Fn() -> bool,
-    ) -> Option<Advance> {
-        if tick.driven {
-            self.sim.run_mcs_driven(1, tick.temperature);
+    fn run_mcs(&mut self, temperature: f64, driven: bool) {
+        if driven {
+            self.sim.run_mcs_driven(1, temperature);
         } else {
-            self.sim.run_mcs(1, tick.temperature);
-        }
-        self.position.mcs += 1;
-        let t = self.position.mcs;
-        if every > 0 && self.sim.mcs.is_multiple_of(every) {
-            observer(&self.sim, self.shear.angle_deg());
-        }
-        let end = t == tick.total;
-        if tick.measure_every > 0 && t.is_multiple_of(tick.measure_every) {
-            self.substeps_done += 1;
-            self.measure(tick.label, true);
-            self.snapshot_now = tick.snapshot_every > 0
-                && (t / tick.measure_every).is_multiple_of(tick.snapshot_every);
-            if end {
-                self.next_step();
-            }
-            return Some(Advance::Measured);
-        }
-        // A step's last MCS before a measure step is measured by that step, as its own row.
-        let measured_next = end
-            && matches!(
-                self.program.at(self.position.step + 1),
-                Some(Step::Measure { .. })
-            );
-        let every_row = self.config.output.measure_every;
-        if every_row > 0 && self.sim.mcs.is_multiple_of(every_row) && !measured_next {
-            self.measure(tick.label, false);
-        }
-        (!measured_next && pause()).then_some(Advance::Paused)
-    }
-
-    fn next_step(&mut self) {
-        self.position = StagePosition {
-            step: self.position.step + 1,
-            ..StagePosition::default()
-        };
-    }
-
-    fn start_label(&self) -> Label {
-        Label {
-            phase: Phase::Hold,
-            temperature: self.config.protocol.temperature,
+            self.sim.run_mcs(1, temperature);
         }
     }
 
-    /// Adds a row measured now; a protocol's own measurement (`counted`) may end the run at
-    /// `stop_bubbles`.
-    fn measure(&mut self, label: Label, counted: bool) {
+    fn measure_row(&mut self, label: Label, counted: bool) -> usize {
+        let walk = &self.walk;
         let (mut row, census) = self.recorder.measure(
             &mut self.sim,
-            self.substeps_done,
+            walk.substeps_done(),
             label.phase,
             self.shear.gamma(),
             label.temperature,
@@ -488,23 +280,17 @@ impl Experiment {
             wet::measure_wet(&mut row, &self.sim);
         }
         if let Some(acc) = self.recorder.flow.as_mut() {
-            let end = self.program.mcs();
+            let end = walk.program().mcs();
             let (grid, cells) = (&self.sim.grid, &self.sim.cells);
             acc.record(&self.config, end, grid, cells, &census.stats, self.sim.mcs);
         }
-        let cycle = match self.config.protocol.kind {
-            ProtocolKind::Cycles => row.cycle,
-            ProtocolKind::Coarsening => 0.0,
-            ProtocolKind::Stages => self.program.passes_after(self.position.step) as f64,
-        };
-        let stop = self.config.protocol.stop_bubbles;
-        if counted && self.config.protocol.kind != ProtocolKind::Cycles && stop > 0 {
-            self.stopped |= row.bubbles_alive <= stop;
-        }
+        let cycle = walk.cycle();
+        let bubbles = row.bubbles_alive;
         self.rows.push(Row { cycle, ..row });
         if counted {
             self.record_tracks(&census);
         }
+        bubbles
     }
 }
 
@@ -517,41 +303,6 @@ fn cavity_weight(config: &Config) -> f64 {
     } else {
         1.0
     }
-}
-
-/// How the MCS of a step are run and measured.
-#[derive(Debug, Clone, Copy)]
-struct Tick {
-    temperature: f64,
-    label: Label,
-    measure_every: u64,
-    snapshot_every: u64,
-    /// MCS of the whole step.
-    total: u64,
-    /// The strain moves before every MCS.
-    driven: bool,
-}
-
-/// Where a run stands in its program: the step (its index in the program read out in full)
-/// and how far that step has got. Checkpoints record it, so a run stopped inside a long step
-/// continues from that MCS.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct StagePosition {
-    pub step: u64,
-    /// Increments a slide step has made.
-    pub pieces: u64,
-    /// MCS the step has run.
-    pub mcs: u64,
-    /// The strain the step started at (slides and driven strains are reckoned from it).
-    pub from_strain: Option<f64>,
-}
-
-/// What a run is told from outside while it goes: where to report progress, when to stop.
-pub struct Hooks<'a> {
-    pub on_progress: &'a mut dyn FnMut(&Progress),
-    /// Set (e.g. by a signal) to checkpoint and return: at the end of the sub-step, or of the
-    /// MCS when urgent.
-    pub stop: &'a Stop,
 }
 
 /// How a run ended.
@@ -577,19 +328,11 @@ pub enum Outcome {
 /// ([`Outcome::AlreadyComplete`]: running it again would give the same bytes); a complete run
 /// of another config is refused, naming the first key where they differ.
 pub fn run(config: &Config, out: &Path, hooks: Hooks) -> Result<Outcome> {
+    if output::holds_complete_run(out, config)? {
+        return Ok(Outcome::AlreadyComplete);
+    }
     if config.is_3d() {
         return solid::run(config, out, hooks);
-    }
-    if output::is_complete(out) {
-        return match output::config_difference(out, config) {
-            None => Ok(Outcome::AlreadyComplete),
-            Some(key) => Err(crate::FrothError::Input {
-                path: out.to_path_buf(),
-                message: format!(
-                    "output directory holds a complete run of another config (they differ at `{key}`); choose another --out, or remove it to run it again"
-                ),
-            }),
-        };
     }
     let exp = Experiment::new(config)?;
     start(RunDir::create(out)?, exp, hooks)
@@ -686,81 +429,67 @@ impl Logs {
     }
 }
 
+impl Persisted for Experiment {
+    type Logs = Logs;
+    type Summary = Summary;
+
+    fn append(&mut self, logs: &mut Logs) -> Result<()> {
+        logs.append(self)
+    }
+
+    fn write_snapshot(&self, dir: &RunDir) -> Result<()> {
+        dir.write_snapshot(self)
+    }
+
+    fn save(&self, dir: &RunDir, logs: &mut Logs, seconds: f64) -> Result<()> {
+        logs.sync()?;
+        checkpoint::save(dir.path(), self, logs, seconds)
+    }
+
+    fn latest(&self) -> (usize, f64) {
+        let last = self.rows.last();
+        (
+            last.map_or(0, |r| r.bubbles_alive),
+            last.map_or(f64::NAN, |r| r.eccentricity),
+        )
+    }
+
+    fn attempts(&self) -> u64 {
+        self.sim.stats.attempts
+    }
+
+    fn sites(&self) -> usize {
+        self.sim.grid.sites()
+    }
+
+    fn finish(&self, dir: &RunDir, logs: &mut Logs, seconds: f64) -> Result<Summary> {
+        finish(dir, self, logs, seconds)
+    }
+}
+
 fn drive(
     dir: &RunDir,
-    mut exp: Experiment,
+    exp: Experiment,
     logs: &mut Logs,
     earlier_seconds: f64,
     hooks: Hooks,
 ) -> Result<Outcome> {
-    let config = exp.config.clone();
-    let started = Instant::now();
-    let checkpoint_every = config.output.checkpoint_every;
-    let attempts_at_start = exp.sim.stats.attempts;
-    let seconds = |started: &Instant| earlier_seconds + started.elapsed().as_secs_f64();
-    let stop = hooks.stop;
-    let (budget, pause) = (
-        config.output.checkpoint_budget,
-        config.output.checkpoint_seconds,
-    );
-    // Seconds this session spent writing checkpoints, and when it last wrote one: a due one
-    // waits while the budget is spent or the pause since the last has not passed. (A
-    // checkpoint's fsyncs put the process to sleep; woken, it runs slower for a while, so
-    // checkpoints of every few milliseconds cost far more than their own time.)
-    let mut spent = 0.0;
-    let last = std::cell::Cell::new(Instant::now());
-    // A long step is checkpointed inside too (a late coarsening interval can run for hours);
-    // where checkpoints fall plays no part in the trajectory.
-    let inside = config.output.checkpoint_inside_seconds;
-    let inside_due =
-        || checkpoint_every > 0 && inside > 0.0 && last.get().elapsed().as_secs_f64() >= inside;
-    while !exp.finished() {
-        let advance = exp.advance(0, &mut |_, _| {}, &|| stop.urgent() || inside_due());
-        logs.append(&mut exp)?;
-        let done = exp.substeps_done();
-        let cycle = done / 4;
-        let measured = advance == Advance::Measured;
-        if exp.snapshot_after(advance) {
-            dir.write_snapshot(&exp)?;
-        }
-        let stopping = stop.requested() && !exp.finished();
-        let due = measured
-            && checkpoint_every > 0
-            && done.is_multiple_of(checkpoint_every)
-            && !exp.finished()
-            && spent <= budget * started.elapsed().as_secs_f64()
-            && last.get().elapsed().as_secs_f64() >= pause;
-        if stopping || due || advance == Advance::Paused {
-            let writing = Instant::now();
-            logs.sync()?;
-            checkpoint::save(dir.path(), &exp, logs, seconds(&started))?;
-            spent += writing.elapsed().as_secs_f64();
-            last.set(Instant::now());
-        }
-        let elapsed = started.elapsed().as_secs_f64().max(1e-9);
-        (hooks.on_progress)(&Progress {
-            cycle,
-            cycles: config.protocol.cycles,
-            substep: done,
-            substeps_total: exp.total_substeps(),
-            bubbles: exp.rows.last().map_or(0, |r| r.bubbles_alive),
-            mcs: exp.sim.mcs,
-            mcs_total: exp.program().mcs(),
-            eccentricity: exp.rows.last().map_or(f64::NAN, |r| r.eccentricity),
-            attempts_per_second: (exp.sim.stats.attempts - attempts_at_start) as f64 / elapsed,
-            mcs_per_second: (exp.sim.stats.attempts - attempts_at_start) as f64
-                / exp.sim.grid.sites() as f64
-                / elapsed,
-        });
-        if stopping {
-            return Ok(Outcome::Interrupted {
-                substeps_done: done,
-                mcs_into_substep: exp.position().mcs,
-            });
+    Ok(drive::drive(dir, exp, logs, earlier_seconds, hooks)?.into())
+}
+
+impl From<Ended<Summary>> for Outcome {
+    fn from(ended: Ended<Summary>) -> Self {
+        match ended {
+            Ended::Complete(summary) => Outcome::Complete(Box::new(summary)),
+            Ended::Interrupted {
+                substeps_done,
+                mcs_into_substep,
+            } => Outcome::Interrupted {
+                substeps_done,
+                mcs_into_substep,
+            },
         }
     }
-    let summary = finish(dir, &exp, logs, seconds(&started))?;
-    Ok(Outcome::Complete(Box::new(summary)))
 }
 
 /// Writes a finished experiment's last snapshot, foam table, summary and meta into its run

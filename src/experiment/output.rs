@@ -452,6 +452,24 @@ pub fn is_complete(root: &Path) -> bool {
         .is_some_and(|v| v["complete"] == serde_json::Value::Bool(true))
 }
 
+/// Whether `root` holds a complete run of exactly `config` (running it again would give the
+/// same bytes); a complete run of another config is an error naming the first key where they
+/// differ.
+pub fn holds_complete_run(root: &Path, config: &Config) -> Result<bool> {
+    if !is_complete(root) {
+        return Ok(false);
+    }
+    match config_difference(root, config) {
+        None => Ok(true),
+        Some(key) => Err(FrothError::Input {
+            path: root.to_path_buf(),
+            message: format!(
+                "output directory holds a complete run of another config (they differ at `{key}`); choose another --out, or remove it to run it again"
+            ),
+        }),
+    }
+}
+
 /// For a complete run in `root`: `None` when its `config.toml` holds exactly the values of
 /// `config` (the same run, seed included: it would come out bit for bit the same; comments
 /// play no part), else the first key (`section.key`, in the TOML's key order) whose value

@@ -7,13 +7,14 @@
 //! resumes byte for byte.
 
 use std::path::Path;
-use std::time::Instant;
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
+use super::drive::{Ended, Persisted};
 use super::output::{CsvLog, RunDir};
-use super::{Advance, Hooks, Outcome, Progress, StagePosition};
+use super::walk::{self, Driver, Walk};
+use super::{Advance, Hooks, Outcome, StagePosition};
 use crate::config::{render_toml, Config, ProtocolKind};
 use crate::engine::{Boundary3Memory, MoveStats, Simulation3};
 use crate::error::{FrothError, Result};
@@ -22,7 +23,7 @@ use crate::io::npy::encode_labels3;
 use crate::io::{csv_bytes, json_bytes, write_atomic};
 use crate::lattice::Labels3;
 use crate::measure::solid::{bubble_mask, cavity_shape, solid_cells, solid_row, SolidCell};
-use crate::protocol::{increment, Drive, Label, Phase, Program, Step};
+use crate::protocol::{Label, Phase, Program};
 use crate::shear::ShearState;
 
 /// One row of a 3D run's `timeseries.csv`.
@@ -101,11 +102,7 @@ pub struct Experiment3 {
     pub config: Config,
     pub sim: Simulation3,
     pub shear: ShearState,
-    program: Program,
-    position: StagePosition,
-    substeps_done: u64,
-    snapshot_now: bool,
-    stopped: bool,
+    walk: Walk,
     /// Counters at the previous row (for its acceptance).
     last_stats: MoveStats,
     /// The MCS 0 row and the latest (the summary's), kept across resumes.
@@ -124,11 +121,7 @@ impl Experiment3 {
             config: config.clone(),
             sim,
             shear,
-            program: crate::protocol::program(&config.protocol),
-            position: StagePosition::default(),
-            substeps_done: 0,
-            snapshot_now: false,
-            stopped: false,
+            walk: Walk::at(config, 0, StagePosition::default()),
             last_stats: MoveStats::default(),
             first: empty_row(),
             last: empty_row(),
@@ -146,15 +139,26 @@ impl Experiment3 {
     }
 
     pub fn substeps_done(&self) -> u64 {
-        self.substeps_done
+        self.walk.substeps_done()
     }
 
     pub fn position(&self) -> StagePosition {
-        self.position
+        self.walk.position()
     }
 
     pub fn program(&self) -> &Program {
-        &self.program
+        self.walk.program()
+    }
+
+    /// Done: every step run, or a measurement down to `stop_bubbles` bubbles.
+    pub fn finished(&self) -> bool {
+        self.walk.finished()
+    }
+
+    /// Runs the program on to the next measurement or snapshot step, the end, or a pause
+    /// ([`walk::advance`]).
+    pub fn advance(&mut self, pause: &dyn Fn() -> bool) -> Advance {
+        walk::advance(self, 0, &mut |_| {}, pause)
     }
 
     /// The foam's cells as `cells_{mcs}.csv` has them.
@@ -182,15 +186,10 @@ impl Experiment3 {
         let attempts = s.attempts - self.last_stats.attempts;
         let accepted = s.accepted - self.last_stats.accepted;
         self.last_stats = s;
-        let cycle = match self.config.protocol.kind {
-            ProtocolKind::Cycles => self.substeps_done as f64 / 4.0,
-            ProtocolKind::Coarsening => 0.0,
-            ProtocolKind::Stages => self.program.passes_after(self.position.step) as f64,
-        };
         Row3 {
             mcs: self.sim.mcs,
-            cycle,
-            substep: self.substeps_done,
+            cycle: self.walk.cycle(),
+            substep: self.walk.substeps_done(),
             phase: label.phase,
             temperature: label.temperature,
             strain: self.shear.gamma(),
@@ -208,201 +207,52 @@ impl Experiment3 {
             cavity,
         }
     }
+}
 
-    /// Adds a row measured now; a protocol's own measurement (`counted`) may end the run at
-    /// `stop_bubbles`.
-    fn measure(&mut self, label: Label, counted: bool) {
-        let row = self.row(label);
-        let stop = self.config.protocol.stop_bubbles;
-        if counted && self.config.protocol.kind != ProtocolKind::Cycles && stop > 0 {
-            self.stopped |= row.bubbles <= stop;
-        }
-        self.last = row.clone();
-        self.pending.push(row);
+impl Driver for Experiment3 {
+    fn config(&self) -> &Config {
+        &self.config
     }
 
-    /// Done: every step run, or a measurement down to `stop_bubbles` bubbles.
-    pub fn finished(&self) -> bool {
-        self.stopped || self.position.step >= self.end()
+    fn walk(&self) -> &Walk {
+        &self.walk
     }
 
-    fn end(&self) -> u64 {
-        self.program.len() + u64::from(self.config.protocol.kind == ProtocolKind::Stages)
+    fn walk_mut(&mut self) -> &mut Walk {
+        &mut self.walk
     }
 
-    /// As the 2D driver's `snapshot_after`.
-    pub fn snapshot_after(&self, advance: Advance) -> bool {
-        let due = match advance {
-            Advance::Snapshot => true,
-            Advance::Measured => {
-                let every = self.config.output.snapshot_every;
-                let done = self.substeps_done;
-                every > 0
-                    && match self.config.protocol.kind {
-                        ProtocolKind::Cycles => {
-                            done.is_multiple_of(4) && (done / 4).is_multiple_of(every)
-                        }
-                        ProtocolKind::Coarsening => done.is_multiple_of(every),
-                        ProtocolKind::Stages => false,
-                    }
-                    || self.snapshot_now
-            }
-            Advance::Paused | Advance::Finished => false,
-        };
-        due && !self.finished()
+    fn strain(&self) -> f64 {
+        self.shear.gamma()
     }
 
-    /// Slides the planes to strain `gamma`; the energy, volumes and sampler follow.
-    fn slide(&mut self, gamma: f64) {
+    fn mcs(&self) -> u64 {
+        self.sim.mcs
+    }
+
+    fn last_row_at(&self) -> Option<(u64, f64)> {
+        Some((self.last.mcs, self.last.strain))
+    }
+
+    /// Slides the planes to strain `gamma`, a step's or a driven one alike; the energy,
+    /// volumes and sampler follow.
+    fn slide(&mut self, gamma: f64, _step: bool) {
         let shifts = self.shear.slide_to3(&mut self.sim.grid, gamma);
         if shifts.iter().any(|&d| d != 0) {
             self.sim.resync_energy();
         }
     }
 
-    fn next_step(&mut self) {
-        self.position = StagePosition {
-            step: self.position.step + 1,
-            ..StagePosition::default()
-        };
-    }
-
-    fn start_label(&self) -> Label {
-        Label {
-            phase: Phase::Hold,
-            temperature: self.config.protocol.temperature,
-        }
-    }
-
-    /// Runs the program on to the next measurement or snapshot step, the end, or a pause (the
-    /// 2D driver's `advance`, step for step).
-    pub fn advance(&mut self, pause: &dyn Fn() -> bool) -> Advance {
-        self.snapshot_now = false;
-        loop {
-            if self.finished() {
-                return Advance::Finished;
-            }
-            let index = self.position.step;
-            let Some(step) = self.program.at(index).cloned() else {
-                self.next_step();
-                if self.last.mcs == self.sim.mcs && self.last.strain == self.shear.gamma() {
-                    continue;
-                }
-                let label = self
-                    .program
-                    .label_before(index)
-                    .unwrap_or(self.start_label());
-                self.substeps_done += 1;
-                self.measure(label, true);
-                return Advance::Measured;
-            };
-            let done = match step {
-                Step::Measure { label } => {
-                    let label = label
-                        .or_else(|| self.program.label_before(index))
-                        .unwrap_or(self.start_label());
-                    self.substeps_done += 1;
-                    self.measure(label, true);
-                    self.next_step();
-                    return Advance::Measured;
-                }
-                Step::Snapshot => {
-                    self.next_step();
-                    return Advance::Snapshot;
-                }
-                Step::Slide {
-                    target,
-                    steps,
-                    mcs,
-                    temperature,
-                    measure_every,
-                    snapshot_every,
-                    label,
-                } => {
-                    let from = *self.position.from_strain.get_or_insert(self.shear.gamma());
-                    let to = target.strain_from(from);
-                    let total = steps * mcs;
-                    loop {
-                        let due = self
-                            .position
-                            .mcs
-                            .checked_div(mcs)
-                            .map_or(steps, |done| (done + 1).min(steps));
-                        while self.position.pieces < due {
-                            let k = self.position.pieces + 1;
-                            self.slide(increment(from, to, k, steps));
-                            self.position.pieces = k;
-                        }
-                        if self.position.mcs >= total {
-                            break None;
-                        }
-                        let tick = (temperature, label, measure_every, snapshot_every, total);
-                        if let Some(stop) = self.tick(tick, pause) {
-                            break Some(stop);
-                        }
-                    }
-                }
-                Step::Run {
-                    mcs,
-                    temperature,
-                    drive,
-                    measure_every,
-                    snapshot_every,
-                    label,
-                } => {
-                    let from = *self.position.from_strain.get_or_insert(self.shear.gamma());
-                    loop {
-                        if self.position.mcs >= mcs {
-                            break None;
-                        }
-                        if drive != Drive::Still {
-                            self.slide(drive.strain(from, self.position.mcs + 1));
-                        }
-                        let tick = (temperature, label, measure_every, snapshot_every, mcs);
-                        if let Some(stop) = self.tick(tick, pause) {
-                            break Some(stop);
-                        }
-                    }
-                }
-            };
-            match done {
-                None => self.next_step(),
-                Some(stop) => return stop,
-            }
-        }
-    }
-
-    /// One MCS of the current step, its rows, and a pause check (the 2D driver's `tick`).
-    fn tick(
-        &mut self,
-        tick: (f64, Label, u64, u64, u64),
-        pause: &dyn Fn() -> bool,
-    ) -> Option<Advance> {
-        let (temperature, label, measure_every, snapshot_every, total) = tick;
+    fn run_mcs(&mut self, temperature: f64, _driven: bool) {
         self.sim.run_mcs(1, temperature);
-        self.position.mcs += 1;
-        let t = self.position.mcs;
-        let end = t == total;
-        if measure_every > 0 && t.is_multiple_of(measure_every) {
-            self.substeps_done += 1;
-            self.measure(label, true);
-            self.snapshot_now =
-                snapshot_every > 0 && (t / measure_every).is_multiple_of(snapshot_every);
-            if end {
-                self.next_step();
-            }
-            return Some(Advance::Measured);
-        }
-        let measured_next = end
-            && matches!(
-                self.program.at(self.position.step + 1),
-                Some(Step::Measure { .. })
-            );
-        let every_row = self.config.output.measure_every;
-        if every_row > 0 && self.sim.mcs.is_multiple_of(every_row) && !measured_next {
-            self.measure(label, false);
-        }
-        (!measured_next && pause()).then_some(Advance::Paused)
+    }
+
+    fn measure_row(&mut self, label: Label, _counted: bool) -> usize {
+        let row = self.row(label);
+        self.last = row.clone();
+        let bubbles = row.bubbles;
+        self.pending.push(row);
+        bubbles
     }
 }
 
@@ -550,7 +400,7 @@ fn write_snapshot(dir: &RunDir, exp: &Experiment3) -> Result<()> {
 }
 
 /// The timeseries log of a 3D run.
-struct Log3 {
+pub struct Log3 {
     log: CsvLog,
 }
 
@@ -577,20 +427,9 @@ impl Log3 {
     }
 }
 
-/// Starts the 3D experiment of `config` in `out` (the foam is built before the directory is
-/// made, so a config that cannot run leaves nothing behind).
+/// Starts the 3D experiment of `config` in `out`, which holds no complete run (the foam is
+/// built before the directory is made, so a config that cannot run leaves nothing behind).
 pub fn run(config: &Config, out: &Path, hooks: Hooks) -> Result<Outcome> {
-    if super::output::is_complete(out) {
-        return match super::output::config_difference(out, config) {
-            None => Ok(Outcome::AlreadyComplete),
-            Some(key) => Err(FrothError::Input {
-                path: out.to_path_buf(),
-                message: format!(
-                    "output directory holds a complete run of another config (they differ at `{key}`); choose another --out, or remove it to run it again"
-                ),
-            }),
-        };
-    }
     let exp = Experiment3::new(config)?;
     start(RunDir::create(out)?, exp, hooks)
 }
@@ -619,78 +458,66 @@ pub fn resume_dir(dir: RunDir, config: &Config, hooks: Hooks) -> Result<Outcome>
     drive(&dir, exp, &mut log, seconds, hooks)
 }
 
+impl Persisted for Experiment3 {
+    type Logs = Log3;
+    type Summary = Summary3;
+
+    fn append(&mut self, log: &mut Log3) -> Result<()> {
+        log.append(self)
+    }
+
+    fn write_snapshot(&self, dir: &RunDir) -> Result<()> {
+        write_snapshot(dir, self)
+    }
+
+    fn save(&self, dir: &RunDir, log: &mut Log3, seconds: f64) -> Result<()> {
+        save(dir.path(), self, log, seconds)
+    }
+
+    fn latest(&self) -> (usize, f64) {
+        (self.last.bubbles, f64::NAN)
+    }
+
+    fn attempts(&self) -> u64 {
+        self.sim.stats.attempts
+    }
+
+    fn sites(&self) -> usize {
+        self.sim.grid.sites()
+    }
+
+    /// The last snapshot, `summary.json` and `meta.json`; the checkpoint removed.
+    fn finish(&self, dir: &RunDir, log: &mut Log3, seconds: f64) -> Result<Summary3> {
+        write_snapshot(dir, self)?;
+        log.log.sync()?;
+        let summary = Summary3::of(self);
+        write_atomic(&dir.path().join("summary.json"), &json_bytes(&summary)?)?;
+        let meta = Meta3::new(self, seconds);
+        write_atomic(&dir.path().join("meta.json"), &json_bytes(&meta)?)?;
+        dir.remove_checkpoint();
+        Ok(summary)
+    }
+}
+
 fn drive(
     dir: &RunDir,
-    mut exp: Experiment3,
+    exp: Experiment3,
     log: &mut Log3,
     earlier_seconds: f64,
     hooks: Hooks,
 ) -> Result<Outcome> {
-    let config = exp.config.clone();
-    let started = Instant::now();
-    let checkpoint_every = config.output.checkpoint_every;
-    let attempts_at_start = exp.sim.stats.attempts;
-    let seconds = |started: &Instant| earlier_seconds + started.elapsed().as_secs_f64();
-    let stop = hooks.stop;
-    let (budget, pause) = (
-        config.output.checkpoint_budget,
-        config.output.checkpoint_seconds,
-    );
-    let mut spent = 0.0;
-    let last = std::cell::Cell::new(Instant::now());
-    let inside = config.output.checkpoint_inside_seconds;
-    let inside_due =
-        || checkpoint_every > 0 && inside > 0.0 && last.get().elapsed().as_secs_f64() >= inside;
-    while !exp.finished() {
-        let advance = exp.advance(&|| stop.urgent() || inside_due());
-        log.append(&mut exp)?;
-        let done = exp.substeps_done();
-        let measured = advance == Advance::Measured;
-        if exp.snapshot_after(advance) {
-            write_snapshot(dir, &exp)?;
-        }
-        let stopping = stop.requested() && !exp.finished();
-        let due = measured
-            && checkpoint_every > 0
-            && done.is_multiple_of(checkpoint_every)
-            && !exp.finished()
-            && spent <= budget * started.elapsed().as_secs_f64()
-            && last.get().elapsed().as_secs_f64() >= pause;
-        if stopping || due || advance == Advance::Paused {
-            let writing = Instant::now();
-            save(dir.path(), &exp, log, seconds(&started))?;
-            spent += writing.elapsed().as_secs_f64();
-            last.set(Instant::now());
-        }
-        let elapsed = started.elapsed().as_secs_f64().max(1e-9);
-        let attempts = (exp.sim.stats.attempts - attempts_at_start) as f64;
-        (hooks.on_progress)(&Progress {
-            cycle: done / 4,
-            cycles: config.protocol.cycles,
-            substep: done,
-            substeps_total: exp.program().measurements(),
-            bubbles: exp.last.bubbles,
-            mcs: exp.sim.mcs,
-            mcs_total: exp.program().mcs(),
-            eccentricity: f64::NAN,
-            attempts_per_second: attempts / elapsed,
-            mcs_per_second: attempts / exp.sim.grid.sites() as f64 / elapsed,
-        });
-        if stopping {
-            return Ok(Outcome::Interrupted {
-                substeps_done: done,
-                mcs_into_substep: exp.position().mcs,
-            });
-        }
-    }
-    write_snapshot(dir, &exp)?;
-    log.log.sync()?;
-    let summary = Summary3::of(&exp);
-    write_atomic(&dir.path().join("summary.json"), &json_bytes(&summary)?)?;
-    let meta = Meta3::new(&exp, seconds(&started));
-    write_atomic(&dir.path().join("meta.json"), &json_bytes(&meta)?)?;
-    dir.remove_checkpoint();
-    Ok(Outcome::Complete3(Box::new(summary)))
+    Ok(
+        match super::drive::drive(dir, exp, log, earlier_seconds, hooks)? {
+            Ended::Complete(summary) => Outcome::Complete3(Box::new(summary)),
+            Ended::Interrupted {
+                substeps_done,
+                mcs_into_substep,
+            } => Outcome::Interrupted {
+                substeps_done,
+                mcs_into_substep,
+            },
+        },
+    )
 }
 
 const MAGIC: &[u8; 8] = b"FROTH3D1";
@@ -745,8 +572,8 @@ fn save(root: &Path, exp: &Experiment3, log: &mut Log3, dynamics_seconds: f64) -
         n_cells: sim.cells.len(),
         kinds: sim.cells.kinds().to_vec(),
         targets: sim.cells.targets().to_vec(),
-        substeps_done: exp.substeps_done,
-        stage: exp.position,
+        substeps_done: exp.walk.substeps_done(),
+        stage: exp.walk.position(),
         mcs: sim.mcs,
         rng: sim.rng.clone(),
         stats: sim.stats,
@@ -832,11 +659,7 @@ fn load(path: &Path, config: &Config) -> Result<(Experiment3, Log3, f64)> {
         config: config.clone(),
         sim,
         shear: h.shear,
-        program: crate::protocol::program(&config.protocol),
-        position: h.stage,
-        substeps_done: h.substeps_done,
-        snapshot_now: false,
-        stopped: false,
+        walk: Walk::at(config, h.substeps_done, h.stage),
         last_stats: h.last_stats,
         first: h.first,
         last: h.last,
