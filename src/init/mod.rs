@@ -1,6 +1,7 @@
 //! The initial foam: seeded bubbles (hexagonal or disordered Voronoi) around a centred cavity
 //! of prescribed shape, healed by a short relaxation; or a user's labelled lattice.
 
+pub mod heal;
 pub mod seeds;
 pub mod solid;
 pub mod starts;
@@ -473,73 +474,36 @@ pub(crate) fn set_targets(cells: &mut Cells, frozen_kinds: u16, config: &Config)
     Ok(true)
 }
 
-/// Rounds of relaxation tried before a foam that stays out of tolerance is an error.
-const RELAX_ROUNDS: usize = 8;
-
-/// Heals a seeded foam with the cavity held fixed: rounds of hot MCS then T = 0 MCS, merging
-/// stray fragments after each, until every bubble is whole and near its target area.
+/// Heals a seeded foam with the cavity held fixed ([`heal::rounds`]).
 fn relax(sim: &mut Simulation, config: &Config) -> Result<()> {
-    let f = &config.foam;
     // Only the sequential samplers honour the frozen cavity.
     let sampler = sim.sampler;
     sim.sampler = crate::engine::Sampler::Naive;
     sim.freeze_cavity = true;
-    let mut outcome = Ok(());
-    for _ in 0..RELAX_ROUNDS {
-        sim.run_mcs(f.relax_mcs, f.relax_temperature);
+    let run = |sim: &mut Simulation, mcs, temperature| {
+        sim.run_mcs(mcs, temperature);
         merge_fragments(sim);
-        sim.run_mcs(f.relax_mcs, 0.0);
-        merge_fragments(sim);
-        outcome = check_relaxed(sim, config);
-        if outcome.is_ok() || f.relax_mcs == 0 {
-            break;
-        }
-    }
+    };
+    let outcome = heal::rounds(sim, config, run, |sim| check_relaxed(sim, config));
     sim.freeze_cavity = false;
     sim.sampler = sampler;
     sim.resync_energy();
     outcome
 }
 
-/// Every bubble whole and, where an area constraint holds (its type's λ > 0), within
-/// [`AREA_TOLERANCE`] of its own target. Without one (λ = 0, a coarsening foam) areas are free;
-/// "as seeded" targets are the healed areas themselves, so not checked; frozen cells
-/// (obstacles) are as they were placed.
+/// Every bubble whole and near its target ([`heal::verdict`]).
 fn check_relaxed(sim: &Simulation, config: &Config) -> Result<()> {
-    let lambda = config.cell_types().lambda_area;
-    let as_seeded = config.foam.targets == Targets::Rule(TargetRule::AsSeeded);
     let parts = pieces(&sim.grid, sim.cells.len());
-    let (mut fragmented, mut deviation) = (0usize, 0.0f64);
-    for id in sim.cells.cell_ids() {
-        let (k, a) = (sim.cells.kind(id), sim.cells.area(id));
-        if a == 0 || (sim.frozen_kinds >> k) & 1 == 1 {
-            continue;
-        }
-        if parts[id as usize].len() > 1 {
-            fragmented += 1;
-        }
-        let t = sim.cells.target(id);
-        if !as_seeded && lambda[k as usize] > 0.0 && t > 0.0 {
-            deviation = deviation.max((a as f64 - t).abs() / t);
-        }
-    }
-    if fragmented > 0 {
-        return Err(FrothError::Init(format!(
-            "{fragmented} bubbles are still fragmented after relaxation; raise foam.relax_mcs or lower foam.relax_temperature"
-        )));
-    }
-    let tolerance = config.foam.relax_area_tolerance;
-    if deviation > tolerance {
-        let lambda_key = if config.types.cells.is_empty() {
-            "model.lambda_bubble"
-        } else {
-            "the type's lambda_area"
-        };
-        return Err(FrothError::Init(format!(
-            "a bubble's area deviates {:.1} % from its target after relaxation (allowed {} %, foam.relax_area_tolerance); raise foam.relax_mcs or {lambda_key}, or foam.relax_area_tolerance where contact energies compress cells at equilibrium",
-            100.0 * deviation,
-            100.0 * tolerance
-        )));
-    }
-    Ok(())
+    let words = heal::Words {
+        cells: "bubbles",
+        size: "a bubble's area",
+    };
+    let frozen = sim.frozen_kinds;
+    heal::verdict(
+        &sim.cells,
+        frozen,
+        config,
+        |id| parts[id as usize].len(),
+        words,
+    )
 }

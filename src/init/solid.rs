@@ -501,71 +501,37 @@ fn merge_fragments3(sim: &mut Simulation3) -> usize {
     moved
 }
 
-/// Rounds of healing tried before a foam that stays out of tolerance is an error.
-const RELAX_ROUNDS: usize = 8;
-
-/// Heals a seeded 3D foam with the cavity held: rounds of `relax_mcs` MCS at
-/// `relax_temperature` then `relax_mcs` at T = 0 (naive sampler), fragments merged after
-/// each, until every cell is whole and near its target volume.
+/// Heals a seeded 3D foam with the cavity held (naive sampler, [`super::heal::rounds`]);
+/// cells are whole when face-connected.
 fn relax3(sim: &mut Simulation3, config: &Config) -> Result<()> {
-    let f = &config.foam;
     let sampler = sim.sampler;
     sim.sampler = Sampler::Naive;
     sim.freeze_cavity = true;
-    let mut outcome = Ok(());
-    for _ in 0..RELAX_ROUNDS {
-        sim.run_mcs(f.relax_mcs, f.relax_temperature);
+    let run = |sim: &mut Simulation3, mcs, temperature| {
+        sim.run_mcs(mcs, temperature);
         merge_fragments3(sim);
-        sim.run_mcs(f.relax_mcs, 0.0);
-        merge_fragments3(sim);
-        outcome = check_relaxed3(sim, config);
-        if outcome.is_ok() || f.relax_mcs == 0 {
-            break;
+    };
+    let outcome = super::heal::rounds(sim, config, run, |sim| {
+        let ids = sim.grid.interior();
+        let (_, piece_ids) = pieces3(sim.shape(), &ids);
+        let mut count = vec![0usize; sim.cells.len()];
+        for &id in &piece_ids {
+            count[id as usize] += 1;
         }
-    }
+        let words = super::heal::Words {
+            cells: "cells",
+            size: "a cell's volume",
+        };
+        super::heal::verdict(
+            &sim.cells,
+            sim.frozen_kinds,
+            config,
+            |id| count[id as usize],
+            words,
+        )
+    });
     sim.freeze_cavity = false;
     sim.sampler = sampler;
     sim.resync_energy();
     outcome
-}
-
-/// Every cell whole (face-connected) and, where its type has a volume constraint, within
-/// `foam.relax_area_tolerance` of its target.
-fn check_relaxed3(sim: &Simulation3, config: &Config) -> Result<()> {
-    let lambda = config.cell_types().lambda_area;
-    let as_seeded = config.foam.targets == Targets::Rule(TargetRule::AsSeeded);
-    let ids = sim.grid.interior();
-    let (_, piece_ids) = pieces3(sim.shape(), &ids);
-    let mut count = vec![0usize; sim.cells.len()];
-    for &id in &piece_ids {
-        count[id as usize] += 1;
-    }
-    let (mut fragmented, mut deviation) = (0usize, 0.0f64);
-    for id in sim.cells.cell_ids() {
-        let (k, v) = (sim.cells.kind(id), sim.cells.area(id));
-        if v == 0 || (sim.frozen_kinds >> k) & 1 == 1 {
-            continue;
-        }
-        if count[id as usize] > 1 {
-            fragmented += 1;
-        }
-        let t = sim.cells.target(id);
-        if !as_seeded && lambda[k as usize] > 0.0 && t > 0.0 {
-            deviation = deviation.max((v as f64 - t).abs() / t);
-        }
-    }
-    if fragmented > 0 {
-        return Err(FrothError::Init(format!(
-            "{fragmented} cells are still fragmented after relaxation; raise foam.relax_mcs or lower foam.relax_temperature"
-        )));
-    }
-    let tolerance = config.foam.relax_area_tolerance;
-    if deviation > tolerance {
-        return Err(FrothError::Init(format!(
-            "a cell's volume deviates {:.1} % from its target after relaxation (allowed {} %, foam.relax_area_tolerance); raise foam.relax_mcs or model.lambda_bubble",
-            100.0 * deviation,
-            100.0 * tolerance
-        )));
-    }
-    Ok(())
 }
