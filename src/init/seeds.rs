@@ -197,10 +197,25 @@ pub fn nearest_seed_labels(
     labels
 }
 
-/// Power-diagram weights (squared radii) for `n` seeds on `sites` lattice sites, from sizes
-/// drawn log-normal with SD `sigma` of log size and mean size `sites / n`: cell i tends to
-/// area ∝ its size. Each weight is the squared radius of a disk of that area.
+/// Power-diagram weights (squared radii) for `n` seeds on `sites` lattice sites, from
+/// [`lognormal_sizes`]: cell i tends to area ∝ its size. Each weight is the squared radius of
+/// a disk of that area.
 pub fn lognormal_weights(
+    n: usize,
+    sites: usize,
+    sigma: f64,
+    rng: &mut Xoshiro256PlusPlus,
+) -> Vec<f64> {
+    let sizes = lognormal_sizes(n, sites, sigma, rng);
+    sizes
+        .into_iter()
+        .map(|a| a / std::f64::consts::PI)
+        .collect()
+}
+
+/// `n` sizes (areas, volumes) drawn log-normal with SD `sigma` of log size and mean
+/// `sites / n`.
+pub fn lognormal_sizes(
     n: usize,
     sites: usize,
     sigma: f64,
@@ -212,8 +227,7 @@ pub fn lognormal_weights(
             // Box–Muller from two uniforms in (0, 1].
             let (u1, u2) = (1.0 - rng.random::<f64>(), rng.random::<f64>());
             let z = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
-            let size = mean * (sigma * z - 0.5 * sigma * sigma).exp();
-            size / std::f64::consts::PI
+            mean * (sigma * z - 0.5 * sigma * sigma).exp()
         })
         .collect()
 }

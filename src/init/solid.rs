@@ -306,22 +306,16 @@ fn distance2(p: [f64; 3], q: [f64; 3], l: [f64; 3], periodic: [bool; 3]) -> f64 
 }
 
 /// Power-diagram weights (squared radii of balls of the drawn volumes) for `n` seeds on
-/// `sites` sites, volumes log-normal with SD `sigma` of log volume and mean `sites / n`.
+/// `sites` sites, volumes log-normal ([`super::seeds::lognormal_sizes`]).
 fn lognormal_weights3(
     n: usize,
     sites: usize,
     sigma: f64,
     rng: &mut Xoshiro256PlusPlus,
 ) -> Vec<f64> {
-    let mean = sites as f64 / n.max(1) as f64;
-    (0..n)
-        .map(|_| {
-            let (u1, u2) = (1.0 - rng.random::<f64>(), rng.random::<f64>());
-            let z = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
-            let volume = mean * (sigma * z - 0.5 * sigma * sigma).exp();
-            (3.0 * volume / (4.0 * std::f64::consts::PI)).cbrt().powi(2)
-        })
-        .collect()
+    let volumes = super::seeds::lognormal_sizes(n, sites, sigma, rng);
+    let radius = |v: f64| (3.0 * v / (4.0 * std::f64::consts::PI)).cbrt();
+    volumes.into_iter().map(|v| radius(v).powi(2)).collect()
 }
 
 /// Every site labelled 1 + the index of the seed of least power distance |p − s|² − w (ties

@@ -7,19 +7,24 @@ use npyz::WriterBuilder;
 
 use crate::error::{FrothError, Result};
 
-/// Encodes a row-major `[height][width]` label field as `.npy` bytes.
-pub fn encode_labels(labels: &[u32], width: usize, height: usize) -> Result<Vec<u8>> {
+/// `values` as the `.npy` bytes of a C-order array of `shape`, in numpy's default dtype for `T`.
+fn encode<T: npyz::AutoSerialize + Copy>(values: &[T], shape: &[u64]) -> Result<Vec<u8>> {
     let mut buf = Vec::new();
     let map = |e| FrothError::io("cannot encode npy", e);
-    let mut w = npyz::WriteOptions::<u32>::new()
+    let mut w = npyz::WriteOptions::<T>::new()
         .default_dtype()
-        .shape(&[height as u64, width as u64])
+        .shape(shape)
         .writer(&mut buf)
         .begin_nd()
         .map_err(map)?;
-    w.extend(labels.iter().copied()).map_err(map)?;
+    w.extend(values.iter().copied()).map_err(map)?;
     w.finish().map_err(map)?;
     Ok(buf)
+}
+
+/// Encodes a row-major `[height][width]` label field as `.npy` bytes.
+pub fn encode_labels(labels: &[u32], width: usize, height: usize) -> Result<Vec<u8>> {
+    encode(labels, &[height as u64, width as u64])
 }
 
 /// Encodes a 3D label field in [`crate::lattice::Box3::index`] order (x fastest) as a uint32
@@ -30,17 +35,7 @@ pub fn encode_labels3(
     height: usize,
     depth: usize,
 ) -> Result<Vec<u8>> {
-    let mut buf = Vec::new();
-    let map = |e| FrothError::io("cannot encode npy", e);
-    let mut w = npyz::WriteOptions::<u32>::new()
-        .default_dtype()
-        .shape(&[depth as u64, height as u64, width as u64])
-        .writer(&mut buf)
-        .begin_nd()
-        .map_err(map)?;
-    w.extend(labels.iter().copied()).map_err(map)?;
-    w.finish().map_err(map)?;
-    Ok(buf)
+    encode(labels, &[depth as u64, height as u64, width as u64])
 }
 
 /// A 3D label field read from a file, in [`crate::lattice::Box3::index`] order.
@@ -132,17 +127,7 @@ pub fn decode_labels3(bytes: &[u8]) -> std::result::Result<Labels3Data, String> 
 
 /// Encodes a 1-D float64 array (per-bubble values, e.g. target areas) as `.npy` bytes.
 pub fn encode_values(values: &[f64]) -> Result<Vec<u8>> {
-    let mut buf = Vec::new();
-    let map = |e| FrothError::io("cannot encode npy", e);
-    let mut w = npyz::WriteOptions::<f64>::new()
-        .default_dtype()
-        .shape(&[values.len() as u64])
-        .writer(&mut buf)
-        .begin_nd()
-        .map_err(map)?;
-    w.extend(values.iter().copied()).map_err(map)?;
-    w.finish().map_err(map)?;
-    Ok(buf)
+    encode(values, &[values.len() as u64])
 }
 
 /// A label field read from a file.
