@@ -6,7 +6,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::config::{BoundaryY, Config, EngineConfig, InitSource};
-use crate::engine::Sampler;
+use crate::engine::{MoveStats, Sampler};
 use crate::error::Result;
 use crate::experiment::Experiment;
 use crate::init;
@@ -118,6 +118,25 @@ pub struct BenchResult {
     pub rss_bytes: u64,
     /// Instruction-set level the inner loops ran at.
     pub cpu_level: &'static str,
+    /// The timed MCS' copy attempts, those that evaluated a ΔH (unlike pairs) and those
+    /// accepted: where the time per attempt goes (the median run's).
+    pub moves: MoveStats,
+    /// `moves.evaluated / moves.attempts` and `moves.accepted / moves.attempts`.
+    pub evaluated_fraction: f64,
+    pub acceptance: f64,
+}
+
+impl BenchResult {
+    /// The figures with the timed MCS' move counts.
+    fn with_moves(self, moves: MoveStats) -> Self {
+        let per_attempt = |n: u64| n as f64 / moves.attempts.max(1) as f64;
+        Self {
+            evaluated_fraction: per_attempt(moves.evaluated),
+            acceptance: per_attempt(moves.accepted),
+            moves,
+            ..self
+        }
+    }
 }
 
 /// The peers' start state, built into the binary (`assets/peers/init_labels.npy`): uint32
@@ -252,6 +271,9 @@ fn result(
         peak_rss_bytes: peak_rss_bytes(),
         rss_bytes,
         cpu_level: crate::engine::cpu::level().name(),
+        moves: MoveStats::default(),
+        evaluated_fraction: 0.0,
+        acceptance: 0.0,
     }
 }
 
@@ -340,16 +362,24 @@ pub fn run_workload(
     engine: &EngineConfig,
 ) -> Result<BenchResult> {
     // Each arm reads the resident memory while its simulation still exists.
-    let (sites, done, seconds, rss) = match name {
+    let (sites, done, seconds, moves, rss) = match name {
         "peer-foam" => {
             let mut cfg = peer_config();
             cfg.engine = engine.clone();
             let mut sim = init::prepare_labels(&cfg, peer_labels)?;
             sim.run_mcs(1000, 1.0);
+            let before = sim.stats;
             let t = Instant::now();
             sim.run_mcs(mcs, 1.0);
             let seconds = t.elapsed().as_secs_f64();
-            (sim.grid.sites(), mcs, seconds, status_bytes("VmRSS:"))
+            let moves = sim.stats.since(before);
+            (
+                sim.grid.sites(),
+                mcs,
+                seconds,
+                moves,
+                status_bytes("VmRSS:"),
+            )
         }
         "cell-sorting" => {
             let cfg = Config {
@@ -358,10 +388,18 @@ pub fn run_workload(
             };
             let mut sim = cell_sorting_simulation(&cfg, peer_labels)?;
             sim.run_mcs(1000, CELL_SORTING_TEMPERATURE);
+            let before = sim.stats;
             let t = Instant::now();
             sim.run_mcs(mcs, CELL_SORTING_TEMPERATURE);
             let seconds = t.elapsed().as_secs_f64();
-            (sim.grid.sites(), mcs, seconds, status_bytes("VmRSS:"))
+            let moves = sim.stats.since(before);
+            (
+                sim.grid.sites(),
+                mcs,
+                seconds,
+                moves,
+                status_bytes("VmRSS:"),
+            )
         }
         "study-63" | "study-99" => {
             let mut cfg = Config {
@@ -372,13 +410,21 @@ pub fn run_workload(
             let per_cycle = cfg.mcs_per_cycle();
             cfg.protocol.cycles = mcs.div_ceil(per_cycle).max(1);
             let mut exp = Experiment::new(&cfg)?;
+            let before = exp.sim.stats;
             let t = Instant::now();
             while !exp.finished() {
                 exp.step();
             }
             let done = exp.sim.mcs;
             let seconds = t.elapsed().as_secs_f64();
-            (exp.sim.grid.sites(), done, seconds, status_bytes("VmRSS:"))
+            let moves = exp.sim.stats.since(before);
+            (
+                exp.sim.grid.sites(),
+                done,
+                seconds,
+                moves,
+                status_bytes("VmRSS:"),
+            )
         }
         "large" => {
             let mut cfg = Config {
@@ -392,10 +438,18 @@ pub fn run_workload(
             cfg.foam.bubbles_y = 554;
             cfg.foam.relax_mcs = 5;
             let mut sim = init::prepare(&cfg)?;
+            let before = sim.stats;
             let t = Instant::now();
             sim.run_mcs(mcs, cfg.protocol.temperature);
             let seconds = t.elapsed().as_secs_f64();
-            (sim.grid.sites(), mcs, seconds, status_bytes("VmRSS:"))
+            let moves = sim.stats.since(before);
+            (
+                sim.grid.sites(),
+                mcs,
+                seconds,
+                moves,
+                status_bytes("VmRSS:"),
+            )
         }
         "dry" | "wet" => {
             let phi = if name == "wet" {
@@ -406,10 +460,18 @@ pub fn run_workload(
             let cfg = wet_workload_config(engine, phi);
             let mut sim = init::prepare(&cfg)?;
             sim.run_mcs(100, cfg.protocol.temperature);
+            let before = sim.stats;
             let t = Instant::now();
             sim.run_mcs(mcs, cfg.protocol.temperature);
             let seconds = t.elapsed().as_secs_f64();
-            (sim.grid.sites(), mcs, seconds, status_bytes("VmRSS:"))
+            let moves = sim.stats.since(before);
+            (
+                sim.grid.sites(),
+                mcs,
+                seconds,
+                moves,
+                status_bytes("VmRSS:"),
+            )
         }
         "coarsening" => {
             let cfg = coarsening_workload_config(engine);
@@ -419,24 +481,40 @@ pub fn run_workload(
                 sim.run_mcs(20, 0.0);
             }
             sim.sampler = engine.sampler;
+            let before = sim.stats;
             let t = Instant::now();
             sim.run_mcs(mcs, 0.0);
             let seconds = t.elapsed().as_secs_f64();
-            (sim.grid.sites(), mcs, seconds, status_bytes("VmRSS:"))
+            let moves = sim.stats.since(before);
+            (
+                sim.grid.sites(),
+                mcs,
+                seconds,
+                moves,
+                status_bytes("VmRSS:"),
+            )
         }
         "foam-3d" => {
             let cfg = foam_3d_workload_config(engine);
             cfg.validate("the foam-3d workload")?;
             let mut sim = init::solid::prepare3(&cfg)?;
             sim.run_mcs(20, FOAM_3D_TEMPERATURE);
+            let before = sim.stats;
             let t = Instant::now();
             sim.run_mcs(mcs, FOAM_3D_TEMPERATURE);
             let seconds = t.elapsed().as_secs_f64();
-            (sim.grid.sites(), mcs, seconds, status_bytes("VmRSS:"))
+            let moves = sim.stats.since(before);
+            (
+                sim.grid.sites(),
+                mcs,
+                seconds,
+                moves,
+                status_bytes("VmRSS:"),
+            )
         }
         other => return Err(unknown_workload(other)),
     };
-    Ok(result(name, engine, sites, done, seconds, rss))
+    Ok(result(name, engine, sites, done, seconds, rss).with_moves(moves))
 }
 
 #[cfg(test)]

@@ -282,6 +282,15 @@ fn bench_prints_one_json_line_per_workload() {
     let rate = |key: &str| v[key].as_f64().unwrap();
     assert!(rate("worst_attempts_per_second") <= rate("attempts_per_second"));
     assert!(rate("attempts_per_second") <= rate("best_attempts_per_second"));
+    // The timed MCS' moves: one attempt per site and MCS, some evaluated, fewer accepted.
+    let moves = |key: &str| v["moves"][key].as_u64().unwrap();
+    let sites = v["sites"].as_u64().unwrap();
+    assert_eq!(moves("attempts"), v["mcs"].as_u64().unwrap() * sites);
+    assert!(0 < moves("accepted") && moves("accepted") < moves("evaluated"));
+    assert!(moves("evaluated") < moves("attempts"));
+    let per_attempt = |n: u64| n as f64 / moves("attempts") as f64;
+    assert_eq!(rate("evaluated_fraction"), per_attempt(moves("evaluated")));
+    assert_eq!(rate("acceptance"), per_attempt(moves("accepted")));
     let zero = froth()
         .args(["bench", "--workload", "study-63", "--repeat", "0"])
         .output()

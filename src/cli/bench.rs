@@ -39,7 +39,7 @@ pub(super) fn bench(
             froth::engine::cpu::level().name()
         );
         println!(
-            "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10} {:>12} {:>10} {:>10} {:>5} {:>12}",
+            "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10} {:>12} {:>10} {:>10} {:>5} {:>12} {:>9} {:>9}",
             "workload",
             "sampler",
             "sites",
@@ -50,7 +50,9 @@ pub(super) fn bench(
             "peak MiB",
             "B/site now",
             "runs",
-            "best"
+            "best",
+            "evaluated",
+            "accepted"
         );
     }
     for name in names {
@@ -69,7 +71,7 @@ pub(super) fn bench(
             println!("{}", serde_json::to_string(&r).unwrap_or_default());
         } else {
             println!(
-                "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10.1} {:>12.3e} {:>10.1} {:>10.1} {:>5} {:>12.3e}",
+                "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10.1} {:>12.3e} {:>10.1} {:>10.1} {:>5} {:>12.3e} {:>9.4} {:>9.5}",
                 r.workload,
                 format!("{:?}", r.sampler).to_lowercase(),
                 r.sites,
@@ -80,7 +82,9 @@ pub(super) fn bench(
                 r.peak_rss_bytes as f64 / (1 << 20) as f64,
                 r.rss_bytes as f64 / r.sites as f64,
                 r.runs,
-                r.best_attempts_per_second
+                r.best_attempts_per_second,
+                r.evaluated_fraction,
+                r.acceptance
             );
         }
     }

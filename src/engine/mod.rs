@@ -46,6 +46,17 @@ pub struct MoveStats {
     pub accepted: u64,
 }
 
+impl MoveStats {
+    /// The counts made since `earlier` (counters of the same simulation, read before).
+    pub fn since(&self, earlier: MoveStats) -> MoveStats {
+        MoveStats {
+            attempts: self.attempts - earlier.attempts,
+            evaluated: self.evaluated - earlier.evaluated,
+            accepted: self.accepted - earlier.accepted,
+        }
+    }
+}
+
 /// `auto` keeps the skip sampler at T > 0 up to this fraction of unlike copy pairs: measured
 /// on this project's machine, skip and naive cost the same near 0.2 (peer foam at T ≈ 3, the
 /// study's foam at T ≈ 12), and skip is 1.3–1.8× faster at the benchmarks' 0.14–0.17.
