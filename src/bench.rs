@@ -353,6 +353,32 @@ fn mean_bubble_area(sim: &crate::Simulation) -> f64 {
     total as f64 / n.max(1) as f64
 }
 
+/// A workload's timed part: its sites and MCS, the seconds, the moves made and the resident
+/// memory at its end.
+struct Timed {
+    sites: usize,
+    mcs: u64,
+    seconds: f64,
+    moves: MoveStats,
+    rss: u64,
+}
+
+/// `run` on `sim` timed: the seconds, the moves made (`stats` reads its counters) and the
+/// resident memory after, `sim` still held; the caller fills in the sites and MCS.
+fn timed<S>(sim: &mut S, stats: fn(&S) -> MoveStats, run: impl FnOnce(&mut S)) -> Timed {
+    let before = stats(sim);
+    let t = Instant::now();
+    run(sim);
+    let seconds = t.elapsed().as_secs_f64();
+    Timed {
+        sites: 0,
+        mcs: 0,
+        seconds,
+        moves: stats(sim).since(before),
+        rss: status_bytes("VmRSS:"),
+    }
+}
+
 /// Runs one workload for `mcs` timed MCS (after its warm-up) with the given engine.
 /// `peer_labels` is the peer-foam and cell-sorting workloads' start state ([`peer_labels`]).
 pub fn run_workload(
@@ -362,24 +388,23 @@ pub fn run_workload(
     engine: &EngineConfig,
 ) -> Result<BenchResult> {
     // Each arm reads the resident memory while its simulation still exists.
-    let (sites, done, seconds, moves, rss) = match name {
+    let Timed {
+        sites,
+        mcs: done,
+        seconds,
+        moves,
+        rss,
+    } = match name {
         "peer-foam" => {
             let mut cfg = peer_config();
             cfg.engine = engine.clone();
             let mut sim = init::prepare_labels(&cfg, peer_labels)?;
             sim.run_mcs(1000, 1.0);
-            let before = sim.stats;
-            let t = Instant::now();
-            sim.run_mcs(mcs, 1.0);
-            let seconds = t.elapsed().as_secs_f64();
-            let moves = sim.stats.since(before);
-            (
-                sim.grid.sites(),
+            Timed {
+                sites: sim.grid.sites(),
                 mcs,
-                seconds,
-                moves,
-                status_bytes("VmRSS:"),
-            )
+                ..timed(&mut sim, |s| s.stats, |s| s.run_mcs(mcs, 1.0))
+            }
         }
         "cell-sorting" => {
             let cfg = Config {
@@ -388,18 +413,15 @@ pub fn run_workload(
             };
             let mut sim = cell_sorting_simulation(&cfg, peer_labels)?;
             sim.run_mcs(1000, CELL_SORTING_TEMPERATURE);
-            let before = sim.stats;
-            let t = Instant::now();
-            sim.run_mcs(mcs, CELL_SORTING_TEMPERATURE);
-            let seconds = t.elapsed().as_secs_f64();
-            let moves = sim.stats.since(before);
-            (
-                sim.grid.sites(),
+            Timed {
+                sites: sim.grid.sites(),
                 mcs,
-                seconds,
-                moves,
-                status_bytes("VmRSS:"),
-            )
+                ..timed(
+                    &mut sim,
+                    |s| s.stats,
+                    |s| s.run_mcs(mcs, CELL_SORTING_TEMPERATURE),
+                )
+            }
         }
         "study-63" | "study-99" => {
             let mut cfg = Config {
@@ -410,21 +432,20 @@ pub fn run_workload(
             let per_cycle = cfg.mcs_per_cycle();
             cfg.protocol.cycles = mcs.div_ceil(per_cycle).max(1);
             let mut exp = Experiment::new(&cfg)?;
-            let before = exp.sim.stats;
-            let t = Instant::now();
-            while !exp.finished() {
-                exp.step();
+            let timing = timed(
+                &mut exp,
+                |e| e.sim.stats,
+                |e| {
+                    while !e.finished() {
+                        e.step();
+                    }
+                },
+            );
+            Timed {
+                sites: exp.sim.grid.sites(),
+                mcs: exp.sim.mcs,
+                ..timing
             }
-            let done = exp.sim.mcs;
-            let seconds = t.elapsed().as_secs_f64();
-            let moves = exp.sim.stats.since(before);
-            (
-                exp.sim.grid.sites(),
-                done,
-                seconds,
-                moves,
-                status_bytes("VmRSS:"),
-            )
         }
         "large" => {
             let mut cfg = Config {
@@ -438,18 +459,15 @@ pub fn run_workload(
             cfg.foam.bubbles_y = 554;
             cfg.foam.relax_mcs = 5;
             let mut sim = init::prepare(&cfg)?;
-            let before = sim.stats;
-            let t = Instant::now();
-            sim.run_mcs(mcs, cfg.protocol.temperature);
-            let seconds = t.elapsed().as_secs_f64();
-            let moves = sim.stats.since(before);
-            (
-                sim.grid.sites(),
+            Timed {
+                sites: sim.grid.sites(),
                 mcs,
-                seconds,
-                moves,
-                status_bytes("VmRSS:"),
-            )
+                ..timed(
+                    &mut sim,
+                    |s| s.stats,
+                    |s| s.run_mcs(mcs, cfg.protocol.temperature),
+                )
+            }
         }
         "dry" | "wet" => {
             let phi = if name == "wet" {
@@ -460,18 +478,15 @@ pub fn run_workload(
             let cfg = wet_workload_config(engine, phi);
             let mut sim = init::prepare(&cfg)?;
             sim.run_mcs(100, cfg.protocol.temperature);
-            let before = sim.stats;
-            let t = Instant::now();
-            sim.run_mcs(mcs, cfg.protocol.temperature);
-            let seconds = t.elapsed().as_secs_f64();
-            let moves = sim.stats.since(before);
-            (
-                sim.grid.sites(),
+            Timed {
+                sites: sim.grid.sites(),
                 mcs,
-                seconds,
-                moves,
-                status_bytes("VmRSS:"),
-            )
+                ..timed(
+                    &mut sim,
+                    |s| s.stats,
+                    |s| s.run_mcs(mcs, cfg.protocol.temperature),
+                )
+            }
         }
         "coarsening" => {
             let cfg = coarsening_workload_config(engine);
@@ -481,36 +496,26 @@ pub fn run_workload(
                 sim.run_mcs(20, 0.0);
             }
             sim.sampler = engine.sampler;
-            let before = sim.stats;
-            let t = Instant::now();
-            sim.run_mcs(mcs, 0.0);
-            let seconds = t.elapsed().as_secs_f64();
-            let moves = sim.stats.since(before);
-            (
-                sim.grid.sites(),
+            Timed {
+                sites: sim.grid.sites(),
                 mcs,
-                seconds,
-                moves,
-                status_bytes("VmRSS:"),
-            )
+                ..timed(&mut sim, |s| s.stats, |s| s.run_mcs(mcs, 0.0))
+            }
         }
         "foam-3d" => {
             let cfg = foam_3d_workload_config(engine);
             cfg.validate("the foam-3d workload")?;
             let mut sim = init::solid::prepare3(&cfg)?;
             sim.run_mcs(20, FOAM_3D_TEMPERATURE);
-            let before = sim.stats;
-            let t = Instant::now();
-            sim.run_mcs(mcs, FOAM_3D_TEMPERATURE);
-            let seconds = t.elapsed().as_secs_f64();
-            let moves = sim.stats.since(before);
-            (
-                sim.grid.sites(),
+            Timed {
+                sites: sim.grid.sites(),
                 mcs,
-                seconds,
-                moves,
-                status_bytes("VmRSS:"),
-            )
+                ..timed(
+                    &mut sim,
+                    |s| s.stats,
+                    |s| s.run_mcs(mcs, FOAM_3D_TEMPERATURE),
+                )
+            }
         }
         other => return Err(unknown_workload(other)),
     };
