@@ -21,6 +21,27 @@ struct Server {
     port: u16,
 }
 
+/// The body of a chunked HTTP/1.1 response: each chunk's size in hex on its own line, then
+/// its bytes, to a chunk of size 0.
+fn dechunk(mut rest: &[u8]) -> Vec<u8> {
+    let mut body = Vec::new();
+    loop {
+        let line_end = rest
+            .windows(2)
+            .position(|w| w == b"\r\n")
+            .expect("a chunk size line");
+        let size_text = String::from_utf8_lossy(&rest[..line_end]).to_string();
+        let size = usize::from_str_radix(size_text.split(';').next().unwrap().trim(), 16)
+            .unwrap_or_else(|_| panic!("a chunk size, got {size_text:?}"));
+        rest = &rest[line_end + 2..];
+        if size == 0 {
+            return body;
+        }
+        body.extend_from_slice(&rest[..size]);
+        rest = &rest[size + 2..];
+    }
+}
+
 impl Server {
     fn start(args: &[&str]) -> Self {
         let mut child = froth()
@@ -58,7 +79,19 @@ impl Server {
             .expect("a whole response");
         let head = String::from_utf8_lossy(&bytes[..head_end]).to_string();
         let status = head.split(' ').nth(1).unwrap().parse().unwrap();
-        (status, bytes[head_end + 4..].to_vec())
+        let body = &bytes[head_end + 4..];
+        // The server sends a long body to an HTTP/1.1 client in chunks (tiny_http: over 32 KiB).
+        let chunked = head
+            .to_ascii_lowercase()
+            .contains("transfer-encoding: chunked");
+        (
+            status,
+            if chunked {
+                dechunk(body)
+            } else {
+                body.to_vec()
+            },
+        )
     }
 
     fn get(&self, target: &str) -> (u16, Vec<u8>) {
