@@ -474,21 +474,21 @@ fn drive(
     earlier_seconds: f64,
     hooks: Hooks,
 ) -> Result<Outcome> {
-    Ok(drive::drive(dir, exp, logs, earlier_seconds, hooks)?.into())
+    let ended = drive::drive(dir, exp, logs, earlier_seconds, hooks)?;
+    Ok(outcome(ended, Outcome::Complete))
 }
 
-impl From<Ended<Summary>> for Outcome {
-    fn from(ended: Ended<Summary>) -> Self {
-        match ended {
-            Ended::Complete(summary) => Outcome::Complete(Box::new(summary)),
-            Ended::Interrupted {
-                substeps_done,
-                mcs_into_substep,
-            } => Outcome::Interrupted {
-                substeps_done,
-                mcs_into_substep,
-            },
-        }
+/// How a run loop ended, as the run's outcome (2D or 3D: `complete` boxes its summary).
+fn outcome<S>(ended: Ended<S>, complete: fn(Box<S>) -> Outcome) -> Outcome {
+    match ended {
+        Ended::Complete(summary) => complete(Box::new(summary)),
+        Ended::Interrupted {
+            substeps_done,
+            mcs_into_substep,
+        } => Outcome::Interrupted {
+            substeps_done,
+            mcs_into_substep,
+        },
     }
 }
 

@@ -11,7 +11,7 @@ use std::path::Path;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
-use super::drive::{Ended, Persisted};
+use super::drive::Persisted;
 use super::output::{CsvLog, RunDir};
 use super::walk::{self, Driver, Walk};
 use super::{Advance, Hooks, Outcome, StagePosition};
@@ -506,18 +506,8 @@ fn drive(
     earlier_seconds: f64,
     hooks: Hooks,
 ) -> Result<Outcome> {
-    Ok(
-        match super::drive::drive(dir, exp, log, earlier_seconds, hooks)? {
-            Ended::Complete(summary) => Outcome::Complete3(Box::new(summary)),
-            Ended::Interrupted {
-                substeps_done,
-                mcs_into_substep,
-            } => Outcome::Interrupted {
-                substeps_done,
-                mcs_into_substep,
-            },
-        },
-    )
+    let ended = super::drive::drive(dir, exp, log, earlier_seconds, hooks)?;
+    Ok(super::outcome(ended, Outcome::Complete3))
 }
 
 const MAGIC: &[u8; 8] = b"FROTH3D1";
