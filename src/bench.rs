@@ -126,19 +126,6 @@ pub struct BenchResult {
     pub acceptance: f64,
 }
 
-impl BenchResult {
-    /// The figures with the timed MCS' move counts.
-    fn with_moves(self, moves: MoveStats) -> Self {
-        let per_attempt = |n: u64| n as f64 / moves.attempts.max(1) as f64;
-        Self {
-            evaluated_fraction: per_attempt(moves.evaluated),
-            acceptance: per_attempt(moves.accepted),
-            moves,
-            ..self
-        }
-    }
-}
-
 /// The peers' start state, built into the binary (`assets/peers/init_labels.npy`): uint32
 /// `[y, x]`, 168×168, periodic; 0 = a cavity disk of 3024 sites, 1..400 = bubbles.
 pub const PEER_LABELS_NPY: &[u8] = include_bytes!("../assets/peers/init_labels.npy");
@@ -241,15 +228,16 @@ fn peak_rss_bytes() -> u64 {
     status_bytes("VmHWM:")
 }
 
-fn result(
-    workload: &str,
-    engine: &EngineConfig,
-    sites: usize,
-    mcs: u64,
-    seconds: f64,
-    rss_bytes: u64,
-) -> BenchResult {
+fn result(workload: &str, engine: &EngineConfig, timed: Timed) -> BenchResult {
+    let Timed {
+        sites,
+        mcs,
+        seconds,
+        moves,
+        rss: rss_bytes,
+    } = timed;
     let s = seconds.max(1e-9);
+    let per_attempt = |n: u64| n as f64 / moves.attempts.max(1) as f64;
     let rate = mcs as f64 * sites as f64 / s;
     let threads = match (engine.sampler, engine.threads) {
         (Sampler::Stripes, 0) => std::thread::available_parallelism().map_or(1, |n| n.get()),
@@ -271,9 +259,9 @@ fn result(
         peak_rss_bytes: peak_rss_bytes(),
         rss_bytes,
         cpu_level: crate::engine::cpu::level().name(),
-        moves: MoveStats::default(),
-        evaluated_fraction: 0.0,
-        acceptance: 0.0,
+        evaluated_fraction: per_attempt(moves.evaluated),
+        acceptance: per_attempt(moves.accepted),
+        moves,
     }
 }
 
@@ -363,20 +351,39 @@ struct Timed {
     rss: u64,
 }
 
-/// `run` on `sim` timed: the seconds, the moves made (`stats` reads its counters) and the
-/// resident memory after, `sim` still held; the caller fills in the sites and MCS.
-fn timed<S>(sim: &mut S, stats: fn(&S) -> MoveStats, run: impl FnOnce(&mut S)) -> Timed {
+/// `run` on `sim` (of `sites` sites) timed: the MCS it ran (its value), the seconds, the moves
+/// made (`stats` reads the counters) and the resident memory after, `sim` still held.
+fn timed<S>(
+    sim: &mut S,
+    sites: usize,
+    stats: fn(&S) -> MoveStats,
+    run: impl FnOnce(&mut S) -> u64,
+) -> Timed {
     let before = stats(sim);
     let t = Instant::now();
-    run(sim);
+    let mcs = run(sim);
     let seconds = t.elapsed().as_secs_f64();
     Timed {
-        sites: 0,
-        mcs: 0,
+        sites,
+        mcs,
         seconds,
         moves: stats(sim).since(before),
         rss: status_bytes("VmRSS:"),
     }
+}
+
+/// [`timed`] for `mcs` MCS of a 2D simulation at `temperature`.
+fn timed_mcs(sim: &mut crate::Simulation, mcs: u64, temperature: f64) -> Timed {
+    let sites = sim.grid.sites();
+    timed(
+        sim,
+        sites,
+        |s| s.stats,
+        |s| {
+            s.run_mcs(mcs, temperature);
+            mcs
+        },
+    )
 }
 
 /// Runs one workload for `mcs` timed MCS (after its warm-up) with the given engine.
@@ -388,23 +395,13 @@ pub fn run_workload(
     engine: &EngineConfig,
 ) -> Result<BenchResult> {
     // Each arm reads the resident memory while its simulation still exists.
-    let Timed {
-        sites,
-        mcs: done,
-        seconds,
-        moves,
-        rss,
-    } = match name {
+    let timing = match name {
         "peer-foam" => {
             let mut cfg = peer_config();
             cfg.engine = engine.clone();
             let mut sim = init::prepare_labels(&cfg, peer_labels)?;
             sim.run_mcs(1000, 1.0);
-            Timed {
-                sites: sim.grid.sites(),
-                mcs,
-                ..timed(&mut sim, |s| s.stats, |s| s.run_mcs(mcs, 1.0))
-            }
+            timed_mcs(&mut sim, mcs, 1.0)
         }
         "cell-sorting" => {
             let cfg = Config {
@@ -413,15 +410,7 @@ pub fn run_workload(
             };
             let mut sim = cell_sorting_simulation(&cfg, peer_labels)?;
             sim.run_mcs(1000, CELL_SORTING_TEMPERATURE);
-            Timed {
-                sites: sim.grid.sites(),
-                mcs,
-                ..timed(
-                    &mut sim,
-                    |s| s.stats,
-                    |s| s.run_mcs(mcs, CELL_SORTING_TEMPERATURE),
-                )
-            }
+            timed_mcs(&mut sim, mcs, CELL_SORTING_TEMPERATURE)
         }
         "study-63" | "study-99" => {
             let mut cfg = Config {
@@ -432,20 +421,18 @@ pub fn run_workload(
             let per_cycle = cfg.mcs_per_cycle();
             cfg.protocol.cycles = mcs.div_ceil(per_cycle).max(1);
             let mut exp = Experiment::new(&cfg)?;
-            let timing = timed(
+            let sites = exp.sim.grid.sites();
+            timed(
                 &mut exp,
+                sites,
                 |e| e.sim.stats,
                 |e| {
                     while !e.finished() {
                         e.step();
                     }
+                    e.sim.mcs
                 },
-            );
-            Timed {
-                sites: exp.sim.grid.sites(),
-                mcs: exp.sim.mcs,
-                ..timing
-            }
+            )
         }
         "large" => {
             let mut cfg = Config {
@@ -459,15 +446,7 @@ pub fn run_workload(
             cfg.foam.bubbles_y = 554;
             cfg.foam.relax_mcs = 5;
             let mut sim = init::prepare(&cfg)?;
-            Timed {
-                sites: sim.grid.sites(),
-                mcs,
-                ..timed(
-                    &mut sim,
-                    |s| s.stats,
-                    |s| s.run_mcs(mcs, cfg.protocol.temperature),
-                )
-            }
+            timed_mcs(&mut sim, mcs, cfg.protocol.temperature)
         }
         "dry" | "wet" => {
             let phi = if name == "wet" {
@@ -478,15 +457,7 @@ pub fn run_workload(
             let cfg = wet_workload_config(engine, phi);
             let mut sim = init::prepare(&cfg)?;
             sim.run_mcs(100, cfg.protocol.temperature);
-            Timed {
-                sites: sim.grid.sites(),
-                mcs,
-                ..timed(
-                    &mut sim,
-                    |s| s.stats,
-                    |s| s.run_mcs(mcs, cfg.protocol.temperature),
-                )
-            }
+            timed_mcs(&mut sim, mcs, cfg.protocol.temperature)
         }
         "coarsening" => {
             let cfg = coarsening_workload_config(engine);
@@ -496,30 +467,27 @@ pub fn run_workload(
                 sim.run_mcs(20, 0.0);
             }
             sim.sampler = engine.sampler;
-            Timed {
-                sites: sim.grid.sites(),
-                mcs,
-                ..timed(&mut sim, |s| s.stats, |s| s.run_mcs(mcs, 0.0))
-            }
+            timed_mcs(&mut sim, mcs, 0.0)
         }
         "foam-3d" => {
             let cfg = foam_3d_workload_config(engine);
             cfg.validate("the foam-3d workload")?;
             let mut sim = init::solid::prepare3(&cfg)?;
             sim.run_mcs(20, FOAM_3D_TEMPERATURE);
-            Timed {
-                sites: sim.grid.sites(),
-                mcs,
-                ..timed(
-                    &mut sim,
-                    |s| s.stats,
-                    |s| s.run_mcs(mcs, FOAM_3D_TEMPERATURE),
-                )
-            }
+            let sites = sim.grid.sites();
+            timed(
+                &mut sim,
+                sites,
+                |s| s.stats,
+                |s| {
+                    s.run_mcs(mcs, FOAM_3D_TEMPERATURE);
+                    mcs
+                },
+            )
         }
         other => return Err(unknown_workload(other)),
     };
-    Ok(result(name, engine, sites, done, seconds, rss).with_moves(moves))
+    Ok(result(name, engine, timing))
 }
 
 #[cfg(test)]
@@ -527,14 +495,14 @@ mod tests {
     use super::*;
 
     fn run(rate: f64, peak: u64) -> BenchResult {
-        let mut r = result(
-            "peer-foam",
-            &EngineConfig::default(),
-            100,
-            10,
-            1000.0 / rate,
-            0,
-        );
+        let timing = Timed {
+            sites: 100,
+            mcs: 10,
+            seconds: 1000.0 / rate,
+            moves: MoveStats::default(),
+            rss: 0,
+        };
+        let mut r = result("peer-foam", &EngineConfig::default(), timing);
         r.peak_rss_bytes = peak;
         r
     }
