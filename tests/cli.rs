@@ -589,3 +589,46 @@ fn a_run_directory_in_use_says_what_it_holds() {
         "{err}"
     );
 }
+
+/// A reader that has gone (`froth config | head -1`, `froth bench --json | head -1`) stops
+/// the command quietly with exit 0, as other command-line tools do: no panic, no message. The
+/// pipe's read end is closed before the command starts, so every write meets a broken pipe.
+#[test]
+fn a_closed_stdout_pipe_ends_the_command_quietly() {
+    for args in [
+        &["config"][..],
+        &["bench", "--workload", "peer-foam", "--mcs", "2", "--json"][..],
+        &["bench", "--workload", "peer-foam", "--mcs", "2"][..],
+    ] {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let out = froth()
+            .args(args)
+            .stdout(writer)
+            .stderr(std::process::Stdio::piped())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "froth {args:?}: {stderr}");
+        assert!(
+            stderr.is_empty(),
+            "froth {args:?} wrote to stderr: {stderr}"
+        );
+    }
+}
+
+/// Any other failure to write stdout is one line and exit code 1 (Linux's /dev/full refuses
+/// every write with "no space left").
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_stdout_is_one_line_and_exit_code_1() {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let out = froth().arg("config").stdout(full).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("cannot write to stdout"), "{stderr}");
+}

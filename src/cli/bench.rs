@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use froth::config::{EngineConfig, Sampler};
 use froth::{FrothError, Result};
 
+use super::stdout::outln;
+
 pub(super) fn bench(
     workloads: Vec<String>,
     mcs: u64,
@@ -34,11 +36,11 @@ pub(super) fn bench(
     // Read before anything is timed: a bad --peer-labels file is one line at once.
     let labels = froth::bench::peer_labels(peer_labels.as_deref())?;
     if !json {
-        println!(
+        outln!(
             "# inner loops: {} (every level gives the same trajectory)",
             froth::engine::cpu::level().name()
         );
-        println!(
+        outln!(
             "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10} {:>12} {:>10} {:>10} {:>5} {:>12} {:>9} {:>9}",
             "workload",
             "sampler",
@@ -68,9 +70,9 @@ pub(super) fn bench(
             .collect::<Result<Vec<_>>>()?;
         let r = froth::bench::summarise(runs);
         if json {
-            println!("{}", serde_json::to_string(&r).unwrap_or_default());
+            outln!("{}", serde_json::to_string(&r).unwrap_or_default());
         } else {
-            println!(
+            outln!(
                 "{:<10} {:>8} {:>10} {:>7} {:>9} {:>10.1} {:>12.3e} {:>10.1} {:>10.1} {:>5} {:>12.3e} {:>9.4} {:>9.5}",
                 r.workload,
                 format!("{:?}", r.sampler).to_lowercase(),

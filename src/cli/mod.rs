@@ -5,6 +5,7 @@
 mod bench;
 mod run;
 mod signals;
+pub(crate) mod stdout;
 mod study;
 mod view;
 
@@ -173,11 +174,11 @@ pub fn execute(cli: Cli) -> Result<i32> {
                 .find(|k| Some(k.name()) == kind.as_deref())
                 .unwrap_or_default();
             // The defaults, then `[types]` (which they do not hold) as a commented example.
-            print!(
+            stdout::text(&format!(
                 "{}{}",
                 render_toml(&Config::for_kind(kind)),
                 froth::config::types_reference()
-            );
+            ));
             Ok(0)
         }
         Command::Calibrate {
@@ -190,7 +191,7 @@ pub fn execute(cli: Cli) -> Result<i32> {
             } else {
                 froth::regime::Scale::full()
             };
-            print!("{}", scale.coarse_sweep_toml());
+            stdout::text(&scale.coarse_sweep_toml());
             Ok(0)
         }
         Command::Calibrate {

@@ -7,6 +7,7 @@ use froth::Result;
 
 use super::default_jobs;
 use super::signals::{interrupted_code, STOP};
+use super::stdout::outln;
 
 /// Exit code of `froth sweep --require-complete` when runs are missing.
 pub const INCOMPLETE: i32 = 3;
@@ -324,7 +325,7 @@ pub(super) fn fit(dirs: &[PathBuf]) -> Result<i32> {
                 "no relaxation fit (too few half cycles, or not a run of shear cycles)".to_string()
             }
         };
-        println!(
+        outln!(
             "{}: tau = {} ± {} MCS ({} cycles), R² = {}, {window}; MSD slope = {} ± {} sites²/MCS",
             dir.display(),
             fmt_opt(a.tau_mcs),

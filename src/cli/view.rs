@@ -6,6 +6,8 @@ use std::path::PathBuf;
 use froth::view::{self, App, Live, LiveOptions};
 use froth::{FrothError, Result};
 
+use super::stdout;
+
 #[derive(clap::Args, Debug)]
 pub struct ViewArgs {
     /// Run directories, or directories holding them up to three levels down (a sweep's
@@ -91,25 +93,23 @@ pub(super) fn view(args: ViewArgs) -> Result<i32> {
         );
     }
     match &app {
-        App::Runs(runs) => println!(
+        App::Runs(runs) => stdout::notice(format_args!(
             "froth view: serving {} run{} at {}",
             runs.len(),
             if runs.len() == 1 { "" } else { "s" },
             server.url()
-        ),
+        )),
         App::Live(live) => {
             let s = live.status();
-            println!(
+            stdout::notice(format_args!(
                 "froth view: live simulation ({}×{} sites) at {}",
                 s.width,
                 s.height,
                 server.url()
-            );
+            ));
         }
     }
-    // The address is what a caller (a script, a test) waits for.
-    use std::io::Write;
-    let _ = std::io::stdout().flush();
+    // The address is what a caller (a script, a test) waits for: `notice` flushes it.
     server.serve(app);
     Ok(0)
 }
