@@ -379,13 +379,19 @@ pub const INCREMENTS: Int = Int::new(1, 10_000);
 /// A coarsening run's length: `protocol.mcs`.
 pub const RUN_MCS: Int = Int::new(1, 1_000_000_000_000);
 
-/// Threads of the stripe sampler (0: every core): `engine.threads`.
+/// Timed MCS of a `froth bench` workload: `--mcs`.
+pub const BENCH_MCS: Int = Int::new(1, 1_000_000_000);
+
+/// Runs per `froth bench` workload: `--repeat`.
+pub const BENCH_REPEAT: Int = Int::new(1, 1000);
+
+/// Threads of the stripe sampler (0: every core): `engine.threads`, `froth bench --threads`.
 pub const THREADS: Int = Int::new(0, 1024);
 
 /// Pixels per site of a foam picture: `output.png_scale`, Python's `foam_png(scale=)`.
 pub const PNG_SCALE: Int = Int::new(1, 32);
 
-/// Runs at once: Python's `sweep(jobs=)`.
+/// Runs at once: Python's `sweep(jobs=)`, `--jobs` of `froth sweep`, `paper` and `calibrate`.
 pub const JOBS: Int = Int::new(1, 4096);
 
 /// Replicates of each point of a sweep: a sweep file's `replicates`.

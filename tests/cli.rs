@@ -632,3 +632,57 @@ fn a_full_stdout_is_one_line_and_exit_code_1() {
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     assert!(stderr.contains("cannot write to stdout"), "{stderr}");
 }
+
+/// Counts on the command line outside their bounds are one line naming the flag and what is
+/// allowed, exit code 2, before anything runs or is written: `froth bench`'s --mcs, --repeat
+/// and --threads (100 000 threads used to hang the machine, then abort), and --jobs of the
+/// commands that run runs in parallel.
+#[test]
+fn command_line_counts_out_of_bounds_are_refused_in_one_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sweep = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/angle_sweep.toml");
+    let out = tmp.path().join("out");
+    let out_arg = out.to_str().unwrap();
+    let sweep_arg = sweep.to_str().unwrap();
+    for (args, allowed) in [
+        (
+            vec!["bench", "--workload", "peer-foam", "--mcs", "0"],
+            "1..=1000000000, got 0",
+        ),
+        (
+            vec!["bench", "--workload", "peer-foam", "--repeat", "0"],
+            "1..=1000, got 0",
+        ),
+        (
+            vec!["bench", "--workload", "peer-foam", "--threads", "100000"],
+            "0..=1024, got 100000",
+        ),
+        (
+            vec!["sweep", sweep_arg, "--out", out_arg, "--jobs", "0"],
+            "1..=4096, got 0",
+        ),
+        (
+            vec!["paper", "--quick", "--out", out_arg, "--jobs", "0"],
+            "1..=4096, got 0",
+        ),
+        (
+            vec!["calibrate", "--quick", "--out", out_arg, "--jobs", "5000"],
+            "1..=4096, got 5000",
+        ),
+    ] {
+        let o = froth().args(&args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "froth {args:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "froth {args:?}: {stderr}");
+        let flag = args[args.len() - 2];
+        assert!(
+            stderr.contains(&format!("`{flag}`")) && stderr.contains(allowed),
+            "{stderr}"
+        );
+        assert!(
+            o.stdout.is_empty(),
+            "froth {args:?} printed before refusing"
+        );
+        assert!(!out.exists(), "froth {args:?} wrote {}", out.display());
+    }
+}

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use froth::config::{EngineConfig, Sampler};
-use froth::{FrothError, Result};
+use froth::{bounds, FrothError, Result};
 
 use super::stdout::outln;
 
@@ -26,13 +26,9 @@ pub(super) fn bench(
     for name in &names {
         froth::bench::check_workload(name)?;
     }
-    if repeat == 0 {
-        return Err(FrothError::config(
-            "command line",
-            "--repeat",
-            "must be at least 1",
-        ));
-    }
+    super::command_line_int(mcs, "--mcs", bounds::BENCH_MCS)?;
+    super::command_line_int(repeat as u64, "--repeat", bounds::BENCH_REPEAT)?;
+    super::command_line_int(engine.threads as u64, "--threads", bounds::THREADS)?;
     // Read before anything is timed: a bad --peer-labels file is one line at once.
     let labels = froth::bench::peer_labels(peer_labels.as_deref())?;
     if !json {

@@ -303,9 +303,20 @@ fn parse_sets(args: &[String]) -> Result<Vec<(String, toml::Value)>> {
         .collect()
 }
 
-/// Threads to use when `--jobs` is not given: every core.
-pub fn default_jobs() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
+/// Parallel runs: `--jobs` checked against [`bounds::JOBS`](froth::bounds::JOBS), every core
+/// when it is not given.
+pub fn jobs(given: Option<usize>) -> Result<usize> {
+    match given {
+        Some(n) => Ok(command_line_int(n as u64, "--jobs", froth::bounds::JOBS)? as usize),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
+}
+
+/// `value` of flag `flag` if `bound` allows it, else the one-line refusal (exit code 2).
+pub fn command_line_int(value: u64, flag: &str, bound: froth::bounds::Int) -> Result<u64> {
+    bound
+        .check(value)
+        .map_err(|e| e.at_key("command line", flag))
 }
 
 /// Exit code when another process holds the run's lock (sysexits' EX_TEMPFAIL: try later).

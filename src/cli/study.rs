@@ -5,7 +5,6 @@ use std::path::{Path, PathBuf};
 use froth::experiment;
 use froth::Result;
 
-use super::default_jobs;
 use super::signals::{interrupted_code, STOP};
 use super::stdout::outln;
 
@@ -91,7 +90,7 @@ pub(super) fn sweep_command(args: SweepArgs) -> Result<i32> {
         if shard != Shard::WHOLE {
             eprintln!("shard {} of {}", shard.index, shard.count);
         }
-        let jobs = jobs.unwrap_or_else(default_jobs);
+        let jobs = super::jobs(jobs)?;
         let report = execute_all(&runs, &out, shard, jobs, &STOP, &|run, k, n, secs| {
             eprintln!("[{k}/{n}] {} done in {secs:.1} s", run.name);
         })?;
@@ -164,7 +163,7 @@ pub(super) fn paper(
         figure,
         out,
         runs,
-        jobs: jobs.unwrap_or_else(default_jobs),
+        jobs: super::jobs(jobs)?,
         command,
     };
     let started = std::time::Instant::now();
@@ -268,7 +267,7 @@ pub(super) fn calibrate(
         quick,
         out,
         runs,
-        jobs: jobs.unwrap_or_else(default_jobs),
+        jobs: super::jobs(jobs)?,
         command,
     };
     let started = std::time::Instant::now();
