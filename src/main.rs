@@ -8,7 +8,7 @@ fn main() {
     large_allocations_return_to_the_system();
     let parsed = cli::Cli::parse();
     let code = cli::execute(parsed).unwrap_or_else(|e| {
-        eprintln!("error: {e}");
+        cli::console::message(format_args!("error: {e}"));
         cli::exit_code(&e)
     });
     std::process::exit(code);

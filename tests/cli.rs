@@ -686,3 +686,56 @@ fn command_line_counts_out_of_bounds_are_refused_in_one_line() {
         assert!(!out.exists(), "froth {args:?} wrote {}", out.display());
     }
 }
+
+/// Messages and progress on stderr never stop a command: a sweep whose stderr reader has gone
+/// (`froth sweep … 2>&1 | head -2`) runs to the end and writes its tables (it used to panic
+/// at its next progress line, exit 101, no tables), and a run whose stderr is a full disk
+/// completes.
+#[test]
+fn a_lost_stderr_does_not_stop_a_sweep_or_a_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = write_small_config(tmp.path());
+    let sweep = tmp.path().join("sweep.toml");
+    std::fs::write(
+        &sweep,
+        format!(
+            "base = {:?}\nreplicates = 2\nseed = 1\n[grid]\n\"protocol.max_angle_deg\" = [9.0, 18.0]\n",
+            cfg.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let out = tmp.path().join("sweep");
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = froth()
+        .arg("sweep")
+        .arg(&sweep)
+        .arg("--out")
+        .arg(&out)
+        .args(["--jobs", "2"])
+        .stderr(writer)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    for table in ["sweep.csv", "groups.csv", "sweep.json"] {
+        assert!(out.join(table).is_file(), "no {table}");
+    }
+    #[cfg(target_os = "linux")]
+    {
+        let run = tmp.path().join("run");
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let o = froth()
+            .arg("run")
+            .arg(&cfg)
+            .arg("--out")
+            .arg(&run)
+            .stderr(full)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(0));
+        assert!(run.join("summary.json").is_file());
+    }
+}

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use froth::config::{EngineConfig, Sampler};
 use froth::{bounds, FrothError, Result};
 
-use super::stdout::outln;
+use super::console::outln;
 
 pub(super) fn bench(
     workloads: Vec<String>,

@@ -3,9 +3,9 @@
 //! the benchmarks.
 
 mod bench;
+pub(crate) mod console;
 mod run;
 mod signals;
-pub(crate) mod stdout;
 mod study;
 mod view;
 
@@ -16,6 +16,8 @@ use clap::{Parser, Subcommand};
 use froth::config::render_toml;
 use froth::config::EngineConfig;
 use froth::{Config, FrothError, Result};
+
+use console::errln;
 
 /// Crate version and, when built from git, the revision.
 const VERSION: &str = env!("FROTH_VERSION_STRING");
@@ -174,7 +176,7 @@ pub fn execute(cli: Cli) -> Result<i32> {
                 .find(|k| Some(k.name()) == kind.as_deref())
                 .unwrap_or_default();
             // The defaults, then `[types]` (which they do not hold) as a commented example.
-            stdout::text(&format!(
+            console::text(&format!(
                 "{}{}",
                 render_toml(&Config::for_kind(kind)),
                 froth::config::types_reference()
@@ -191,7 +193,7 @@ pub fn execute(cli: Cli) -> Result<i32> {
             } else {
                 froth::regime::Scale::full()
             };
-            stdout::text(&scale.coarse_sweep_toml());
+            console::text(&scale.coarse_sweep_toml());
             Ok(0)
         }
         Command::Calibrate {
@@ -210,14 +212,14 @@ pub fn execute(cli: Cli) -> Result<i32> {
             );
             let files = froth::paper::open_question::write_report(&dir, &out, &command)?;
             for f in files {
-                eprintln!("wrote {}", f.display());
+                errln!("wrote {}", f.display());
             }
             Ok(0)
         }
         Command::Plot { dir, out } => {
             let out = out.unwrap_or_else(|| dir.join("plots"));
             let files = froth::plot::run::plot_run(&dir, &out)?;
-            eprintln!("{} files written under {}", files.len(), out.display());
+            errln!("{} files written under {}", files.len(), out.display());
             Ok(0)
         }
         Command::Paper {

@@ -8,6 +8,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use froth::experiment::{self, Hooks, Outcome, Progress};
 use froth::{Config, Result};
 
+use super::console::errln;
 use super::signals::{interrupted_code, STOP};
 
 /// Starts `cfg` in a new directory under `runs/` ([`froth::experiment::output::claim_run_dir`]);
@@ -95,11 +96,11 @@ pub(super) fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
             } else {
                 format!("{} cycles, {shape}", summary.cycles)
             };
-            eprintln!("done: {what}; results in {}", out.display());
+            errln!("done: {what}; results in {}", out.display());
             Ok(0)
         }
         Outcome::Complete3(summary) => {
-            eprintln!(
+            errln!(
                 "done: a 3D run of {} MCS, {} bubbles left (from {}), strain {:.4} at the end; results in {}",
                 summary.mcs,
                 summary.bubbles_final,
@@ -110,7 +111,7 @@ pub(super) fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
             Ok(0)
         }
         Outcome::AlreadyComplete => {
-            eprintln!(
+            errln!(
                 "{} is already complete; nothing to do (remove it to run it again)",
                 out.display()
             );
@@ -125,7 +126,7 @@ pub(super) fn run(cfg: Option<&Config>, out: &Path) -> Result<i32> {
             } else {
                 String::new()
             };
-            eprintln!(
+            errln!(
                 "interrupted after {substeps_done} of the run's measurements{inside}; checkpoint written. Continue with:\n  froth run --resume {}",
                 out.display()
             );

@@ -13,6 +13,8 @@ use signal_hook::iterator::Signals;
 
 use froth::Stop;
 
+use super::console::errln;
+
 /// What every running experiment of this process watches.
 pub static STOP: Stop = Stop::new();
 
@@ -28,7 +30,7 @@ pub fn install(grace: Duration) {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         let Ok(mut signals) = Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
-            eprintln!("warning: cannot install signal handlers; a signal will end froth without a checkpoint");
+            errln!("warning: cannot install signal handlers; a signal will end froth without a checkpoint");
             return;
         };
         std::thread::spawn(move || {
@@ -40,7 +42,7 @@ pub fn install(grace: Duration) {
                     1 => {
                         SIGNAL.store(signal, Ordering::SeqCst);
                         STOP.request();
-                        eprintln!(
+                        errln!(
                             "\n{name}: finishing the sub-step (the MCS after {:.0} s), then writing a checkpoint",
                             grace.as_secs_f64()
                         );
@@ -51,10 +53,10 @@ pub fn install(grace: Duration) {
                     }
                     2 => {
                         STOP.request_now();
-                        eprintln!("\n{name} again: stopping at the end of this MCS");
+                        errln!("\n{name} again: stopping at the end of this MCS");
                     }
                     _ => {
-                        eprintln!("\n{name} a third time: exiting now; the last checkpoint stays");
+                        errln!("\n{name} a third time: exiting now; the last checkpoint stays");
                         std::process::exit(128 + SIGNAL.load(Ordering::SeqCst));
                     }
                 }

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use froth::experiment;
 use froth::Result;
 
+use super::console::{errln, outln};
 use super::signals::{interrupted_code, STOP};
-use super::stdout::outln;
 
 /// Exit code of `froth sweep --require-complete` when runs are missing.
 pub const INCOMPLETE: i32 = 3;
@@ -85,23 +85,23 @@ pub(super) fn sweep_command(args: SweepArgs) -> Result<i32> {
     if !merge.is_empty() {
         let shards: Vec<&Path> = merge.iter().map(PathBuf::as_path).collect();
         let n = merge_shards(&runs, &shards, &out)?;
-        eprintln!("merged {n} runs into {}", out.display());
+        errln!("merged {n} runs into {}", out.display());
     } else if !aggregate_only {
         if shard != Shard::WHOLE {
-            eprintln!("shard {} of {}", shard.index, shard.count);
+            errln!("shard {} of {}", shard.index, shard.count);
         }
         let jobs = super::jobs(jobs)?;
         let report = execute_all(&runs, &out, shard, jobs, &STOP, &|run, k, n, secs| {
-            eprintln!("[{k}/{n}] {} done in {secs:.1} s", run.name);
+            errln!("[{k}/{n}] {} done in {secs:.1} s", run.name);
         })?;
         // A run that fails stops no other and does not keep the others out of the tables.
         for (name, e) in &report.failed {
-            eprintln!("error: run {name}: {e}");
+            errln!("error: run {name}: {e}");
         }
         for (name, holder) in &report.busy {
-            eprintln!("note: run {name} skipped: another froth process works on it ({holder})");
+            errln!("note: run {name} skipped: another froth process works on it ({holder})");
         }
-        eprintln!(
+        errln!(
             "{} runs finished, {} already complete, {} interrupted, {} not started, {} failed, {} busy elsewhere",
             report.finished,
             report.skipped,
@@ -121,7 +121,7 @@ pub(super) fn sweep_command(args: SweepArgs) -> Result<i32> {
         }
     }
     let completeness = aggregate(&runs, &spec.keys(), &out)?;
-    eprintln!(
+    errln!(
         "{} of {} runs complete; wrote {}, {} and {}",
         completeness.runs_complete,
         completeness.runs_total,
@@ -137,9 +137,9 @@ pub(super) fn sweep_command(args: SweepArgs) -> Result<i32> {
         } else {
             String::new()
         };
-        eprintln!("missing: {}{more} (listed in sweep.json)", shown.join(", "));
+        errln!("missing: {}{more} (listed in sweep.json)", shown.join(", "));
         if require_complete && code == 0 {
-            eprintln!(
+            errln!(
                 "error: --require-complete: {} of {} runs are not complete",
                 missing.len(),
                 completeness.runs_total
@@ -168,19 +168,19 @@ pub(super) fn paper(
     };
     let started = std::time::Instant::now();
     let outcome = froth::paper::paper(&opts, &STOP, &|name, k, n, secs| {
-        eprintln!("[{k}/{n}] {name} done in {secs:.1} s");
+        errln!("[{k}/{n}] {name} done in {secs:.1} s");
     })?;
     for set in &outcome.sets {
-        eprintln!("{}", run_set_line(set));
+        errln!("{}", run_set_line(set));
         for line in not_started_lines(&set.not_started) {
-            eprintln!("  {line}");
+            errln!("  {line}");
         }
     }
     if outcome.interrupted > 0 {
-        eprintln!("interrupted; run the same command again to continue");
+        errln!("interrupted; run the same command again to continue");
         return Ok(interrupted_code());
     }
-    eprintln!(
+    errln!(
         "{} files written in {:.0} s total under {}",
         outcome.files.len(),
         started.elapsed().as_secs_f64(),
@@ -272,17 +272,17 @@ pub(super) fn calibrate(
     };
     let started = std::time::Instant::now();
     let outcome = froth::regime::calibrate(&opts, &STOP, &|name, k, n, secs| {
-        eprintln!("[{k}/{n}] {name} done in {secs:.1} s");
+        errln!("[{k}/{n}] {name} done in {secs:.1} s");
     })?;
     if outcome.interrupted > 0 {
-        eprintln!("interrupted; run the same command again to continue");
+        errln!("interrupted; run the same command again to continue");
         return Ok(interrupted_code());
     }
     match outcome.decision.as_ref().and_then(|d| d.pick()) {
-        Some(c) => eprintln!("choice: {}", c.label()),
-        None => eprintln!("choice: no point of the map meets the criterion"),
+        Some(c) => errln!("choice: {}", c.label()),
+        None => errln!("choice: no point of the map meets the criterion"),
     }
-    eprintln!(
+    errln!(
         "{} map runs, {} refining runs; {} files written in {:.0} s under {}",
         outcome.coarse_runs,
         outcome.refine_runs,

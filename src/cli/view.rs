@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use froth::view::{self, App, Live, LiveOptions};
 use froth::{FrothError, Result};
 
-use super::stdout;
+use super::console::{self, errln};
 
 #[derive(clap::Args, Debug)]
 pub struct ViewArgs {
@@ -86,14 +86,14 @@ pub(super) fn view(args: ViewArgs) -> Result<i32> {
     };
     let server = view::bind(args.host, args.port)?;
     if !args.host.is_loopback() {
-        eprintln!(
+        errln!(
             "warning: listening on {}, not a loopback address: anyone who can reach this machine can view{}",
             args.host,
             if args.live { " and steer the simulation (and save into --save-dir)" } else { " these runs" }
         );
     }
     match &app {
-        App::Runs(runs) => stdout::notice(format_args!(
+        App::Runs(runs) => console::notice(format_args!(
             "froth view: serving {} run{} at {}",
             runs.len(),
             if runs.len() == 1 { "" } else { "s" },
@@ -101,7 +101,7 @@ pub(super) fn view(args: ViewArgs) -> Result<i32> {
         )),
         App::Live(live) => {
             let s = live.status();
-            stdout::notice(format_args!(
+            console::notice(format_args!(
                 "froth view: live simulation ({}×{} sites) at {}",
                 s.width,
                 s.height,

@@ -1,7 +1,10 @@
-//! A command's product on stdout. `println!` panics when stdout is a pipe whose reader has
-//! gone (`froth bench --json | head -1`); a command-line tool stops quietly instead, as
-//! ripgrep does: the reader took what it wanted, so the exit code is 0. The commands that
-//! print this way write no files, so stopping leaves nothing half-written.
+//! What the commands write to the terminal. `println!` and `eprintln!` panic when their
+//! stream is a pipe whose reader has gone (`froth bench --json | head -1`, `froth sweep … 2>&1
+//! | head`) or a full disk. A command's product on stdout ([`outln!`]) then ends the command
+//! quietly, as ripgrep does: the reader took what it wanted, so the exit code is 0 (the
+//! commands that print this way write no files, so stopping leaves nothing half-written).
+//! Messages and progress on stderr ([`errln!`]) are dropped instead and the command goes on:
+//! a run's product is its files.
 
 use std::fmt;
 use std::io::{ErrorKind, Write};
@@ -9,10 +12,24 @@ use std::io::{ErrorKind, Write};
 /// `println!` for a command's product: see [`line`].
 macro_rules! outln {
     ($($arg:tt)*) => {
-        $crate::cli::stdout::line(format_args!($($arg)*))
+        $crate::cli::console::line(format_args!($($arg)*))
     };
 }
 pub(crate) use outln;
+
+/// `eprintln!` that never panics: see [`message`].
+macro_rules! errln {
+    ($($arg:tt)*) => {
+        $crate::cli::console::message(format_args!($($arg)*))
+    };
+}
+pub(crate) use errln;
+
+/// Writes `text` and a newline to stderr; a failure to write is ignored.
+pub fn message(text: fmt::Arguments) {
+    let mut err = std::io::stderr().lock();
+    let _ = err.write_fmt(text).and_then(|()| err.write_all(b"\n"));
+}
 
 /// Writes `text` and a newline to stdout; exits 0 if the reader has gone, 1 (with one line on
 /// stderr) on any other failure to write.
@@ -48,6 +65,6 @@ fn stop(e: std::io::Error) -> ! {
     if e.kind() == ErrorKind::BrokenPipe {
         std::process::exit(0)
     }
-    eprintln!("error: cannot write to stdout: {e}");
+    message(format_args!("error: cannot write to stdout: {e}"));
     std::process::exit(1)
 }
