@@ -391,8 +391,27 @@ pub const THREADS: Int = Int::new(0, 1024);
 /// Pixels per site of a foam picture: `output.png_scale`, Python's `foam_png(scale=)`.
 pub const PNG_SCALE: Int = Int::new(1, 32);
 
+/// The most pixels a foam picture may have (16384 × 16384, 768 MiB of RGB: a 4096² lattice at
+/// the default 4 pixels a site): `output.png_scale` times the lattice, Python's
+/// `foam_png(scale=)`.
+pub const PICTURE_PIXELS: u64 = 1 << 28;
+
+/// Why a `width` × `height` lattice cannot be drawn at `scale` pixels a site, if it cannot.
+pub fn picture_too_large(width: usize, height: usize, scale: usize) -> Option<String> {
+    let (pw, ph) = (width as u64 * scale as u64, height as u64 * scale as u64);
+    (pw.saturating_mul(ph) > PICTURE_PIXELS).then(|| {
+        format!(
+            "{scale} pixels a site make a {width}×{height} lattice a {pw}×{ph} picture, above the {PICTURE_PIXELS} pixels allowed (16384 × 16384); use a smaller scale"
+        )
+    })
+}
+
 /// Runs at once: Python's `sweep(jobs=)`, `--jobs` of `froth sweep`, `paper` and `calibrate`.
 pub const JOBS: Int = Int::new(1, 4096);
+
+/// The most runs a sweep may hold (grid points × replicates): each is a config in memory and
+/// a run directory on disk.
+pub const SWEEP_RUNS: u64 = 1_000_000;
 
 /// Replicates of each point of a sweep: a sweep file's `replicates`.
 pub const REPLICATES: Int = Int::new(1, 10_000);

@@ -161,3 +161,22 @@ fn per_bubble_targets_come_from_the_start_or_from_an_array() {
         assert!(e.lines().count() == 1, "{e}");
     }
 }
+
+/// Labels index the cell tables, so one far above the sites would ask for gigabytes (a label
+/// of 4 000 000 000 on 21 sites aborted the process): labels up to the site count load, any
+/// above is one error naming it and the range.
+#[test]
+fn labels_above_the_site_count_are_refused() {
+    let (w, h) = (7, 3);
+    let mut ids: Vec<u32> = vec![1; w * h];
+    ids[0] = (w * h) as u32;
+    assert!(decode_labels(&encode_labels(&ids, w, h).unwrap()).is_ok());
+    for too_large in [(w * h) as u32 + 1, 4_000_000_000] {
+        ids[5] = too_large;
+        let e = decode_labels(&encode_labels(&ids, w, h).unwrap()).unwrap_err();
+        assert_eq!(
+            e,
+            format!("label {too_large} at flat index 5 is outside 0..=21, the lattice's site count (0 = cavity/medium, 1.. = bubbles; number the cells densely)")
+        );
+    }
+}

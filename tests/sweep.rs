@@ -292,3 +292,27 @@ seed = 5
         assert!(bubbles < 60);
     }
 }
+
+/// A sweep of more runs than [`froth::bounds::SWEEP_RUNS`] is refused before its grid is
+/// expanded (6 keys of 30 values used to abort the process allocating 8.6 GB), naming the
+/// count; one at the bound is accepted as far as the count goes.
+#[test]
+fn a_sweep_of_too_many_runs_is_refused_before_it_is_expanded() {
+    let values = (0..1000)
+        .map(|i| (9.0 + i as f64 * 1e-3).to_string())
+        .collect::<Vec<_>>();
+    let sweep = |replicates: u32| {
+        format!(
+            "replicates = {replicates}\n[grid]\n\"protocol.max_angle_deg\" = [{}]\n",
+            values.join(", ")
+        )
+    };
+    let e = SweepSpec::from_toml_str(&sweep(10_000), "big.toml", None)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "big.toml: key `grid`: 1000 grid points × 10000 replicates make 10000000 runs, above the 1000000 a sweep may hold; split it into several sweep files"
+    );
+    assert!(SweepSpec::from_toml_str(&sweep(2), "ok.toml", None).is_ok());
+}

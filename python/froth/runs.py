@@ -67,8 +67,14 @@ class Run:
         p = self.path / name
         if not p.is_file():
             return None
-        with open(p, encoding="utf-8") as f:
-            return json.load(f)
+        try:
+            with open(p, encoding="utf-8") as f:
+                value = json.load(f)
+        except (ValueError, UnicodeDecodeError) as e:
+            raise ValueError(f"{p}: not a JSON file froth wrote: {e}") from None
+        if not isinstance(value, dict):
+            raise ValueError(f"{p}: expected a JSON object, got {type(value).__name__}")
+        return value
 
     @property
     def summary(self) -> Optional[Dict[str, Any]]:
@@ -120,6 +126,9 @@ class Run:
             raise ValueError(f"{self.path}: the run has no snapshots")
         if mcs is None:
             return snaps[-1]
+        if isinstance(mcs, bool) or not isinstance(mcs, (int, np.integer)):
+            raise TypeError(f"mcs: must be an integer, got {type(mcs).__name__}")
+        mcs = int(mcs)
         if mcs not in snaps:
             raise ValueError(
                 f"{self.path}: no snapshot at MCS {mcs}; snapshots are at MCS {snaps}"
@@ -130,7 +139,12 @@ class Run:
         """The lattice snapshot at ``mcs`` (default: the last) as a ``uint32`` array
         ``[y, x]``, y = 0 the bottom row, 0 the cavity or medium; for a 3D run (``dimensions``
         3) an array ``[z, y, x]`` of shape (D, H, W), x fastest in memory as froth stores it."""
-        lattice = np.load(self.path / "snapshots" / f"lattice_{self._at(mcs)}.npy")
+        p = self.path / "snapshots" / f"lattice_{self._at(mcs)}.npy"
+        try:
+            # Never pickles: a snapshot is a plain integer array.
+            lattice = np.load(p, allow_pickle=False)
+        except (ValueError, EOFError, OSError) as e:
+            raise ValueError(f"{p}: not a lattice snapshot froth wrote: {e}") from None
         if lattice.ndim not in (2, 3):
             raise ValueError(
                 f"{self.path}: the snapshot at MCS {self._at(mcs)} has {lattice.ndim} dimensions; "

@@ -12,6 +12,21 @@ use crate::bad_argument;
 /// A Python value as a TOML value for config key `key`: bool, int, float, str, and lists and
 /// dicts of those (a stage list, `foam.init = {from_npy = ...}`).
 pub fn to_toml(value: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+    nested_to_toml(value, key, 0)
+}
+
+/// How deep lists and dicts may nest in a config value: a config's deepest (a stage's table
+/// in the list of stages) is three; a list that holds itself would otherwise recurse until
+/// the stack overflows.
+const MAX_NESTING: usize = 32;
+
+fn nested_to_toml(value: &Bound<'_, PyAny>, key: &str, depth: usize) -> PyResult<toml::Value> {
+    if depth > MAX_NESTING {
+        return Err(bad_argument(format!(
+            "config key `{}`: lists and dicts nest deeper than {MAX_NESTING} levels (or hold themselves)",
+            key.split(['.', '[']).take(2).collect::<Vec<_>>().join(".")
+        )));
+    }
     if value.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(value.extract()?));
     }
@@ -48,7 +63,7 @@ pub fn to_toml(value: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
             let name: String = k.extract().map_err(|_| {
                 bad_argument(format!("config key `{key}`: table keys must be strings"))
             })?;
-            let inner = to_toml(&v, &format!("{key}.{name}"))?;
+            let inner = nested_to_toml(&v, &format!("{key}.{name}"), depth + 1)?;
             table.insert(name, inner);
         }
         return Ok(toml::Value::Table(table));
@@ -57,7 +72,7 @@ pub fn to_toml(value: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
         let items = value
             .try_iter()?
             .enumerate()
-            .map(|(i, v)| to_toml(&v?, &format!("{key}[{i}]")))
+            .map(|(i, v)| nested_to_toml(&v?, &format!("{key}[{i}]"), depth + 1))
             .collect::<PyResult<Vec<_>>>()?;
         return Ok(toml::Value::Array(items));
     }

@@ -37,8 +37,11 @@ pub(crate) fn py_err(e: FrothError) -> PyErr {
 /// The integer argument `what` within `bound`: a `ValueError` naming it and the range when
 /// it is an int outside it, a `TypeError` when it is no int.
 pub(crate) fn unsigned(value: &Bound<'_, PyAny>, what: &str, bound: Int) -> PyResult<u64> {
-    match value.extract::<u64>() {
-        Ok(v) if bound.contains(v) => Ok(v),
+    // Any integer, numpy's included (by `__index__`), is judged by its value.
+    match value.extract::<i128>() {
+        Ok(v) => bound
+            .check_wide(v)
+            .map_err(|e| bad_argument(format!("{what}: {e}"))),
         _ if value.is_instance_of::<pyo3::types::PyInt>() => {
             Err(bad_argument(format!("{what}: {}", bound.refuse(value))))
         }

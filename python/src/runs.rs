@@ -58,13 +58,19 @@ fn in_background<T: Send + 'static>(
     let finish = |bar: &Option<Bar<'_>>| bar.as_ref().map_or(Ok(()), Bar::close);
     loop {
         // Signals are checked after every message too: progress can come faster than SLICE.
+        // The bar is Python code, where a pending Ctrl-C is raised (or any error of its own):
+        // either stops the run as a signal would, never leaving it running unwatched.
+        let mut raised = None;
         match py.detach(|| recv(Some(SLICE))) {
             Ok(Message::Progress(done, total)) => {
                 if bar.is_none() {
-                    bar = Some(Bar::new(py, progress, total, unit)?);
+                    match Bar::new(py, progress, total, unit) {
+                        Ok(b) => bar = Some(b),
+                        Err(e) => raised = Some(e),
+                    }
                 }
-                if let Some(b) = &bar {
-                    b.update(done)?;
+                if let (Some(b), None) = (&bar, &raised) {
+                    raised = b.update(done).err();
                 }
             }
             Ok(Message::Done(result)) => {
@@ -80,7 +86,7 @@ fn in_background<T: Send + 'static>(
                 ));
             }
         }
-        if let Err(interrupt) = py.check_signals() {
+        if let Some(interrupt) = raised.or_else(|| py.check_signals().err()) {
             stop.request_now();
             let stopped = py.detach(|| loop {
                 match recv(None) {
@@ -90,7 +96,8 @@ fn in_background<T: Send + 'static>(
                 }
             });
             let _ = worker.join();
-            finish(&bar)?;
+            // A bar that failed once may fail again: the run's own outcome comes first.
+            let _ = finish(&bar);
             stopped.map_err(py_err)?;
             if interrupt.is_instance_of::<PyKeyboardInterrupt>(py) {
                 return Err(PyKeyboardInterrupt::new_err(format!(

@@ -473,6 +473,10 @@ impl PySimulation {
             Some(s) if !s.is_none() => unsigned(s, "scale", bounds::PNG_SCALE)?,
             _ => 2,
         };
+        let grid = &self.exp.sim.grid;
+        if let Some(m) = bounds::picture_too_large(grid.width(), grid.height(), scale as usize) {
+            return Err(crate::bad_argument(format!("scale: {m}")));
+        }
         self.picture(py, scale as usize)
     }
 

@@ -122,3 +122,16 @@ def test_seeds_beyond_i64_are_kept_whole(tmp_path):
         c.seed = 2**64
     with pytest.raises(ValueError, match=r"key `seed`: must be an integer in 0..=18446744073709551615"):
         c.seed = 7.5
+
+
+def test_a_value_nested_too_deep_or_holding_itself_is_refused():
+    c = froth.Config("stages")
+    loop = []
+    loop.append(loop)
+    with pytest.raises(ValueError, match=r"config key `protocol.stages`: lists and dicts nest deeper than 32 levels \(or hold themselves\)"):
+        c["protocol.stages"] = loop
+    deep = {}
+    for _ in range(10_000):
+        deep = {"a": deep}
+    with pytest.raises(ValueError, match=r"config key `foam.init`: lists and dicts nest deeper than 32 levels"):
+        c["foam.init"] = deep

@@ -75,3 +75,45 @@ def test_interrupted_run_resumes_to_the_cli_run(froth_bin, tmp_path, small):
     cli(froth_bin, "run", write_config(tmp_path / "c.toml", long), "--seed", 3, "--out", tmp_path / "cli")
     for name in ["timeseries.csv", "tracks.csv", "summary.json"]:
         assert (out / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+
+
+def test_ctrl_c_stops_a_run_drawing_its_progress_bar(tmp_path, small):
+    # The bar is Python code, where a pending Ctrl-C is raised: the run must stop at a
+    # checkpoint all the same (it used to go on in the background, holding its lock).
+    long = small.copy()
+    long["protocol.cycles"] = 150
+    out = tmp_path / "bar"
+    sent = interrupt_after(0.5)
+    with pytest.raises(KeyboardInterrupt, match="stopped at a checkpoint"):
+        froth.run(long, out=out, seed=3, progress=True)
+    assert time.monotonic() - sent[0] < 1.0
+    size = (out / "timeseries.csv").stat().st_size
+    time.sleep(0.3)
+    assert (out / "timeseries.csv").stat().st_size == size, "the run went on"
+    assert froth.resume(out).complete
+
+
+def test_a_failing_progress_bar_stops_the_run_it_draws(tmp_path, small, monkeypatch):
+    import froth._progress
+
+    class Broken:
+        def __init__(self, total, unit):
+            self.calls = 0
+
+        def update_to(self, done):
+            self.calls += 1
+            if self.calls == 3:
+                raise RuntimeError("the bar broke")
+
+        def close(self):
+            pass
+
+    monkeypatch.setattr(froth._progress, "bar", Broken)
+    long = small.copy()
+    long["protocol.cycles"] = 150
+    out = tmp_path / "broken"
+    with pytest.raises(RuntimeError, match="the bar broke"):
+        froth.run(long, out=out, seed=3, progress=True)
+    assert (out / "checkpoint.bin").is_file() and not froth.open_run(out).complete
+    monkeypatch.undo()
+    assert froth.resume(out).complete

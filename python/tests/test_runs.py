@@ -65,3 +65,21 @@ def small_config():
     c = froth.Config()
     c.update(SMALL)
     return c
+
+
+def test_damaged_run_files_raise_value_errors_naming_the_file(tmp_path, small):
+    r = froth.run(small, out=tmp_path / "r", seed=2)
+    meta = tmp_path / "r" / "meta.json"
+    meta.write_text("[1]")
+    with pytest.raises(ValueError, match=r"meta.json: expected a JSON object, got list"):
+        r.complete
+    meta.write_text("{ not json")
+    with pytest.raises(ValueError, match=r"meta.json: not a JSON file froth wrote"):
+        r.meta
+    last = r.snapshots[-1]
+    (tmp_path / "r" / "snapshots" / f"lattice_{last}.npy").write_bytes(b"garbage")
+    with pytest.raises(ValueError, match=rf"lattice_{last}.npy: not a lattice snapshot froth wrote"):
+        r.lattice()
+    with pytest.raises(TypeError, match="mcs: must be an integer, got float"):
+        r.lattice(800.0)
+    assert r.lattice(np.int64(0)).shape == r.lattice(0).shape

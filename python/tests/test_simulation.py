@@ -239,3 +239,22 @@ def test_a_copy_branches_the_trajectory(tmp_path, small):
     a.save(tmp_path / "a")
     c.save(tmp_path / "c")
     assert_same_run(tmp_path / "a", tmp_path / "c")
+
+
+def test_numpy_integers_and_huge_pictures_get_the_usual_messages(small):
+    sim = froth.Simulation(small, seed=np.uint16(4))
+    # numpy integers are judged by their value, as Python's are.
+    with pytest.raises(ValueError, match=r"n: must be an integer in 0..=18446744073709551615, got -2"):
+        sim.run_mcs(np.int64(-2))
+    sim.run_mcs(np.int64(2))
+    assert sim.mcs == 2
+    with pytest.raises(TypeError, match="n: must be an integer, got float"):
+        sim.run_mcs(2.0)
+    # A picture over 16384 × 16384 pixels is refused before it is drawn.
+    big = small.copy()
+    big.update({"foam.bubbles_x": 60, "foam.bubbles_y": 60, "foam.bubble_area": 80,
+                "cavity.area_ratio": 0.0, "output.png_scale": 1})
+    sim = froth.Simulation(big)
+    with pytest.raises(ValueError, match=r"scale: 32 pixels a site make a 577×499 lattice a 18464×15968 picture, above the 268435456 pixels allowed"):
+        sim.foam_png(32)
+    assert sim.foam_png(16)[:4] == b"\x89PNG"

@@ -362,6 +362,9 @@ fn check_fits(c: &Config, file: &str) -> Result<()> {
             )
         })?;
     }
+    if let Some(m) = bounds::picture_too_large(w, h, c.output.png_scale as usize) {
+        return Err(FrothError::config(file, "output.png_scale", m));
+    }
     let cav = &c.cavity;
     if cav.area_ratio > 0.0 {
         let outline = crate::geometry::CavityOutline::new(

@@ -48,7 +48,7 @@ pub fn decode_cell_types(bytes: &[u8], n_types: usize) -> std::result::Result<Ve
         Ok(r) => r
             .collect::<std::io::Result<_>>()
             .map_err(|e| format!("truncated or unreadable data: {e}"))?,
-        Err(_) => return Err(format!("dtype {dtype:?} is not uint8")),
+        Err(_) => return Err(format!("dtype {} is not uint8", dtype.descr())),
     };
     if types.len() as u64 != shape[0] {
         return Err(format!(

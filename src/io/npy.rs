@@ -82,7 +82,10 @@ pub fn decode_labels3(bytes: &[u8]) -> std::result::Result<Labels3Data, String> 
     let dtype = npy.dtype();
     let values = read_any_integer(npy)
         .ok_or_else(|| {
-            format!("dtype {dtype:?} is not an integer type; allowed: uint8/16/32/64, int32/64")
+            format!(
+                "dtype {} is not an integer type; allowed: uint8/16/32/64, int32/64",
+                dtype.descr()
+            )
         })?
         .map_err(|e| format!("truncated or unreadable data: {e}"))?;
     if values.len() != n {
@@ -91,16 +94,7 @@ pub fn decode_labels3(bytes: &[u8]) -> std::result::Result<Labels3Data, String> 
             values.len()
         ));
     }
-    if let Some((i, v)) = values
-        .iter()
-        .enumerate()
-        .find(|(_, &v)| !(0..u32::MAX as i128).contains(&v))
-    {
-        return Err(format!(
-            "label {v} at flat index {i} is outside 0..{} (0 = cavity/medium, 1.. = bubbles)",
-            u32::MAX
-        ));
-    }
+    check_labels(&values)?;
     let mut ids = vec![0u32; n];
     match order {
         npyz::Order::C => ids
@@ -164,20 +158,24 @@ pub fn read_labels(path: &Path) -> Result<Labels> {
     decode_labels(&bytes).map_err(|m| bad(path, m))
 }
 
+/// Labels are cell ids from 0 to the site count. Cell tables are indexed by label, so a label
+/// far above the sites (a lattice of 1000 sites holding a cell 4 000 000 000) would ask for
+/// gigabytes of them; a lattice holds at most as many cells as sites, so every dense
+/// numbering fits.
+fn check_labels(values: &[i128]) -> std::result::Result<(), String> {
+    let most = values.len().min(u32::MAX as usize - 1) as i128;
+    match values.iter().enumerate().find(|(_, &v)| !(0..=most).contains(&v)) {
+        Some((i, v)) => Err(format!(
+            "label {v} at flat index {i} is outside 0..={most}, the lattice's site count (0 = cavity/medium, 1.. = bubbles; number the cells densely)"
+        )),
+        None => Ok(()),
+    }
+}
+
 /// Decodes `.npy` bytes into labels; the error says what is wrong with the file.
 pub fn decode_labels(bytes: &[u8]) -> std::result::Result<Labels, String> {
     let grid = decode_integer_grid(bytes, false)?;
-    if let Some((i, v)) = grid
-        .values
-        .iter()
-        .enumerate()
-        .find(|(_, &v)| !(0..u32::MAX as i128).contains(&v))
-    {
-        return Err(format!(
-            "label {v} at flat index {i} is outside 0..{} (0 = cavity/medium, 1.. = bubbles)",
-            u32::MAX
-        ));
-    }
+    check_labels(&grid.values)?;
     Ok(Labels {
         width: grid.width,
         height: grid.height,
@@ -249,7 +247,10 @@ pub fn decode_integer_grid(
         } else {
             "uint8/16/32/64, int32/64"
         };
-        format!("dtype {dtype:?} is not an integer type; allowed: {allowed}")
+        format!(
+            "dtype {} is not an integer type; allowed: {allowed}",
+            dtype.descr()
+        )
     })?;
     let values = values.map_err(|e| format!("truncated or unreadable data: {e}"))?;
     if values.len() != n {
@@ -336,7 +337,8 @@ pub fn decode_values(bytes: &[u8]) -> std::result::Result<Vec<f64>, String> {
                 Some(v) => v.map(|v| v.into_iter().map(|x| x as f64).collect()),
                 None => {
                     return Err(format!(
-                        "dtype {dtype:?} is not numeric; allowed: float64, float32, integers"
+                        "dtype {} is not numeric; allowed: float64, float32, integers",
+                        dtype.descr()
                     ))
                 }
             },

@@ -121,6 +121,21 @@ impl SweepSpec {
                 }
             }
         }
+        // Checked before the grid is expanded: each run is a validated config in memory.
+        let points = axes
+            .iter()
+            .fold(1u64, |n, (_, values)| n.saturating_mul(values.len() as u64));
+        let total = points.saturating_mul(replicates);
+        if total > crate::bounds::SWEEP_RUNS {
+            return Err(FrothError::config(
+                file,
+                "grid",
+                format!(
+                    "{points} grid points × {replicates} replicates make {total} runs, above the {} a sweep may hold; split it into several sweep files",
+                    crate::bounds::SWEEP_RUNS
+                ),
+            ));
+        }
         let spec = Self {
             file: file.to_string(),
             base,
