@@ -155,9 +155,20 @@ impl Real {
         } else {
             Err(OutOfRange {
                 allowed: self.allowed(),
-                got: v.to_string(),
+                got: shown(v),
             })
         }
+    }
+}
+
+/// `v` as a message shows it: in full where that is short, else in scientific notation
+/// (Rust writes 1e300 with all its 301 digits).
+fn shown(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a.is_finite() && !(1e-6..1e16).contains(&a) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
     }
 }
 
@@ -461,6 +472,13 @@ mod tests {
         );
         assert_eq!(BUBBLE_AREA.check(4), Ok(4));
         assert_eq!(SEED.check_wide(u64::MAX as i128), Ok(u64::MAX));
+        // Very large and very small values in scientific notation, not in 300 digits.
+        for (v, got) in [(-1e300, "-1e300"), (-1e-300, "-1e-300"), (-2.5, "-2.5")] {
+            assert_eq!(
+                TEMPERATURE.check(v).unwrap_err().to_string(),
+                format!("must be a finite number ≥ 0, got {got}")
+            );
+        }
     }
 
     #[test]

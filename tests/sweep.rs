@@ -316,3 +316,29 @@ fn a_sweep_of_too_many_runs_is_refused_before_it_is_expanded() {
     );
     assert!(SweepSpec::from_toml_str(&sweep(2), "ok.toml", None).is_ok());
 }
+
+/// A run's own directory is not a sweep's: refused before anything is written into it (the
+/// sweep's tables and runs used to land beside the run's files).
+#[test]
+fn a_sweep_into_a_run_directory_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    std::fs::create_dir_all(&run).unwrap();
+    std::fs::write(run.join("config.toml"), "seed = 1\n").unwrap();
+    let e = execute(
+        &spec().runs().unwrap(),
+        &run,
+        Shard::WHOLE,
+        1,
+        &Stop::new(),
+        &|_, _, _, _| {},
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("is a run directory (it holds config.toml)"),
+        "{e}"
+    );
+    let left: Vec<_> = std::fs::read_dir(&run).unwrap().collect();
+    assert_eq!(left.len(), 1, "the sweep wrote into the run's directory");
+}

@@ -371,8 +371,7 @@ fn copy_dir(from: &Path, to: &Path) -> std::io::Result<()> {
 /// (a run is copied under a temporary name, then renamed, so `out` never holds half of one).
 /// Returns how many runs were copied.
 pub fn merge_shards(runs: &[RunSpec], shards: &[&Path], out: &Path) -> Result<usize> {
-    std::fs::create_dir_all(out.join("runs"))
-        .map_err(|e| FrothError::io(format!("cannot create {}", out.display()), e))?;
+    super::exec::create_sweep_dir(out)?;
     let mut copied = 0;
     for run in runs {
         let target = run_dir(out, run);

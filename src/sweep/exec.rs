@@ -193,8 +193,7 @@ pub fn execute_all(
     stop: &Stop,
     on_done: &(dyn Fn(&RunSpec, usize, usize, f64) + Sync),
 ) -> Result<ExecReport> {
-    std::fs::create_dir_all(out.join("runs"))
-        .map_err(|e| FrothError::io(format!("cannot create {}", out.display()), e))?;
+    create_sweep_dir(out)?;
     let mine: Vec<&RunSpec> = runs.iter().filter(|r| shard.contains(r.index)).collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
@@ -237,4 +236,20 @@ pub fn execute_all(
         }
     }
     Ok(report)
+}
+
+/// Makes `out` a sweep's directory (with its `runs/`), refusing a run's own directory: its
+/// `config.toml` would sit beside the sweep's tables and runs, and froth would take the
+/// directory for one run.
+pub fn create_sweep_dir(out: &Path) -> Result<()> {
+    if out.join("config.toml").is_file() {
+        return Err(FrothError::Input {
+            path: out.to_path_buf(),
+            message:
+                "is a run directory (it holds config.toml); give the sweep a directory of its own"
+                    .into(),
+        });
+    }
+    std::fs::create_dir_all(out.join("runs"))
+        .map_err(|e| FrothError::io(format!("cannot create {}", out.display()), e))
 }
