@@ -78,10 +78,6 @@ pub fn encode_png(width: usize, height: usize, rgb: &[u8]) -> Result<Vec<u8>> {
 
 /// The foam as PNG bytes.
 pub fn foam_png(grid: &Grid, cells: &Cells, scale: usize) -> Result<Vec<u8>> {
-    // Checked with the config for generated lattices; here for those read from files.
-    if let Some(m) = crate::bounds::picture_too_large(grid.width(), grid.height(), scale) {
-        return Err(crate::FrothError::config("config", "output.png_scale", m));
-    }
     let (w, h, px) = render_rgb(grid, cells, scale);
     encode_png(w, h, &px)
 }
