@@ -739,3 +739,34 @@ fn a_lost_stderr_does_not_stop_a_sweep_or_a_run() {
         assert!(run.join("summary.json").is_file());
     }
 }
+
+/// A lattice read from a file whose picture would pass 16384² pixels is refused before any
+/// run directory exists (the config alone cannot know its size).
+#[test]
+fn a_read_lattice_too_large_to_draw_leaves_nothing_behind() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (w, h) = (600, 600);
+    let ids: Vec<u32> = (0..w * h).map(|i| 1 + u32::from(i % w >= w / 2)).collect();
+    let npy = tmp.path().join("big.npy");
+    std::fs::write(&npy, froth::io::npy::encode_labels(&ids, w, h).unwrap()).unwrap();
+    let cfg = tmp.path().join("big.toml");
+    std::fs::write(
+        &cfg,
+        format!(
+            "[foam]\ninit = {{ from_npy = {:?} }}\nrelax_mcs = 0\n[cavity]\narea_ratio = 0.0\n[output]\npng_scale = 32\n",
+            npy.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let out = tmp.path().join("run");
+    let o = run_into(&cfg, &out);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains(
+            "key `output.png_scale`: 32 pixels a site make a 600×600 lattice a 19200×19200 picture"
+        ),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+}

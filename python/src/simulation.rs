@@ -118,7 +118,13 @@ impl PySimulation {
         result?.map_err(py_err)
     }
 
+    /// The foam's PNG at `scale` pixels a site, for `foam_png` and Jupyter alike; a picture
+    /// over the bound is refused before it is drawn.
     fn picture<'py>(&self, py: Python<'py>, scale: usize) -> PyResult<Bound<'py, PyBytes>> {
+        let grid = &self.exp.sim.grid;
+        if let Some(m) = bounds::picture_too_large(grid.width(), grid.height(), scale) {
+            return Err(crate::bad_argument(format!("scale: {m}")));
+        }
         let bytes = foam_png(&self.exp.sim.grid, &self.exp.sim.cells, scale).map_err(py_err)?;
         Ok(PyBytes::new(py, &bytes))
     }
@@ -473,10 +479,6 @@ impl PySimulation {
             Some(s) if !s.is_none() => unsigned(s, "scale", bounds::PNG_SCALE)?,
             _ => 2,
         };
-        let grid = &self.exp.sim.grid;
-        if let Some(m) = bounds::picture_too_large(grid.width(), grid.height(), scale as usize) {
-            return Err(crate::bad_argument(format!("scale: {m}")));
-        }
         self.picture(py, scale as usize)
     }
 

@@ -24,7 +24,7 @@ use std::path::Path;
 
 use crate::config::Config;
 use crate::engine::Simulation;
-use crate::error::Result;
+use crate::error::{FrothError, Result};
 use crate::init;
 use crate::protocol::{Label, Phase, Program};
 use crate::shear::ShearState;
@@ -60,6 +60,13 @@ impl Experiment {
     /// Builds the initial foam and takes the MCS 0 measurement.
     pub fn new(config: &Config) -> Result<Self> {
         let mut sim = init::prepare(config)?;
+        // The config checks the pictures of generated lattices; a lattice read from a file is
+        // checked here, before any run directory exists.
+        let (w, h) = (sim.grid.width(), sim.grid.height());
+        let scale = config.output.png_scale as usize;
+        if let Some(m) = crate::bounds::picture_too_large(w, h, scale) {
+            return Err(FrothError::config("config", "output.png_scale", m));
+        }
         let shear = ShearState::new(sim.grid.height());
         let mut recorder = Recorder::default();
         let (mut row, census) = recorder.measure(

@@ -141,10 +141,6 @@ pub fn snapshot_files(exp: &Experiment) -> Result<Vec<(String, Vec<u8>)>> {
     let mcs = sim.mcs;
     let (w, h) = (sim.grid.width(), sim.grid.height());
     let scale = exp.config.output.png_scale as usize;
-    // Checked with the config for generated lattices; here for those read from files.
-    if let Some(m) = crate::bounds::picture_too_large(w, h, scale) {
-        return Err(FrothError::config("config", "output.png_scale", m));
-    }
     Ok(vec![
         (
             format!("lattice_{mcs}.npy"),
